@@ -1,0 +1,40 @@
+// Shared pieces of the hfgrid subcommands: map options, exit codes, output helpers.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "hfgrid/core/grid.h"
+
+namespace hfgrid::cli {
+
+/// Exit codes of every subcommand.
+enum ExitCode : int {
+  kOk = 0,          ///< success
+  kFailed = 1,      ///< the computation failed (e.g. did not converge)
+  kBadInput = 2,    ///< bad usage or bad input
+};
+
+/// The options that say how a map file becomes a grid.
+struct MapOptions {
+  std::string path;
+  std::string periodic;     ///< "--periodic AXES", e.g. "0,1"
+  bool invert = false;      ///< images: light = blocked
+  double threshold = 0.5;   ///< images: grey level (0..1) below which a pixel is blocked
+};
+
+void add_map_options(CLI::App& cmd, MapOptions& opts, bool required = true);
+Grid load_grid(const MapOptions& opts);
+
+/// Human-readable text goes to stderr; JSON to stdout.
+void note(const std::string& text);
+void print_json(const nlohmann::json& j);
+
+/// Registers the subcommands; each sets `run` to the function that executes it.
+void add_solve_command(CLI::App& app, std::function<int()>& run);
+void add_map_command(CLI::App& app, std::function<int()>& run);
+void add_emulate_command(CLI::App& app, std::function<int()>& run);
+
+}  // namespace hfgrid::cli

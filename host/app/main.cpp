@@ -1,0 +1,35 @@
+// hfgrid: harmonic-function path planning on grids (Connolly & Grupen 1993) and its analog chip.
+#include <iostream>
+
+#include "cli_common.h"
+#include "hfgrid/core/error.h"
+
+int main(int argc, char** argv) {
+  using namespace hfgrid;
+  CLI::App app{"hfgrid: harmonic-function path planning on grid configuration spaces and the analog\n"
+               "resistive-grid chip that computes it (Connolly & Grupen 1993; Tarassenko & Blake 1990)."};
+  app.set_version_flag("--version", std::string("hfgrid ") + HFGRID_VERSION);
+  app.require_subcommand(1);
+  std::function<int()> run;
+  cli::add_solve_command(app, run);
+  cli::add_map_command(app, run);
+  cli::add_emulate_command(app, run);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints help, version or the parse error
+    return code == 0 ? cli::kOk : cli::kBadInput;
+  }
+  try {
+    return run();
+  } catch (const InputError& e) {
+    std::cerr << "hfgrid: error: " << e.what() << "\n";
+    return cli::kBadInput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "hfgrid: error: out of memory (the grid is too large for this machine)\n";
+    return cli::kBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "hfgrid: failed: " << e.what() << "\n";
+    return cli::kFailed;
+  }
+}

@@ -1,0 +1,9 @@
+# End-to-end tests of the hfgrid CLI: exit codes, JSON output, files, bad input.
+add_executable(hfgrid_cli_tests test_cli.cpp)
+hfgrid_target_warnings(hfgrid_cli_tests)
+target_link_libraries(hfgrid_cli_tests PRIVATE hfgrid::core SuiteSparse::CHOLMOD GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(hfgrid_cli_tests PRIVATE
+  HFGRID_BIN="$<TARGET_FILE:hfgrid_cli>"
+  HFGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(hfgrid_cli_tests hfgrid_cli)
+gtest_discover_tests(hfgrid_cli_tests DISCOVERY_TIMEOUT 60)

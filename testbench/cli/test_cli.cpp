@@ -1,0 +1,121 @@
+// The hfgrid CLI end to end. Fields written by the CLI are compared with an independent CHOLMOD
+// solve of the assembled system (Eigen's CHOLMOD wrapper called here, not hfgrid's solver).
+#include <gtest/gtest.h>
+
+#include <Eigen/CholmodSupport>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.h"
+#include "hfgrid/core/laplace_system.h"
+#include "hfgrid/core/map_io.h"
+#include "hfgrid/core/npy.h"
+
+namespace hfgrid {
+namespace {
+
+using test::run_cli;
+using test::source_path;
+using test::temp_dir;
+
+const std::string kBerlin = source_path("data/maps/Berlin_1_256.map");
+
+TEST(Cli, VersionAndHelpOnEverySubcommand) {
+  auto r = run_cli("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("hfgrid"), std::string::npos);
+  for (const char* sub : {"solve", "map"}) {
+    r = run_cli(std::string(sub) + " --help");
+    EXPECT_EQ(r.code, 0) << sub;
+    EXPECT_NE(r.out.find("--"), std::string::npos) << sub;
+  }
+  EXPECT_EQ(run_cli("").code, 2);
+  EXPECT_EQ(run_cli("frobnicate").code, 2);
+}
+
+TEST(Cli, SolveWritesTheFieldThatCholmodGives) {
+  const auto dir = temp_dir();
+  const auto npy = (dir / "phi.npy").string();
+  const auto r = run_cli("solve --map " + kBerlin + " --goal 128,127 --method mg --tol 1e-12 --json --out " + npy);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["method"], "mg");
+  EXPECT_TRUE(j["converged"].get<bool>());
+  EXPECT_LE(j["residual"].get<double>(), 1e-12);
+  EXPECT_EQ(j["cells"].get<long>(), 256 * 256);
+  for (const char* key : {"iterations", "solve_s", "free_cells"}) EXPECT_TRUE(j.contains(key)) << key;
+
+  Grid g = read_movingai_map(kBerlin);
+  g.set(Coord{128, 127}, CellKind::Goal);
+  EXPECT_EQ(j["free_cells"].get<long>(), g.count(CellKind::Free));
+  const auto sys = assemble_laplace(g);
+  Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower> llt(sys.a);
+  const Eigen::VectorXd u = llt.solve(sys.b);
+  std::vector<Index> extents;
+  const auto phi = read_npy_field(npy, &extents);
+  ASSERT_EQ(extents, (std::vector<Index>{256, 256}));
+  double worst = 0.0;
+  for (Index i = 0; i < sys.unknowns(); ++i)
+    worst = std::max(worst, std::abs((1.0 - phi[std::size_t(sys.cell_of_unknown[std::size_t(i)])]) - u[i]));
+  EXPECT_LT(worst, 1e-9);
+}
+
+TEST(Cli, NonConvergenceExitsOne) {
+  const auto r = run_cli("solve --map " + kBerlin + " --goal 128,127 --method jacobi --max-iter 5 --json");
+  EXPECT_EQ(r.code, 1) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["converged"].get<bool>());
+  EXPECT_EQ(j["iterations"].get<long>(), 5);
+}
+
+TEST(Cli, BadInputExitsTwoAndSaysWhy) {
+  struct Case {
+    std::string args, must_mention;
+  };
+  const Case cases[] = {
+      {"solve --map /nonexistent/x.map --goal 1,1", "/nonexistent/x.map"},
+      {"solve --map " + kBerlin + " --goal 300,1", "300,1"},
+      {"solve --map " + kBerlin + " --goal 1,x", "--goal"},
+      {"solve --map " + kBerlin + " --goal 128,127 --bc robin", "robin"},
+      {"solve --map " + kBerlin + " --goal 128,127 --method newton", "newton"},
+      {"solve --map " + kBerlin + " --goal 128,127 --k 0.3", "--k"},
+      {"solve --map " + kBerlin + " --goal 128,127 --bc mixed --k 2", "--k"},
+      {"solve --map " + kBerlin + " --goal 128,127 --method sor --omega 2.5", "--omega"},
+      {"solve --map " + kBerlin + " --goal 128,127 --periodic 2", "--periodic"},
+      {"solve --map " + kBerlin, "--goal"},
+      {"map --random 1.5 --size 10,10 --out " + (temp_dir() / "m.npy").string(), "density"},
+      {"map --random 0.2 --maze 2 --size 10,10 --out " + (temp_dir() / "m.npy").string(), "exactly one"},
+      {"map --empty --size 10,0 --out " + (temp_dir() / "m.npy").string(), "--size"},
+  };
+  for (const auto& c : cases) {
+    const auto r = run_cli(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.must_mention), std::string::npos) << c.args << "\nstderr: " << r.err;
+  }
+}
+
+TEST(Cli, GoalInAnObstacleIsDroppedWithAWarning) {
+  // (105,0) of Berlin_1_256 is checked to be blocked here, independently of the loader.
+  const auto text = test::slurp(kBerlin);
+  const auto map_start = text.find("map\n") + 4;
+  ASSERT_EQ(text[map_start + 105], '@');
+  auto r = run_cli("solve --map " + kBerlin + " --goal 105,0 --goal 128,127 --json");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning"), std::string::npos);
+  r = run_cli("solve --map " + kBerlin + " --goal 105,0 --json");
+  EXPECT_EQ(r.code, 2);
+}
+
+TEST(Cli, MapGeneratorWritesWhatSolveReads) {
+  const auto npy = (temp_dir() / "maze.npy").string();
+  auto r = run_cli("map --maze 2 --size 40,30 --seed 3 --out " + npy);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Grid g = read_npy_grid(npy);
+  EXPECT_EQ(g.shape().extents(), (std::vector<Index>{40, 30}));
+  r = run_cli("solve --map " + npy + " --goal 0,0 --method mg --json");
+  // (0,0) may be a wall in the generator's layout; either it solves or it names the goal.
+  if (g.at(Coord{0, 0}) == CellKind::Free) EXPECT_EQ(r.code, 0) << r.err;
+  else EXPECT_EQ(r.code, 2);
+}
+
+}  // namespace
+}  // namespace hfgrid
