@@ -1,0 +1,326 @@
+// The chip's register map: the one table used by rtl/ (the register block decodes it), the host
+// driver (it names offsets and fields from here) and docs/chip.md (its tables are generated from
+// kRegisters and kFields and checked by the test rtl_regmap_doc).
+//
+// Plain constexpr C++ with no SystemC dependency, so host code may include it.
+// All offsets are byte addresses of 32-bit registers on the APB bus (PADDR); accesses must be
+// word-aligned.
+#pragma once
+
+#include <cstdint>
+
+namespace hfgrid::rtl::regmap {
+
+// ---- chip constants that fix field widths (the array size and ADC bits are template
+//      parameters of the rtl and are reported in CAPS_ARRAY / CAPS_ADC) ----
+inline constexpr unsigned kDims = 2;                            ///< the chip's array is 2-D
+inline constexpr unsigned kCellFieldBits = 4;                   ///< one nibble per cell in CELL_DATA
+inline constexpr unsigned kCellsPerWord = 32 / kCellFieldBits;  ///< 8 cells per 32-bit word
+inline constexpr unsigned kGateDacBits = 8;       ///< gate DAC resolution (channel on-conductance)
+inline constexpr unsigned kClampDacBits = 10;     ///< clamp DAC resolution (V_high = ADC full scale)
+inline constexpr unsigned kSettleCycleBits = 24;  ///< width of SETTLE_CYCLES
+inline constexpr unsigned kFifoDepth = 16;        ///< burst FIFO entries
+inline constexpr unsigned kSampleCycles = 2;      ///< SAR sample (track) phase, clock cycles
+inline constexpr unsigned kMinAdcBits = 6;
+inline constexpr unsigned kMaxAdcBits = 14;
+inline constexpr unsigned kMaxCells = 1u << 16;  ///< node indices travel in 16-bit fields
+
+/// Access type of a register.
+enum class Access : std::uint8_t {
+  ReadOnly,         ///< writes raise PSLVERR (ERROR.READ_ONLY)
+  ReadWrite,        ///< writes with reserved bits set or invalid values raise PSLVERR (ERROR.CODE)
+  WriteOnly,        ///< command register: reads return 0
+  ReadWrite1Clear,  ///< reads the flags; writing 1 clears a flag
+};
+
+constexpr const char* access_name(Access a) {
+  switch (a) {
+    case Access::ReadOnly: return "RO";
+    case Access::ReadWrite: return "RW";
+    case Access::WriteOnly: return "WO";
+    case Access::ReadWrite1Clear: return "W1C";
+  }
+  return "?";
+}
+
+// ---- register offsets ----
+inline constexpr std::uint32_t kId = 0x000;
+inline constexpr std::uint32_t kVersion = 0x004;
+inline constexpr std::uint32_t kCapsArray = 0x008;
+inline constexpr std::uint32_t kCapsAdc = 0x00C;
+inline constexpr std::uint32_t kCapsFeatures = 0x010;
+inline constexpr std::uint32_t kCtrl = 0x014;
+inline constexpr std::uint32_t kStatus = 0x018;
+inline constexpr std::uint32_t kError = 0x01C;
+inline constexpr std::uint32_t kErrorAddr = 0x020;
+inline constexpr std::uint32_t kIrqEnable = 0x024;
+inline constexpr std::uint32_t kIrqStatus = 0x028;
+inline constexpr std::uint32_t kGateDac = 0x02C;
+inline constexpr std::uint32_t kClampDac = 0x030;
+inline constexpr std::uint32_t kSettleCycles = 0x034;
+inline constexpr std::uint32_t kCellAddr = 0x040;
+inline constexpr std::uint32_t kCellData = 0x044;
+inline constexpr std::uint32_t kAdcNode = 0x050;
+inline constexpr std::uint32_t kAdcData = 0x054;
+inline constexpr std::uint32_t kBurstOrigin = 0x060;
+inline constexpr std::uint32_t kBurstEnd = 0x064;
+inline constexpr std::uint32_t kFifoData = 0x068;
+inline constexpr std::uint32_t kDescNode = 0x070;
+inline constexpr std::uint32_t kDescResult = 0x074;
+inline constexpr std::uint32_t kDescCodes = 0x078;
+
+// ---- fixed values ----
+inline constexpr std::uint32_t kIdValue = 0x48464752;       ///< ASCII "HFGR"
+inline constexpr std::uint32_t kVersionValue = 0x00010000;  ///< major 1, minor 0
+inline constexpr std::uint32_t kGateDacReset = 0x80;
+inline constexpr std::uint32_t kClampDacReset = 0x3FF;
+inline constexpr std::uint32_t kSettleCyclesReset = 1024;
+
+/// Mask of `width` bits starting at `lsb`.
+constexpr std::uint32_t field_mask(unsigned lsb, unsigned width) {
+  return (width >= 32 ? 0xFFFFFFFFu : ((1u << width) - 1u)) << lsb;
+}
+
+// ---- fields (bit positions) ----
+namespace caps {
+inline constexpr unsigned kWidthLsb = 0, kWidthBits = 16, kHeightLsb = 16, kHeightBits = 16;
+inline constexpr unsigned kAdcBitsLsb = 0, kSampleCyclesLsb = 8, kFifoDepthLsb = 16, kCellsPerWordLsb = 24;
+inline constexpr unsigned kDimsLsb = 0;
+inline constexpr std::uint32_t kFeatNeumann = 1u << 8;     ///< Neumann obstacle cells supported
+inline constexpr std::uint32_t kFeatBurst = 1u << 9;       ///< burst readout through the FIFO
+inline constexpr std::uint32_t kFeatDescent = 1u << 10;    ///< descent step unit
+inline constexpr std::uint32_t kFeatFixedRing = 1u << 11;  ///< border ring hard-wired to V_high
+inline constexpr unsigned kGateDacBitsLsb = 16, kClampDacBitsLsb = 24;
+inline constexpr std::uint32_t kFeaturesValue =
+    (kDims << kDimsLsb) | kFeatNeumann | kFeatBurst | kFeatDescent | kFeatFixedRing |
+    (kGateDacBits << kGateDacBitsLsb) | (kClampDacBits << kClampDacBitsLsb);
+}  // namespace caps
+
+namespace ctrl {
+inline constexpr std::uint32_t kClear = 1u << 0;   ///< reset the array: every cell becomes free
+inline constexpr std::uint32_t kSettle = 1u << 1;  ///< start a settle (needs a goal cell)
+inline constexpr std::uint32_t kBurst = 1u << 2;   ///< start a burst readout of the rectangle
+inline constexpr std::uint32_t kMask = kClear | kSettle | kBurst;
+}  // namespace ctrl
+
+namespace status {
+inline constexpr std::uint32_t kBusy = 1u << 0;
+inline constexpr std::uint32_t kSettling = 1u << 1;
+inline constexpr std::uint32_t kSettled = 1u << 2;
+inline constexpr std::uint32_t kAdcBusy = 1u << 3;
+inline constexpr std::uint32_t kBurstActive = 1u << 4;
+inline constexpr std::uint32_t kDescentBusy = 1u << 5;
+inline constexpr std::uint32_t kGoalPresent = 1u << 6;
+inline constexpr std::uint32_t kError = 1u << 7;
+inline constexpr std::uint32_t kFifoEmpty = 1u << 8;
+inline constexpr std::uint32_t kFifoFull = 1u << 9;
+inline constexpr unsigned kFifoLevelLsb = 16, kFifoLevelBits = 8;
+inline constexpr std::uint32_t kReset = kFifoEmpty;
+}  // namespace status
+
+/// Sticky error flags (ERROR register), one per PSLVERR cause.
+namespace error {
+inline constexpr std::uint32_t kAddr = 1u << 0;      ///< unmapped or unaligned address
+inline constexpr std::uint32_t kReadOnly = 1u << 1;  ///< write to a read-only register
+inline constexpr std::uint32_t kCode = 1u << 2;    ///< invalid value: reserved bits, cell kind, DAC code, ...
+inline constexpr std::uint32_t kRange = 1u << 3;   ///< node, cell or rectangle outside the array
+inline constexpr std::uint32_t kBusy = 1u << 4;    ///< array or ADC access while busy
+inline constexpr std::uint32_t kNoGoal = 1u << 5;  ///< settle started with no goal cell
+inline constexpr std::uint32_t kFifoEmpty = 1u << 6;  ///< FIFO_DATA read with the FIFO empty and no burst
+inline constexpr std::uint32_t kMask = 0x7F;
+}  // namespace error
+
+namespace irq {
+inline constexpr std::uint32_t kSettled = 1u << 0;
+inline constexpr std::uint32_t kAdcDone = 1u << 1;
+inline constexpr std::uint32_t kBurstDone = 1u << 2;
+inline constexpr std::uint32_t kDescentDone = 1u << 3;
+inline constexpr std::uint32_t kError = 1u << 4;
+inline constexpr std::uint32_t kMask = 0x1F;
+}  // namespace irq
+
+namespace node {  // CELL_ADDR, ADC_NODE, DESC_NODE: a linear node index x + W * y
+inline constexpr unsigned kLsb = 0, kBits = 16;
+}
+namespace rect {  // BURST_ORIGIN, BURST_END: x in [15:0], y in [31:16]
+inline constexpr unsigned kXLsb = 0, kYLsb = 16, kCoordBits = 16;
+}
+namespace adc_data {
+inline constexpr unsigned kCodeLsb = 0, kCodeBits = 16;
+inline constexpr std::uint32_t kValid = 1u << 31;
+}  // namespace adc_data
+namespace fifo_data {
+inline constexpr unsigned kCodeLsb = 0, kNodeLsb = 16;
+}
+namespace desc {
+inline constexpr unsigned kNextLsb = 0, kNextBits = 16, kDirLsb = 16, kDirBits = 2;
+inline constexpr std::uint32_t kLower = 1u << 24;   ///< the chosen neighbour is strictly below the centre
+inline constexpr std::uint32_t kNone = 1u << 25;    ///< no neighbour may be entered
+inline constexpr std::uint32_t kAtGoal = 1u << 26;  ///< the centre is a goal cell
+inline constexpr std::uint32_t kValid = 1u << 31;
+inline constexpr unsigned kCentreCodeLsb = 0, kBestCodeLsb = 16;
+/// Neighbour numbers, in ascending linear index: ties go to the lowest number.
+inline constexpr unsigned kNorth = 0, kWest = 1, kEast = 2, kSouth = 3;  // -y, -x, +x, +y
+}  // namespace desc
+
+// ---- the table ----
+struct Register {
+  std::uint32_t offset;
+  const char* name;
+  Access access;
+  std::uint32_t reset;     ///< reset value (for config-dependent registers: see reset_note)
+  const char* reset_note;  ///< nullptr, or how the reset value follows from the configuration
+  const char* description;
+};
+
+struct Field {
+  std::uint32_t offset;  ///< register the field belongs to
+  const char* name;
+  unsigned lsb;
+  unsigned width;
+  const char* description;
+};
+
+inline constexpr Register kRegisters[] = {
+    {kId, "ID", Access::ReadOnly, kIdValue, nullptr, "chip identifier, ASCII \"HFGR\""},
+    {kVersion, "VERSION", Access::ReadOnly, kVersionValue, nullptr, "register-map version, major in [31:16]"},
+    {kCapsArray, "CAPS_ARRAY", Access::ReadOnly, 0, "W | H << 16", "array width and height in cells"},
+    {kCapsAdc, "CAPS_ADC", Access::ReadOnly, 0, "B | 2 << 8 | 16 << 16 | 8 << 24",
+     "ADC bits, sample cycles, FIFO depth, cells per CELL_DATA word"},
+    {kCapsFeatures, "CAPS_FEATURES", Access::ReadOnly, caps::kFeaturesValue, nullptr,
+     "dimensions, feature flags, DAC resolutions"},
+    {kCtrl, "CTRL", Access::WriteOnly, 0, nullptr, "commands: at most one bit per write"},
+    {kStatus, "STATUS", Access::ReadOnly, status::kReset, nullptr,
+     "busy, settled, FIFO state, error summary"},
+    {kError, "ERROR", Access::ReadWrite1Clear, 0, nullptr, "sticky PSLVERR causes"},
+    {kErrorAddr, "ERROR_ADDR", Access::ReadOnly, 0, nullptr,
+     "PADDR of the last transfer that raised PSLVERR"},
+    {kIrqEnable, "IRQ_ENABLE", Access::ReadWrite, 0, nullptr, "interrupt enables (bits as IRQ_STATUS)"},
+    {kIrqStatus, "IRQ_STATUS", Access::ReadWrite1Clear, 0, nullptr,
+     "interrupt flags; irq = |(STATUS & ENABLE)"},
+    {kGateDac, "GATE_DAC", Access::ReadWrite, kGateDacReset, nullptr,
+     "gate DAC code (channel on-conductance), 1..255"},
+    {kClampDac, "CLAMP_DAC", Access::ReadWrite, kClampDacReset, nullptr,
+     "clamp DAC code (V_high, the ADC full scale), 1..1023"},
+    {kSettleCycles, "SETTLE_CYCLES", Access::ReadWrite, kSettleCyclesReset, nullptr,
+     "settle time in clock cycles, 1..2^24-1"},
+    {kCellAddr, "CELL_ADDR", Access::ReadWrite, 0, nullptr,
+     "linear index of the next cell accessed through CELL_DATA"},
+    {kCellData, "CELL_DATA", Access::ReadWrite, 0, nullptr,
+     "8 cells, one kind code a nibble; CELL_ADDR += 8 after each access"},
+    {kAdcNode, "ADC_NODE", Access::ReadWrite, 0, nullptr, "node of a single conversion; a write starts it"},
+    {kAdcData, "ADC_DATA", Access::ReadOnly, 0, nullptr,
+     "result of the last single conversion (waits while busy)"},
+    {kBurstOrigin, "BURST_ORIGIN", Access::ReadWrite, 0, nullptr,
+     "first corner (x0, y0) of the burst rectangle"},
+    {kBurstEnd, "BURST_END", Access::ReadWrite, 0, "(W-1) | (H-1) << 16",
+     "last corner (x1, y1) of the burst rectangle, inclusive"},
+    {kFifoData, "FIFO_DATA", Access::ReadOnly, 0, nullptr,
+     "pops one burst result (waits while a burst fills it)"},
+    {kDescNode, "DESC_NODE", Access::ReadWrite, 0, nullptr,
+     "centre node of a descent step; a write starts it"},
+    {kDescResult, "DESC_RESULT", Access::ReadOnly, 0, nullptr,
+     "steepest-descent neighbour (waits while busy)"},
+    {kDescCodes, "DESC_CODES", Access::ReadOnly, 0, nullptr,
+     "ADC codes of the centre and the chosen neighbour"},
+};
+
+inline constexpr Field kFields[] = {
+    {kCapsArray, "WIDTH", caps::kWidthLsb, caps::kWidthBits, "array width W (cells along x)"},
+    {kCapsArray, "HEIGHT", caps::kHeightLsb, caps::kHeightBits, "array height H (cells along y)"},
+    {kCapsAdc, "ADC_BITS", caps::kAdcBitsLsb, 8, "SAR resolution B (6..14)"},
+    {kCapsAdc, "SAMPLE_CYCLES", caps::kSampleCyclesLsb, 8, "sample phase of a conversion, cycles"},
+    {kCapsAdc, "FIFO_DEPTH", caps::kFifoDepthLsb, 8, "burst FIFO entries"},
+    {kCapsAdc, "CELLS_PER_WORD", caps::kCellsPerWordLsb, 8, "cells per CELL_DATA word"},
+    {kCapsFeatures, "DIMS", caps::kDimsLsb, 8, "array dimensions (2)"},
+    {kCapsFeatures, "NEUMANN", 8, 1, "Neumann obstacle cells"},
+    {kCapsFeatures, "BURST", 9, 1, "burst readout"},
+    {kCapsFeatures, "DESCENT", 10, 1, "descent step unit"},
+    {kCapsFeatures, "FIXED_RING", 11, 1, "border ring hard-wired to V_high"},
+    {kCapsFeatures, "GATE_DAC_BITS", caps::kGateDacBitsLsb, 8, "gate DAC resolution"},
+    {kCapsFeatures, "CLAMP_DAC_BITS", caps::kClampDacBitsLsb, 8, "clamp DAC resolution"},
+    {kCtrl, "CLEAR", 0, 1, "reset the array: every cell becomes free (1 cycle)"},
+    {kCtrl, "SETTLE", 1, 1, "start a settle of SETTLE_CYCLES cycles; needs a goal cell"},
+    {kCtrl, "BURST", 2, 1, "flush the FIFO and start a burst over BURST_ORIGIN..BURST_END"},
+    {kStatus, "BUSY", 0, 1, "SETTLING | ADC_BUSY | BURST_ACTIVE | DESCENT_BUSY"},
+    {kStatus, "SETTLING", 1, 1, "settle timer running"},
+    {kStatus, "SETTLED", 2, 1, "a settle completed and the configuration has not changed since"},
+    {kStatus, "ADC_BUSY", 3, 1, "single conversion running"},
+    {kStatus, "BURST_ACTIVE", 4, 1, "burst running (conversions left to push)"},
+    {kStatus, "DESCENT_BUSY", 5, 1, "descent step running"},
+    {kStatus, "GOAL_PRESENT", 6, 1, "at least one goal cell is programmed"},
+    {kStatus, "ERROR", 7, 1, "ERROR != 0"},
+    {kStatus, "FIFO_EMPTY", 8, 1, "burst FIFO empty"},
+    {kStatus, "FIFO_FULL", 9, 1, "burst FIFO full (the burst waits)"},
+    {kStatus, "FIFO_LEVEL", status::kFifoLevelLsb, status::kFifoLevelBits, "entries in the burst FIFO"},
+    {kError, "ADDR", 0, 1, "unmapped or unaligned address"},
+    {kError, "READ_ONLY", 1, 1, "write to a read-only register"},
+    {kError, "CODE", 2, 1, "invalid value (reserved bits, kind code, DAC code 0, settle 0, two commands)"},
+    {kError, "RANGE", 3, 1, "node, cell or rectangle outside the array"},
+    {kError, "BUSY", 4, 1, "configuration change or conversion start while BUSY"},
+    {kError, "NO_GOAL", 5, 1, "CTRL.SETTLE with no goal cell"},
+    {kError, "FIFO_EMPTY", 6, 1, "FIFO_DATA read with the FIFO empty and no burst running"},
+    {kIrqStatus, "SETTLED", 0, 1, "settle completed"},
+    {kIrqStatus, "ADC_DONE", 1, 1, "single conversion completed"},
+    {kIrqStatus, "BURST_DONE", 2, 1, "last burst result pushed into the FIFO"},
+    {kIrqStatus, "DESCENT_DONE", 3, 1, "descent step completed"},
+    {kIrqStatus, "ERROR", 4, 1, "a transfer raised PSLVERR"},
+    {kGateDac, "CODE", 0, kGateDacBits, "gate DAC code; 0 is invalid (channels off)"},
+    {kClampDac, "CODE", 0, kClampDacBits, "clamp DAC code; 0 is invalid (zero full scale)"},
+    {kSettleCycles, "CYCLES", 0, kSettleCycleBits, "settle time; 0 is invalid"},
+    {kCellAddr, "INDEX", node::kLsb, node::kBits, "x + W * y, < W * H"},
+    {kCellData, "CELL0..CELL7", 0, 32, "nibble i: kind code of cell CELL_ADDR + i (bit 3 reserved)"},
+    {kAdcNode, "NODE", node::kLsb, node::kBits, "x + W * y, < W * H"},
+    {kAdcData, "CODE", adc_data::kCodeLsb, adc_data::kCodeBits, "ADC code, B bits"},
+    {kAdcData, "VALID", 31, 1, "a single conversion has completed since reset"},
+    {kBurstOrigin, "X0", rect::kXLsb, rect::kCoordBits, "< W"},
+    {kBurstOrigin, "Y0", rect::kYLsb, rect::kCoordBits, "< H"},
+    {kBurstEnd, "X1", rect::kXLsb, rect::kCoordBits, "< W, >= X0 at CTRL.BURST"},
+    {kBurstEnd, "Y1", rect::kYLsb, rect::kCoordBits, "< H, >= Y0 at CTRL.BURST"},
+    {kFifoData, "CODE", fifo_data::kCodeLsb, 16, "ADC code"},
+    {kFifoData, "NODE", fifo_data::kNodeLsb, 16, "node the code belongs to"},
+    {kDescNode, "NODE", node::kLsb, node::kBits, "x + W * y, < W * H"},
+    {kDescResult, "NEXT", desc::kNextLsb, desc::kNextBits, "chosen neighbour (the centre if NONE)"},
+    {kDescResult, "DIR", desc::kDirLsb, desc::kDirBits, "0 -y, 1 -x, 2 +x, 3 +y (ascending index)"},
+    {kDescResult, "LOWER", 24, 1, "chosen neighbour's code < centre's code"},
+    {kDescResult, "NONE", 25, 1, "every neighbour is outside the array or blocked"},
+    {kDescResult, "AT_GOAL", 26, 1, "the centre is a goal cell"},
+    {kDescResult, "VALID", 31, 1, "a descent step has completed since reset"},
+    {kDescCodes, "CENTRE", desc::kCentreCodeLsb, 16, "ADC code of the centre"},
+    {kDescCodes, "BEST", desc::kBestCodeLsb, 16, "ADC code of the chosen neighbour"},
+};
+
+inline constexpr unsigned kRegisterCount = sizeof(kRegisters) / sizeof(kRegisters[0]);
+inline constexpr unsigned kFieldCount = sizeof(kFields) / sizeof(kFields[0]);
+
+/// The register at `offset`, or nullptr for an unmapped address.
+constexpr const Register* find_register(std::uint32_t offset) {
+  for (const Register& r : kRegisters)
+    if (r.offset == offset) return &r;
+  return nullptr;
+}
+
+// ---- compile-time consistency of the table ----
+constexpr bool offsets_ascending_and_aligned() {
+  for (unsigned i = 0; i < kRegisterCount; ++i) {
+    if (kRegisters[i].offset % 4 != 0) return false;
+    if (i > 0 && kRegisters[i].offset <= kRegisters[i - 1].offset) return false;
+  }
+  return true;
+}
+constexpr bool fields_fit_and_do_not_overlap() {
+  for (unsigned i = 0; i < kFieldCount; ++i) {
+    const Field& f = kFields[i];
+    if (f.width == 0 || f.lsb + f.width > 32 || find_register(f.offset) == nullptr) return false;
+    for (unsigned j = 0; j < i; ++j)
+      if (kFields[j].offset == f.offset &&
+          (field_mask(kFields[j].lsb, kFields[j].width) & field_mask(f.lsb, f.width)) != 0)
+        return false;
+  }
+  return true;
+}
+static_assert(offsets_ascending_and_aligned(), "register offsets must be word-aligned and ascending");
+static_assert(fields_fit_and_do_not_overlap(), "register fields must fit their register and not overlap");
+static_assert(kCellsPerWord * kCellFieldBits == 32);
+
+}  // namespace hfgrid::rtl::regmap
