@@ -36,6 +36,7 @@ find_package(SUNDIALS 6.4 REQUIRED)
 
 # ---- components, bottom to top (see ../shared/STYLE.md) ----
 add_subdirectory(host/core)
+add_subdirectory(distributed)
 add_subdirectory(rtl)
 add_subdirectory(emulator)
 add_subdirectory(host)

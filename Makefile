@@ -34,6 +34,19 @@ test: build
 bench: build
 	@bash scripts/bench.sh $(BUILD_DIR)
 
+# make accept: issue 3's acceptance run, every scenario of the four MovingAI street maps for
+# k = 0, 0.5 and 1 (one field pair per scenario, the three weights planned on it). Results:
+# $(BUILD_DIR)/accept/<map>.json (per query) and $(BUILD_DIR)/accept/summary.txt; see docs/planner.md.
+ACCEPT_MAPS := Berlin_1_256 Boston_2_256 Denver_2_256 Milan_2_256
+ACCEPT_DATA ?= $(CURDIR)/../shared/data/maps/movingai
+accept: build
+	@mkdir -p $(BUILD_DIR)/accept && rm -f $(BUILD_DIR)/accept/summary.txt
+	@status=0; for m in $(ACCEPT_MAPS); do \
+	  $(BUILD_DIR)/bin/hfgrid plan --map $(ACCEPT_DATA)/$$m.map --scen $(ACCEPT_DATA)/$$m.map.scen \
+	    --bc mixed --k 0 --k 0.5 --k 1 --json > $(BUILD_DIR)/accept/$$m.json 2> $(BUILD_DIR)/accept/$$m.log || status=1; \
+	  grep '^plan --scen' $(BUILD_DIR)/accept/$$m.log | tee -a $(BUILD_DIR)/accept/summary.txt; \
+	done; exit $$status
+
 format:
 	@git ls-files '*.cpp' '*.h' | xargs clang-format -i
 

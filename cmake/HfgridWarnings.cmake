@@ -1,9 +1,10 @@
 # hfgrid_target_warnings(<target>): the project's warning set, applied per target.
 function(hfgrid_target_warnings target)
   target_compile_options(${target} PRIVATE
-    $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
-      -Wold-style-cast -Wcast-align -Woverloaded-virtual
-      -Wimplicit-fallthrough -Wno-unknown-pragmas>)
+    -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
+    -Woverloaded-virtual -Wimplicit-fallthrough -Wno-unknown-pragmas
+    # GCC 12 reports some std::string concatenations as -Wrestrict (GCC bug 105651): a false positive.
+    $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 endfunction()
 
 # hfgrid_systemc_target(<target>): Debian's libsystemc is built as C++17; every target that

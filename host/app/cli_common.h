@@ -36,5 +36,7 @@ void print_json(const nlohmann::json& j);
 void add_solve_command(CLI::App& app, std::function<int()>& run);
 void add_map_command(CLI::App& app, std::function<int()>& run);
 void add_emulate_command(CLI::App& app, std::function<int()>& run);
+void add_plan_command(CLI::App& app, std::function<int()>& run);
+void add_arm_command(CLI::App& app, std::function<int()>& run);
 
 }  // namespace hfgrid::cli

@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   cli::add_solve_command(app, run);
   cli::add_map_command(app, run);
   cli::add_emulate_command(app, run);
+  cli::add_plan_command(app, run);
+  cli::add_arm_command(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

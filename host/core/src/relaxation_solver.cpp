@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <omp.h>
+
 #include "hfgrid/core/error.h"
 
 namespace hfgrid {
@@ -60,6 +62,7 @@ RelaxationSolver::RelaxationSolver(Relaxation kind, const SolverParams& params) 
       !(params_.omega > 0.0 && params_.omega < 2.0))
     throw InputError("--omega: SOR converges only for 0 < omega < 2, got " + std::to_string(params_.omega));
   if (params_.max_iter < 0) throw InputError("--max-iter: must be >= 0");
+  if (params_.threads < 0) throw InputError("threads: must be >= 0 (0 = the OpenMP default)");
   if (params_.max_iter == 0) params_.max_iter = kDefaultMaxIterations;
 }
 
@@ -127,12 +130,13 @@ SolveReport RelaxationSolver::solve(const LaplaceSystem& system, Eigen::VectorXd
 
   double* uu = u.data();
   const double* b = system.b.data();
+  const int threads = params_.threads > 0 ? params_.threads : omp_get_max_threads();
   for (long it = 1; it <= params_.max_iter; ++it) {
     if (kind_ == Relaxation::Jacobi) {
       // eq. (4): every new value from the old ones. The residual of the old iterate comes free.
       double rr = 0.0;
       double* nn = next.data();
-#pragma omp parallel for reduction(+ : rr) schedule(static) if (m > kParallelMin)
+#pragma omp parallel for reduction(+ : rr) schedule(static) if (m > kParallelMin) num_threads(threads)
       for (Index i = 0; i < m; ++i) {
         double d, off;
         split_row(rows, i, uu, d, off);
@@ -156,7 +160,7 @@ SolveReport RelaxationSolver::solve(const LaplaceSystem& system, Eigen::VectorXd
         const Index* idx = colour->data();
         const Index count = static_cast<Index>(colour->size());
         if (rb_parallel) {
-#pragma omp parallel for schedule(static) if (count > kParallelMin)
+#pragma omp parallel for schedule(static) if (count > kParallelMin) num_threads(threads)
           for (Index k = 0; k < count; ++k) {
             const Index i = idx[k];
             double d, off;

@@ -1,0 +1,219 @@
+// The DC operating point: the node voltages the array settles to.
+//
+// Linear model: the nodal equations G v = i_s are linear; one direct solve with KLU for small
+// arrays, or multigrid-preconditioned flexible CG (grid_preconditioner.h) to a relative residual
+// of 1e-12 from 4096 state nodes on (KLU's fill and work grow too fast on large grids). MOSFET model:
+// Newton's method on the nodal currents with KLU, started from the linear model's operating point, damped by
+// a step limit (0.5 V, as SPICE limits junction voltages) and a backtracking line search on ||I||_2 (Dennis &
+// Schnabel 1983, Numerical Methods for Unconstrained Optimization, §6.3). The symbolic analysis is done once,
+// each iteration only refactorises (klu_l_refactor).
+//
+// Floating components (nodes with no conducting path to a supply, e.g. a Neumann-isolated
+// node in the linear model) keep their charge: their DC voltage is the mean of their present
+// voltages (every node has the same capacitance).
+#include <klu.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "grid_preconditioner.h"
+#include "hfgrid/core/error.h"
+#include "hfgrid/emulator/emulator.h"
+
+namespace hfgrid::emulator {
+
+namespace {
+
+std::size_t uz(Index i) { return static_cast<std::size_t>(i); }
+
+/// From this many state nodes on, the linear DC point is solved by multigrid (O(N)) rather than
+/// KLU (whose fill on a 2-D grid grows as N log N and its work faster).
+constexpr Index kMultigridDcNodes = 4096;
+
+/// KLU (Davis & Palamadai Natarajan 2010, ACM TOMS 37(3)) with 64-bit indices, RAII.
+class Klu {
+ public:
+  Klu() { klu_l_defaults(&common_); }
+  Klu(const Klu&) = delete;
+  Klu& operator=(const Klu&) = delete;
+  ~Klu() {
+    if (num_) klu_l_free_numeric(&num_, &common_);
+    if (sym_) klu_l_free_symbolic(&sym_, &common_);
+  }
+  /// Factorises the CSC matrix (analysis on the first call, refactorisation afterwards).
+  void factor(std::int64_t n, const std::int64_t* ap, const std::int64_t* ai, const double* ax) {
+    auto* p = const_cast<SuiteSparse_long*>(reinterpret_cast<const SuiteSparse_long*>(ap));
+    auto* i = const_cast<SuiteSparse_long*>(reinterpret_cast<const SuiteSparse_long*>(ai));
+    auto* x = const_cast<double*>(ax);
+    if (!sym_) {
+      sym_ = klu_l_analyze(n, p, i, &common_);
+      if (!sym_)
+        throw Error("DC operating point: klu_l_analyze failed (status " + std::to_string(common_.status) +
+                    ")");
+    }
+    if (num_ && klu_l_refactor(p, i, x, sym_, num_, &common_) == 1 && common_.status == KLU_OK) {
+      klu_l_rcond(sym_, num_, &common_);
+      if (common_.rcond > 1e-14) return;
+    }
+    if (num_) klu_l_free_numeric(&num_, &common_);
+    num_ = klu_l_factor(p, i, x, sym_, &common_);
+    if (!num_ || common_.status != KLU_OK)
+      throw Error("DC operating point: the nodal matrix is singular (klu_l_factor status " +
+                  std::to_string(common_.status) + ")");
+  }
+  void solve(std::int64_t n, double* b) {
+    if (!klu_l_solve(sym_, num_, n, 1, b, &common_)) throw Error("DC operating point: klu_l_solve failed");
+  }
+
+ private:
+  klu_l_common common_{};
+  klu_l_symbolic* sym_ = nullptr;
+  klu_l_numeric* num_ = nullptr;
+};
+
+/// Replaces the rows of floating nodes by the identity (their voltage is fixed by charge).
+void pin_rows(const Network& net, const std::vector<char>& anchored, std::vector<double>& jac) {
+  const auto& cp = net.col_ptr();
+  const auto& ri = net.row_idx();
+  for (Index c = 0; c < net.states(); ++c)
+    for (std::int64_t k = cp[uz(c)]; k < cp[uz(c) + 1]; ++k) {
+      const Index r = ri[uz(k)];
+      if (!anchored[uz(r)]) jac[uz(k)] = (r == c) ? 1.0 : 0.0;
+    }
+}
+
+double inf_norm(const std::vector<double>& x) {
+  double m = 0.0;
+  for (double v : x) m = std::max(m, std::fabs(v));
+  return m;
+}
+double two_norm(const std::vector<double>& x) {
+  double s = 0.0;
+  for (double v : x) s += v * v;
+  return std::sqrt(s);
+}
+
+}  // namespace
+
+std::vector<double> dc_operating_point(const Network& net, const std::vector<double>& v0, int* iterations) {
+  const Index ns = net.states();
+  if (static_cast<Index>(v0.size()) != ns) throw Error("dc_operating_point: state vector of the wrong size");
+  std::vector<double> v = v0;
+  if (iterations) *iterations = 0;
+  if (ns == 0) return v;
+  const std::vector<char> anchored = net.anchored();
+  {  // floating components keep their charge
+    Index k = 0;
+    const std::vector<Index> comp = net.components(&k);
+    std::vector<double> sum(uz(k), 0.0), cnt(uz(k), 0.0);
+    for (Index s = 0; s < ns; ++s)
+      if (!anchored[uz(s)]) sum[uz(comp[uz(s)])] += v[uz(s)], cnt[uz(comp[uz(s)])] += 1.0;
+    for (Index s = 0; s < ns; ++s)
+      if (!anchored[uz(s)]) v[uz(s)] = sum[uz(comp[uz(s)])] / cnt[uz(comp[uz(s)])];
+  }
+  const EmulatorParams& p = net.params();
+  std::vector<double> f(uz(ns)), jac(uz(net.nnz()));
+  auto residual = [&](const std::vector<double>& x, std::vector<double>& out) {
+    net.currents(x.data(), out.data());
+    for (Index s = 0; s < ns; ++s)
+      if (!anchored[uz(s)]) out[uz(s)] = 0.0;
+  };
+
+  if (p.model == ChannelModel::Linear) {
+    if (iterations) *iterations = 1;
+    net.jacobian(v.data(), jac.data());
+    if (ns >= std::min<Index>(p.krylov_min_nodes, kMultigridDcNodes)) {
+      // -J is a symmetric M-matrix on the grid stencil: flexible CG with the aggregation
+      // multigrid V-cycle of grid_preconditioner.h. Floating nodes become identity rows.
+      const auto& cp = net.col_ptr();
+      const auto& ri = net.row_idx();
+      std::vector<double> gv(uz(net.nnz()));
+      for (Index c = 0; c < ns; ++c)
+        for (std::int64_t k = cp[uz(c)]; k < cp[uz(c) + 1]; ++k) {
+          const Index r = ri[uz(k)];
+          gv[uz(k)] = (anchored[uz(r)] && anchored[uz(c)]) ? -jac[uz(k)] : 0.0;
+        }
+      detail::GridPreconditioner pc;
+      pc.build(net, gv, true);
+      pc.setup(1.0, 0.0);
+      std::vector<double> x = v;
+      for (Index s = 0; s < ns; ++s)
+        if (anchored[uz(s)]) x[uz(s)] = 0.0;
+      residual(x, f);  // supply currents into the anchored nodes with every anchored node at 0 V
+      for (Index s = 0; s < ns; ++s)
+        if (!anchored[uz(s)]) f[uz(s)] = v[uz(s)];
+      if (pc.solve(f.data(), v.data(), 1e-12, 500) < 0)
+        throw Error("DC operating point: multigrid-preconditioned CG did not reach 1e-12 in 500 iterations");
+      return v;
+    }
+    residual(v, f);
+    pin_rows(net, anchored, jac);
+    Klu klu;
+    klu.factor(ns, net.col_ptr().data(), net.row_idx().data(), jac.data());
+    for (auto& x : f) x = -x;
+    klu.solve(ns, f.data());
+    for (Index s = 0; s < ns; ++s) v[uz(s)] += f[uz(s)];
+    // One step of iterative refinement (the residual is linear, so this is Newton's 2nd step).
+    residual(v, f);
+    for (auto& x : f) x = -x;
+    klu.solve(ns, f.data());
+    for (Index s = 0; s < ns; ++s) v[uz(s)] += f[uz(s)];
+    return v;
+  }
+
+  // MOSFET: start from the linear model's operating point (the same network, linearised).
+  {
+    EmulatorParams lp = p;
+    lp.model = ChannelModel::Linear;
+    lp.leakage = p.leakage;
+    const Network lin(net.grid(), lp, net.w_um(), net.v_gate_volt(), net.v_high_volt());
+    if (lin.states() == ns) {
+      std::vector<double> vl = dc_operating_point(lin, v, nullptr);
+      for (Index s = 0; s < ns; ++s)
+        if (anchored[uz(s)]) v[uz(s)] = vl[uz(s)];
+    }
+  }
+  Klu klu;
+  std::vector<double> dx(uz(ns)), trial(uz(ns)), ftrial(uz(ns));
+  residual(v, f);
+  double fnorm = two_norm(f);
+  const double step_limit_volt = 0.5;
+  for (int it = 1; it <= 200; ++it) {
+    if (iterations) *iterations = it;
+    net.jacobian(v.data(), jac.data());
+    pin_rows(net, anchored, jac);
+    klu.factor(ns, net.col_ptr().data(), net.row_idx().data(), jac.data());
+    for (Index s = 0; s < ns; ++s) dx[uz(s)] = -f[uz(s)];
+    klu.solve(ns, dx.data());
+    const double dmax = inf_norm(dx);
+    if (!std::isfinite(dmax)) throw Error("DC operating point: Newton step is not finite");
+    double alpha = std::min(1.0, step_limit_volt / std::max(dmax, 1e-300));
+    if (dmax < 1e-6) {  // the quadratic-convergence region: take the full step
+      for (Index s = 0; s < ns; ++s) v[uz(s)] += dx[uz(s)];
+      residual(v, f);
+      fnorm = two_norm(f);
+      if (dmax <= 1e-10) return v;
+      continue;
+    }
+    bool accepted = false;
+    for (int ls = 0; ls < 30; ++ls) {
+      for (Index s = 0; s < ns; ++s) trial[uz(s)] = v[uz(s)] + alpha * dx[uz(s)];
+      residual(trial, ftrial);
+      const double tn = two_norm(ftrial);
+      if (tn <= (1.0 - 1e-4 * alpha) * fnorm) {
+        accepted = true;
+        break;
+      }
+      alpha *= 0.5;
+    }
+    // Without a decrease, the step is taken anyway (a plateau of the cutoff region).
+    (void)accepted;
+    v.swap(trial);
+    f.swap(ftrial);
+    fnorm = two_norm(f);
+  }
+  throw Error("DC operating point: Newton's method did not converge in 200 iterations (residual " +
+              std::to_string(inf_norm(f)) + " A)");
+}
+
+}  // namespace hfgrid::emulator

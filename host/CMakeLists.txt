@@ -1,0 +1,31 @@
+# hfgrid::host — the planner: wide-exponent harmonic fields, streamlines, path queries.
+add_library(hfgrid_host)
+add_library(hfgrid::host ALIAS hfgrid_host)
+set_target_properties(hfgrid_host PROPERTIES EXPORT_NAME host OUTPUT_NAME hfgrid_host)
+hfgrid_target_warnings(hfgrid_host)
+
+target_sources(hfgrid_host PRIVATE
+  src/wide_cholesky.cpp
+  src/wide_field.cpp
+  src/planning_field.cpp
+  src/streamline.cpp
+  src/planner.cpp
+  src/scenario_runner.cpp)
+
+target_include_directories(hfgrid_host PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(hfgrid_host
+  PUBLIC hfgrid::core
+  PRIVATE SuiteSparse::CHOLMOD SuiteSparse::CAMD)
+
+install(TARGETS hfgrid_host EXPORT hfgridTargets)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# C-spaces and arms (issue 4)
+target_sources(hfgrid_host PRIVATE
+  src/arm_model.cpp
+  src/arm_workspace.cpp
+  src/arm_cspace.cpp
+  src/arm_plan.cpp
+  src/arm_render.cpp)
+target_link_libraries(hfgrid_host PRIVATE OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)

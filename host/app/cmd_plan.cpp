@@ -1,0 +1,255 @@
+// hfgrid plan: harmonic-function paths on a map (Connolly & Grupen 1993, §3), on the planner of
+// host/ (wide-exponent fields, streamlines, completeness by region labels). docs/planner.md.
+#include <chrono>
+#include <cmath>
+#include <fstream>
+
+#include "cli_common.h"
+#include "hfgrid/core/error.h"
+#include "hfgrid/core/map_io.h"
+#include "hfgrid/core/png_image.h"
+#include "hfgrid/host/planner.h"
+#include "hfgrid/host/scenario_runner.h"
+
+namespace hfgrid::cli {
+
+namespace {
+
+struct PlanOptions {
+  MapOptions map;
+  std::string start, starts, scen, field, png;
+  std::vector<std::string> goals;
+  std::string bc = "dirichlet";
+  std::vector<double> ks{0.5};
+  std::size_t sample = 0;
+  std::uint64_t seed = 1;
+  bool json = false;
+  bool validity = false;
+};
+
+nlohmann::json path_json(const Streamline& s) {
+  nlohmann::json pts = nlohmann::json::array();
+  for (Index i = 0; i < s.size(); ++i) {
+    nlohmann::json p = nlohmann::json::array();
+    for (double x : s.point(i)) p.push_back(x);
+    pts.push_back(std::move(p));
+  }
+  return pts;
+}
+
+nlohmann::json query_json(const PlanResult& r, double field_s) {
+  return {{"reachable", r.reachable}, {"reached", r.reached},      {"reason", r.reason},
+          {"escapes", r.escapes},     {"path", path_json(r.path)}, {"length", r.path.length_cells},
+          {"field_s", field_s},       {"query_s", r.query_s}};
+}
+
+std::vector<Coord> read_starts(const std::string& path, int dims) {
+  std::ifstream in(path);
+  if (!in) throw InputError(where(path, 0, "cannot open the starts file"));
+  std::vector<Coord> out;
+  std::string line;
+  long no = 0;
+  while (std::getline(in, line)) {
+    ++no;
+    const auto b = line.find_first_not_of(" \t\r");
+    if (b == std::string::npos || line[b] == '#') continue;
+    const auto e = line.find_last_not_of(" \t\r");
+    const std::string text = line.substr(b, e - b + 1);
+    Coord c;
+    try {
+      c = parse_coord(text, "start");
+    } catch (const InputError& err) {
+      throw InputError(where(path, no, err.what()));
+    }
+    if (static_cast<int>(c.size()) != dims)
+      throw InputError(where(path, no,
+                             "start " + text + " has " + std::to_string(c.size()) +
+                                 " coordinates, the map has " + std::to_string(dims) + " axes"));
+    out.push_back(std::move(c));
+  }
+  if (out.empty()) throw InputError(where(path, 0, "no start in the file"));
+  return out;
+}
+
+Polyline polyline(const Streamline& s) {
+  Polyline p;
+  for (Index i = 0; i < s.size(); ++i) p.push_back({s.point(i)[0], s.dims > 1 ? s.point(i)[1] : 0.0});
+  return p;
+}
+
+// The field as log10(1 - phi) (finite wherever a goal is reachable) with the paths over it.
+void write_plan_png(const std::string& path, const Planner& pl, const std::vector<Polyline>& paths,
+                    const std::vector<Index>& slice) {
+  std::vector<double> lg = pl.field().log_values();
+  for (double& v : lg) v /= std::log(10.0);
+  FieldPngOptions po;
+  po.scale = FieldScale::Linear;
+  po.paths = paths;
+  const Index longest =
+      *std::max_element(pl.grid().shape().extents().begin(), pl.grid().shape().extents().end());
+  po.view.scale = static_cast<int>(std::clamp<Index>(1024 / std::max<Index>(longest, 1), 1, 16));
+  po.view.slice = slice;
+  write_field_png(path, pl.grid(), lg, po);
+}
+
+int run_scen(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
+  if (!o.goals.empty()) throw InputError("--goal: not with --scen (each scenario has its own goal)");
+  if (!o.field.empty()) throw InputError("--field: not with --scen (each scenario has its own goal)");
+  if (!o.start.empty() || !o.starts.empty()) throw InputError("--start/--starts: not with --scen");
+  const Grid grid = load_grid(o.map);
+  const auto all = read_scenarios(o.scen);
+  std::vector<Scenario> chosen;
+  for (std::size_t i : sample_scenarios(all.size(), cmd.count("--sample") ? o.sample : all.size(), o.seed))
+    chosen.push_back(all[i]);
+  const bool keep = !o.png.empty();
+  const auto runs = run_scenarios(grid, chosen, o.scen, mix, o.ks, {}, keep);
+  nlohmann::json out = nlohmann::json::array();
+  bool failed = false;
+  for (const auto& run : runs) {
+    nlohmann::json results = nlohmann::json::array();
+    for (const auto& r : run.results)
+      results.push_back({{"start", r.scenario.start},
+                         {"goal", r.scenario.goal},
+                         {"line", r.scenario.line},
+                         {"reachable", r.reachable},
+                         {"reached", r.reached},
+                         {"escapes", r.escapes},
+                         {"length", r.length_cells},
+                         {"optimal_length", r.scenario.optimal_length}});
+    failed |= run.failures > 0;
+    note("plan --scen " + o.scen + " (" + std::string(boundary_mix_name(mix)) +
+         ", k = " + std::to_string(run.k) + "): " + std::to_string(run.reached) + "/" +
+         std::to_string(run.results.size()) + " reached, " + std::to_string(run.failures) +
+         " failures, mean length ratio " + std::to_string(run.mean_length_ratio) + ", escapes " +
+         std::to_string(run.escapes));
+    out.push_back({{"queries", run.results.size()},
+                   {"reached", run.reached},
+                   {"failures", run.failures},
+                   {"mean_length_ratio", run.mean_length_ratio},
+                   {"bc", boundary_mix_name(mix)},
+                   {"k", run.k},
+                   {"escapes", run.escapes},
+                   {"turning_p50_rad", run.turning_p50_rad},
+                   {"turning_p95_rad", run.turning_p95_rad},
+                   {"turning_p99_rad", run.turning_p99_rad},
+                   {"turning_max_rad", run.turning_max_rad},
+                   {"turning_per_cell_rad", run.turning_per_cell_rad},
+                   {"field_s", run.field_s},
+                   {"query_s", run.query_s},
+                   {"results", std::move(results)}});
+  }
+  if (!o.png.empty() && !chosen.empty()) {
+    // the first scenario's field, every path of the first weight
+    Planner pl;
+    pl.set_grid(grid);
+    pl.set_goals({chosen.front().goal});
+    pl.set_boundary(mix, runs.front().k);
+    pl.compute_field();
+    std::vector<Polyline> paths;
+    for (const auto& r : runs.front().results) paths.push_back(polyline(r.path));
+    write_plan_png(o.png, pl, paths, {});
+  }
+  if (o.json) print_json(out.size() == 1 ? out[0] : out);
+  return failed ? kFailed : kOk;
+}
+
+int run_plan(const PlanOptions& o, const CLI::App& cmd) {
+  const BoundaryMix mix = parse_boundary_mix(o.bc);
+  if (cmd.count("--k") && mix != BoundaryMix::Mixed) throw InputError("--k: applies to --bc mixed only");
+  for (double k : o.ks)
+    if (!(k >= 0.0 && k <= 1.0)) throw InputError("--k: must lie in [0, 1], got " + std::to_string(k));
+  const int modes = !o.start.empty() + !o.starts.empty() + !o.scen.empty();
+  if (modes != 1) throw InputError("plan: give exactly one of --start, --starts, --scen");
+  if (cmd.count("--sample") && o.scen.empty()) throw InputError("--sample: goes with --scen");
+  if (!o.scen.empty()) return run_scen(o, cmd, mix);
+  if (o.ks.size() != 1) throw InputError("--k: one weight only, except with --scen");
+  if (o.goals.empty()) throw InputError("--goal: at least one goal is required");
+
+  Planner pl;
+  pl.set_grid(load_grid(o.map));
+  std::vector<Coord> goals;
+  for (const auto& g : o.goals) goals.push_back(parse_coord(g, "--goal"));
+  for (const auto& w : pl.set_goals(goals)) note("warning: " + w);
+  pl.set_boundary(mix, o.ks.front());
+  std::vector<Coord> starts = o.start.empty() ? read_starts(o.starts, pl.grid().dims())
+                                              : std::vector<Coord>{parse_coord(o.start, "--start")};
+  // check every start before the (possibly long) field computation
+  for (const auto& s : starts) {
+    if (static_cast<int>(s.size()) != pl.grid().dims())
+      throw InputError("--start " + format_coord(s) + ": has " + std::to_string(s.size()) +
+                       " coordinates, the grid has " + std::to_string(pl.grid().dims()) + " axes");
+    if (!pl.grid().shape().contains(s))
+      throw InputError("--start " + format_coord(s) + ": outside the grid " + pl.grid().shape().to_string());
+  }
+  double field_s = 0.0;
+  if (!o.field.empty()) {
+    pl.load_field(o.field);
+    field_s = pl.field_stats().seconds;
+  } else {
+    field_s = pl.compute_field().seconds;
+  }
+  note("field: " + std::to_string(field_s) + " s (" + std::string(boundary_mix_name(mix)) + ")");
+  std::vector<PlanResult> results;
+  for (const auto& s : starts) results.push_back(pl.plan(s));
+  bool failed = false;
+  nlohmann::json arr = nlohmann::json::array();
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const auto& r = results[i];
+    failed |= r.reachable && !r.reached;
+    note("start " + format_coord(starts[i]) + ": " + r.reason +
+         (r.reached ? ", length " + std::to_string(r.path.length_cells) : "") +
+         (r.escapes ? ", escapes " + std::to_string(r.escapes) : ""));
+    arr.push_back(query_json(r, field_s));
+  }
+  nlohmann::json out = o.start.empty() ? arr : arr[0];
+  if (o.validity) {
+    const ValidityReport v = pl.validity();
+    note("validity: " + std::to_string(v.percent) + "% of " + std::to_string(v.reachable_cells) +
+         " reachable free cells");
+    if (!o.start.empty()) {
+      out["validity_percent"] = v.percent;
+      out["validity_reachable_cells"] = v.reachable_cells;
+      out["validity_s"] = v.seconds;
+    }
+  }
+  if (!o.png.empty()) {
+    std::vector<Polyline> paths;
+    for (const auto& r : results) paths.push_back(polyline(r.path));
+    std::vector<Index> slice;
+    for (std::size_t a = 2; a < starts.front().size(); ++a) slice.push_back(starts.front()[a]);
+    write_plan_png(o.png, pl, paths, slice);
+  }
+  if (o.json) print_json(out);
+  return failed ? kFailed : kOk;
+}
+
+}  // namespace
+
+void add_plan_command(CLI::App& app, std::function<int()>& run) {
+  auto o = std::make_shared<PlanOptions>();
+  auto* cmd =
+      app.add_subcommand("plan", "Plan paths by descending the harmonic field (streamlines, paper §3)");
+  add_map_options(*cmd, o->map);
+  cmd->add_option("--start", o->start, "Start cell X,Y[,Z...]");
+  cmd->add_option("--starts", o->starts,
+                  "File of starts, one X,Y[,Z...] per line: many queries on one field");
+  cmd->add_option("--scen", o->scen, "MovingAI .scen file: each scenario is a query with its own goal");
+  cmd->add_option("--sample", o->sample, "With --scen: plan a seeded sample of N scenarios");
+  cmd->add_option("--seed", o->seed, "Seed of --sample")->capture_default_str();
+  cmd->add_option("--goal", o->goals, "Goal cell X,Y[,Z...] (repeatable; goals in obstacles are dropped)");
+  cmd->add_option("--bc", o->bc, "Obstacle boundary condition: dirichlet|neumann|mixed")
+      ->capture_default_str();
+  cmd->add_option(
+      "--k", o->ks,
+      "Mixing weight of eq. (9), phi = k phi_D + (1-k) phi_N (with --bc mixed; default 0.5). With --scen "
+      "it may repeat: every weight is planned on the same two components");
+  cmd->add_option("--field", o->field,
+                  "Plan on a field file written earlier (.npy of phi, or of log(1 - phi))");
+  cmd->add_flag("--validity", o->validity,
+                "Also compute the validity score (% of reachable cells whose path arrives)");
+  cmd->add_option("--png", o->png, "Write a picture of the field (log10(1 - phi)) with the path(s)");
+  cmd->add_flag("--json", o->json, "Print the result as JSON on stdout");
+  cmd->callback([o, cmd, &run] { run = [o, cmd] { return run_plan(*o, *cmd); }; });
+}
+
+}  // namespace hfgrid::cli

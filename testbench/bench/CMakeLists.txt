@@ -1,0 +1,7 @@
+# Google Benchmark cases (`make bench`). hfgrid_bench_solvers runs hfgrid's solvers and hypre's
+# PFMG-preconditioned CG side by side; docs/performance.md holds the measured table.
+find_package(HYPRE REQUIRED)
+
+add_executable(hfgrid_bench_solvers bench_solvers.cpp)
+hfgrid_target_warnings(hfgrid_bench_solvers)
+target_link_libraries(hfgrid_bench_solvers PRIVATE hfgrid::core SuiteSparse::CHOLMOD HYPRE::HYPRE benchmark::benchmark)

@@ -1,0 +1,140 @@
+// The emulator against ngspice on the same netlist (128^2 linear grid, 0 V start, until settled
+// to 1 mV), and large arrays to settled. Run: build-*/testbench/bench/hfgrid_bench_emulator
+// (docs/analog-model.md has the table). ngspice runs as `ngspice -b -r FILE` on the netlist
+// write_spice_netlist() exports; its settling time is read from its output (last crossing of
+// max |v - v_op| through 1 mV, against its own .op).
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "hfgrid/emulator/emulator.h"
+#include "hfgrid/emulator/spice_export.h"
+
+namespace {
+
+using namespace hfgrid;
+using namespace hfgrid::emulator;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// Settling time from ngspice's transient plot against its operating point.
+double ngspice_settling_s(const std::vector<SpicePlot>& plots, double tol) {
+  const SpicePlot* tran = nullptr;
+  const SpicePlot* op = nullptr;
+  for (const auto& p : plots) {
+    if (p.name.find("Transient") != std::string::npos) tran = &p;
+    if (p.name.find("Operating") != std::string::npos) op = &p;
+  }
+  if (!tran || !op || op->points.empty()) return NAN;
+  std::vector<int> cols;  // node voltages present in both plots
+  std::vector<int> opcol;
+  for (std::size_t v = 0; v < tran->variables.size(); ++v) {
+    const std::string& name = tran->variables[v];
+    if (name.rfind("v(n", 0) != 0) continue;
+    const int j = op->find(name);
+    if (j < 0) continue;
+    cols.push_back(static_cast<int>(v));
+    opcol.push_back(j);
+  }
+  const int tcol = tran->find("time");
+  std::vector<double> e(tran->points.size(), 0.0);
+  for (std::size_t k = 0; k < e.size(); ++k)
+    for (std::size_t c = 0; c < cols.size(); ++c)
+      e[k] = std::max(e[k], std::fabs(tran->points[k][static_cast<std::size_t>(cols[c])] -
+                                      op->points[0][static_cast<std::size_t>(opcol[c])]));
+  std::size_t last = e.size();
+  for (std::size_t k = 0; k < e.size(); ++k)
+    if (e[k] > tol) last = k;
+  if (last == e.size()) return 0.0;
+  if (last + 1 == e.size()) return INFINITY;
+  auto t = [&](std::size_t k) { return tran->points[k][static_cast<std::size_t>(tcol)]; };
+  return t(last) + (t(last + 1) - t(last)) * (e[last] - tol) / (e[last] - e[last + 1]);
+}
+
+void BM_EmulatorVsNgspice(benchmark::State& state) {
+  const Index n = state.range(0);
+  const double tol = 1e-3;
+  const Grid grid{GridShape({n, n})};
+  EmulatorParams p;  // 2um, linear, 0 V start
+  double emu_s = 0, ts = 0, ng_s = 0, ts_ng = 0;
+  long steps = 0;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    Emulator emu(grid, p);
+    const SettleResult r = emu.run_until_settled(tol, 1.0);
+    emu_s = seconds_since(t0);
+    ts = r.settling_time_s;
+    steps = r.steps;
+    // The same network for ngspice, to just past the settling time.
+    Emulator fresh(grid, p);
+    SpiceOptions so;
+    so.t_stop_s = 1.05 * ts;
+    so.t_step_s = so.t_stop_s / 400;
+    so.t_max_step_s = so.t_stop_s / 100;
+    so.reltol = std::getenv("HFGRID_BENCH_NGSPICE_RELTOL")
+                    ? std::atof(std::getenv("HFGRID_BENCH_NGSPICE_RELTOL"))
+                    : 1e-4;
+    so.binary_raw = true;  // 16k nodes x every ngspice time point
+    const std::string base = "/tmp/hfgrid_bench_emulator_" + std::to_string(n);
+    write_spice_netlist(base + ".cir", fresh.network(), fresh.voltages(), so);
+    const auto t1 = Clock::now();
+    const int rc =
+        std::system(("ngspice -b -r " + base + ".raw " + base + ".cir > " + base + ".log 2>&1").c_str());
+    ng_s = seconds_since(t1);
+    if (rc != 0) {
+      state.SkipWithError("ngspice failed");
+      return;
+    }
+    ts_ng = ngspice_settling_s(read_spice_raw(base + ".raw"), tol);
+    state.SetIterationTime(emu_s);
+  }
+  state.counters["emulator_s"] = emu_s;
+  state.counters["ngspice_s"] = ng_s;
+  state.counters["speedup"] = ng_s / emu_s;
+  state.counters["settle_s"] = ts;
+  state.counters["settle_ngspice_s"] = ts_ng;
+  state.counters["settle_rel_diff"] = ts / ts_ng - 1.0;
+  state.counters["steps"] = static_cast<double>(steps);
+}
+BENCHMARK(BM_EmulatorVsNgspice)->Arg(128)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
+
+void BM_EmulatorSettle(benchmark::State& state) {
+  const Index n = state.range(0);
+  const Grid grid{GridShape({n, n})};
+  EmulatorParams p;
+  p.linear_solver = state.range(1) ? EmulatorParams::LinearSolver::Krylov : EmulatorParams::LinearSolver::Klu;
+  SettleResult r;
+  EmulatorStats st;
+  for (auto _ : state) {
+    Emulator emu(grid, p);
+    r = emu.run_until_settled(1e-3, 1.0);
+    st = emu.stats();
+  }
+  state.counters["settled"] = r.settled;
+  state.counters["settle_s"] = r.settling_time_s;
+  state.counters["steps"] = static_cast<double>(r.steps);
+  state.counters["lin_iters"] = static_cast<double>(st.lin_iters);
+  state.counters["lin_setups"] = static_cast<double>(st.lin_setups);
+  state.counters["dc_s"] = st.dc_s;
+}
+BENCHMARK(BM_EmulatorSettle)
+    ->ArgNames({"n", "krylov"})
+    ->Args({128, 0})
+    ->Args({128, 1})
+    ->Args({256, 0})
+    ->Args({256, 1})
+    ->Args({512, 1})
+    ->Args({1024, 1})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,410 @@
+// The analog emulator against independent references: CHOLMOD on the core's Laplace system,
+// the analytic slowest mode of an empty grid, passivity, reconfiguration, and bad input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include "hfgrid/core/error.h"
+#include "hfgrid/core/laplace_system.h"
+#include "hfgrid/core/npy.h"
+#include "hfgrid/emulator/emulator.h"
+#include "hfgrid/emulator/spice_export.h"
+#include "test_util.h"
+
+namespace hfgrid::emulator {
+namespace {
+
+std::size_t uz(Index i) { return static_cast<std::size_t>(i); }
+
+EmulatorParams linear_ideal() {
+  EmulatorParams p;
+  p.process = process_preset("2um");
+  p.model = ChannelModel::Linear;
+  p.ideal_clamps = true;
+  return p;
+}
+
+/// phi = 1 - u from CHOLMOD on the core's system, over every cell (clamped and floating cells
+/// as scatter_field puts them).
+std::vector<double> cholmod_phi(const Grid& g) {
+  const LaplaceSystem s = assemble_laplace(g);
+  const Eigen::VectorXd u = test::cholmod_reference(s);
+  const std::vector<double> uf = scatter_field(g, s, u);
+  std::vector<double> phi(uf.size());
+  for (std::size_t i = 0; i < uf.size(); ++i) phi[i] = 1.0 - uf[i];
+  return phi;
+}
+
+void expect_matches_cholmod(const Grid& g, const char* what) {
+  EmulatorParams p = linear_ideal();
+  p.rtol = 1e-9;
+  p.atol_volt = 1e-11;
+  // Start every node at V_high: floating components and Neumann nodes keep that charge, which
+  // is the potential 1 the foundation gives them (paper §3.2).
+  p.init_volt = p.process.v_high_volt;
+  Emulator emu(g, p);
+  const SettleResult r = emu.run_until_settled(1e-8, 1.0);
+  ASSERT_TRUE(r.settled) << what;
+  const std::vector<double> v = emu.voltages();
+  const std::vector<double> phi = cholmod_phi(g);
+  double worst = 0.0;
+  for (Index c = 0; c < g.size(); ++c)
+    worst = std::max(worst, std::fabs(v[uz(c)] / p.process.v_high_volt - phi[uz(c)]));
+  EXPECT_LE(worst, 1e-6) << what;
+  // The DC operating point alone (KLU) is the same to round-off.
+  const std::vector<double>& dc = emu.dc_voltages();
+  double worst_dc = 0.0;
+  for (Index c = 0; c < g.size(); ++c)
+    worst_dc = std::max(worst_dc, std::fabs(dc[uz(c)] / p.process.v_high_volt - phi[uz(c)]));
+  EXPECT_LE(worst_dc, 1e-10) << what;
+}
+
+TEST(EmulatorLinear, IdealClampsEqualCholmodDirichlet2D) {
+  expect_matches_cholmod(test::random_grid({24, 19}, {false, false}, 0.2, 11, CellKind::DirichletObstacle, 3),
+                         "2-D D");
+}
+TEST(EmulatorLinear, IdealClampsEqualCholmodNeumann2D) {
+  expect_matches_cholmod(test::random_grid({24, 19}, {false, false}, 0.2, 12, CellKind::NeumannObstacle, 3),
+                         "2-D N");
+}
+TEST(EmulatorLinear, IdealClampsEqualCholmodDirichlet3DPeriodic) {
+  expect_matches_cholmod(
+      test::random_grid({9, 8, 7}, {true, false, false}, 0.2, 13, CellKind::DirichletObstacle, 2), "3-D D");
+}
+TEST(EmulatorLinear, IdealClampsEqualCholmodNeumann3D) {
+  expect_matches_cholmod(
+      test::random_grid({9, 8, 7}, {false, false, false}, 0.25, 14, CellKind::NeumannObstacle, 2), "3-D N");
+}
+
+TEST(EmulatorLinear, KrylovPathMatchesCholmod) {
+  const Grid g = test::random_grid({48, 40}, {false, false}, 0.2, 21, CellKind::DirichletObstacle, 3);
+  EmulatorParams p = linear_ideal();
+  p.linear_solver = EmulatorParams::LinearSolver::Krylov;
+  p.krylov_min_nodes = 1;  // the DC point by multigrid as well
+  p.init_volt = p.process.v_high_volt;
+  p.rtol = 1e-8;
+  p.atol_volt = 1e-10;
+  Emulator emu(g, p);
+  EXPECT_STREQ(emu.linear_solver_name(), "krylov");
+  ASSERT_TRUE(emu.run_until_settled(1e-8, 1.0).settled);
+  const std::vector<double> v = emu.voltages(), phi = cholmod_phi(g);
+  for (Index c = 0; c < g.size(); ++c) ASSERT_NEAR(v[uz(c)] / p.process.v_high_volt, phi[uz(c)], 1e-6) << c;
+}
+
+// Settling of an empty N x N grid inside its ring from 0 V. With w = 1 - v / V_high the nodal
+// equations are the 5-point heat equation with zero Dirichlet data; its modes are
+// sin(pi k x / (N+1)) sin(pi l y / (N+1)) with rates 4 (sin^2(pi k / 2(N+1)) +
+// sin^2(pi l / 2(N+1))) / RC, so tau_1 = RC / (8 sin^2(pi / 2(N+1))). The initial w = 1 projects
+// on the slowest mode with a_11 = (2 / (N+1))^2 S^2, S = sum_x sin(pi x / (N+1)) =
+// cot(pi / 2(N+1)); its maximum over nodes is a_11 m^2, m = max_x sin(pi x / (N+1)). Late in the
+// transient max |v - v_DC| = V_high a_11 m^2 exp(-t / tau_1), so t_s = tau_1 ln(a_11 m^2 V_high / eps).
+double theory_settling_s(int n, double rc_s, double v_high, double eps) {
+  const double q = M_PI / (2.0 * (n + 1));
+  const double tau1 = rc_s / (8.0 * std::sin(q) * std::sin(q));
+  const double s = 1.0 / std::tan(q);
+  const double a11 = std::pow(2.0 / (n + 1), 2) * s * s;
+  double m = 0.0;
+  for (int x = 1; x <= n; ++x) m = std::max(m, std::sin(M_PI * x / (n + 1)));
+  return tau1 * std::log(a11 * m * m * v_high / eps);
+}
+
+TEST(EmulatorLinear, SettlingTimeMatchesSlowestModeTheory) {
+  for (int n : {16, 33, 64, 128}) {
+    const Grid g{GridShape({n, n})};
+    EmulatorParams p = linear_ideal();
+    Emulator emu(g, p);
+    const double rc = p.process.r_on_ohm * p.process.c_node_farad;
+    const double eps = 1e-3;
+    const SettleResult r = emu.run_until_settled(eps, 1.0);
+    ASSERT_TRUE(r.settled) << n;
+    const double ts = theory_settling_s(n, rc, p.process.v_high_volt, eps);
+    EXPECT_NEAR(r.settling_time_s / ts, 1.0, 0.02)
+        << "N = " << n << ": " << r.settling_time_s << " s vs theory " << ts;
+    std::printf("[ N = %d ] settling %.6g s, theory %.6g s, ratio %.5f (%s)\n", n, r.settling_time_s, ts,
+                r.settling_time_s / ts, emu.linear_solver_name());
+  }
+}
+
+TEST(EmulatorPassivity, DecaysMonotonicallyToZero) {
+  for (ChannelModel model : {ChannelModel::Linear, ChannelModel::Mosfet}) {
+    Grid g = test::random_grid({20, 17}, {false, false}, 0.15, 5, CellKind::NeumannObstacle, 0);
+    EmulatorParams p;
+    p.model = model;
+    p.process.v_high_volt = 0.0;
+    p.init_volt = 1.0;
+    Emulator emu(g, p);
+    std::vector<double> prev = emu.voltages();
+    const double tau = 200 * p.process.r_on_ohm * p.process.c_node_farad;
+    for (int k = 1; k <= 60; ++k) {
+      emu.advance_to(tau * k / 10.0);
+      const std::vector<double> v = emu.voltages();
+      for (Index c = 0; c < g.size(); ++c) {
+        if (g[c] == CellKind::NeumannObstacle) continue;  // isolated: keeps its charge
+        ASSERT_LE(v[uz(c)], prev[uz(c)] + 10 * p.atol_volt)
+            << channel_model_name(model) << " cell " << c << " step " << k;
+        ASSERT_GE(v[uz(c)], -10 * p.atol_volt);  // within the integration error
+      }
+      prev = v;
+    }
+    const SettleResult r = emu.run_until_settled(1e-3, 1.0);
+    ASSERT_TRUE(r.settled);
+    // Every node with a path to the ring (an unknown of the core's system) ends at 0 V; an
+    // enclosed free region keeps its charge (no conducting path).
+    const LaplaceSystem sys = assemble_laplace(g);
+    const std::vector<double> v = emu.voltages();
+    Index reached = 0;
+    for (Index c = 0; c < g.size(); ++c) {
+      if (sys.unknown_of_cell[uz(c)] >= 0) {
+        EXPECT_LE(std::fabs(v[uz(c)]), 1e-3);
+        ++reached;
+      }
+    }
+    EXPECT_GT(reached, g.size() / 2);
+  }
+}
+
+TEST(EmulatorReconfigure, PreservesVoltagesAndReachesNewSteadyState) {
+  Grid a = test::random_grid({30, 24}, {false, false}, 0.15, 31, CellKind::DirichletObstacle, 1);
+  EmulatorParams p = linear_ideal();
+  p.rtol = 1e-9;
+  p.atol_volt = 1e-11;
+  Emulator emu(a, p);
+  const SettleResult r0 = emu.run_until_settled(1e-3, 1.0);
+  ASSERT_TRUE(r0.settled);
+  emu.advance_to(0.3 * r0.settling_time_s + emu.time_s());
+  // New network: obstacles become free, free cells become goals (the state set changes: new
+  // pattern, KLU re-analysed).
+  Grid b = a;
+  b.set(Coord{3, 4}, CellKind::Goal);
+  b.set(Coord{20, 10}, CellKind::Goal);
+  for (Index c = 0; c < b.size(); c += 7)
+    if (b[c] == CellKind::DirichletObstacle) b[c] = CellKind::Free;
+  const std::vector<double> before = emu.voltages();
+  emu.reconfigure(b);
+  const std::vector<double> after = emu.voltages();
+  for (Index c = 0; c < b.size(); ++c) {
+    if (is_clamped(b[c])) {
+      EXPECT_EQ(after[uz(c)], b[c] == CellKind::Goal ? 0.0 : p.process.v_high_volt);
+    } else {
+      EXPECT_EQ(after[uz(c)], before[uz(c)]) << c;  // an obstacle turned free starts at its old V_high
+    }
+  }
+  ASSERT_TRUE(emu.run_until_settled(1e-9, 1.0).settled);
+  const std::vector<double> v = emu.voltages(), phi = cholmod_phi(b);
+  for (Index c = 0; c < b.size(); ++c) EXPECT_NEAR(v[uz(c)] / p.process.v_high_volt, phi[uz(c)], 1e-6) << c;
+}
+
+TEST(EmulatorReconfigure, FreeToNeumannWithSwitchesKeepsPattern) {
+  // Finite clamps: every cell is a state node, so Free <-> Neumann changes keep the pattern
+  // (CVodeReInit only). The new steady state is checked against the network's own physics:
+  // a Neumann node is isolated, so it holds its voltage from the reconfiguration on.
+  Grid a{GridShape({20, 16})};
+  a.set(Coord{10, 8}, CellKind::Goal);
+  EmulatorParams p;
+  Emulator emu(a, p);
+  emu.advance_to(2e-9);
+  Grid b = a;
+  for (Index x = 4; x < 16; ++x) b.set(Coord{x, 5}, CellKind::NeumannObstacle);
+  const std::vector<double> before = emu.voltages();
+  emu.reconfigure(b);
+  EXPECT_EQ(emu.voltages(), before);
+  ASSERT_TRUE(emu.run_until_settled(1e-6, 1.0).settled);
+  const std::vector<double> v = emu.voltages();
+  for (Index x = 4; x < 16; ++x) {
+    const Index c = b.shape().index(Coord{x, 5});
+    EXPECT_NEAR(v[uz(c)], before[uz(c)], 1e-9);
+  }
+  // Free cells: harmonic (the discrete mean-value property of the settled linear network with
+  // equal conductances): each free node's voltage is the mean of its 4 neighbours' (ring V_high),
+  // except next to a Neumann node or a clamp switch.
+  for (Index y = 1; y + 1 < 16; ++y)
+    for (Index x = 1; x + 1 < 20; ++x) {
+      const Index c = b.shape().index(Coord{x, y});
+      bool plain = b[c] == CellKind::Free;
+      for (int ax = 0; ax < 2; ++ax)
+        for (int d : {-1, 1}) plain = plain && b[b.shape().neighbor(c, ax, d)] == CellKind::Free;
+      if (!plain) continue;
+      double mean = 0.0;
+      for (int ax = 0; ax < 2; ++ax)
+        for (int d : {-1, 1}) mean += 0.25 * v[uz(b.shape().neighbor(c, ax, d))];
+      EXPECT_NEAR(v[uz(c)], mean, 2e-6);
+    }
+}
+
+TEST(EmulatorReconfigure, GateVoltageChangeScalesTheRate) {
+  // Linear model: g = KP W/L (V_gate - V_high/2 - Vt); a new gate voltage scales every
+  // conductance, so the slowest mode's rate scales by the overdrive ratio.
+  const int n = 24;
+  const Grid g{GridShape({n, n})};
+  EmulatorParams p = linear_ideal();
+  p.rtol = 1e-9;
+  p.atol_volt = 1e-12;
+  Emulator emu(g, p);
+  const double rc = p.process.r_on_ohm * p.process.c_node_farad;
+  const double q = M_PI / (2.0 * (n + 1)), tau1 = rc / (8.0 * std::sin(q) * std::sin(q));
+  emu.advance_to(3 * tau1);
+  const double v_gate2 = 3.0;
+  const std::vector<double> before = emu.voltages();
+  emu.set_gate_voltage(v_gate2);
+  EXPECT_EQ(emu.voltages(), before);
+  const double ratio =
+      mid_overdrive_volt(p.process, true, v_gate2) / mid_overdrive_volt(p.process, true, 5.0);
+  const double tau2 = tau1 / ratio;
+  const double e1 = emu.max_error_to_dc();
+  emu.advance_to(emu.time_s() + 2 * tau2);
+  const double e2 = emu.max_error_to_dc();
+  EXPECT_NEAR(std::log(e1 / e2), 2.0, 0.02);
+}
+
+TEST(EmulatorQuiescent, SettledArrayCostsNothing) {
+  const Grid g = test::random_grid({16, 16}, {false, false}, 0.1, 3, CellKind::DirichletObstacle, 1);
+  Emulator emu(g, linear_ideal());
+  emu.advance_to(1e-5);  // thousands of time constants
+  ASSERT_TRUE(emu.quiescent());
+  const long steps = emu.stats().steps;
+  for (int k = 1; k <= 1000; ++k) emu.advance_to(1e-5 + k * 1e-8);
+  EXPECT_EQ(emu.stats().steps, steps);
+  EXPECT_LE(emu.max_error_to_dc(), 1e-12);
+}
+
+TEST(EmulatorNoise, KtcNoiseHasTheRightSigma) {
+  const Grid g{GridShape({100, 100})};
+  EmulatorParams p = linear_ideal();
+  Emulator emu(g, p);
+  const std::vector<double> v = emu.voltages();
+  const std::vector<double> s1 = emu.sample(7), s2 = emu.sample(7);
+  double sum2 = 0.0;
+  for (std::size_t i = 0; i < v.size(); ++i) sum2 += (s1[i] - v[i]) * (s1[i] - v[i]);
+  const double sigma = std::sqrt(sum2 / static_cast<double>(v.size()));
+  const double expect = std::sqrt(1.380649e-23 * 300.0 / 50e-15);  // sqrt(kT/C) = 0.288 mV
+  EXPECT_NEAR(sigma / expect, 1.0, 0.03);
+  EXPECT_NE(s1, s2);  // a fresh draw at every sample instant
+}
+
+TEST(EmulatorMismatch, PelgromSigmaAndReproducible) {
+  const Grid g{GridShape({60, 60})};
+  EmulatorParams p;
+  p.model = ChannelModel::Mosfet;
+  p.mismatch_seed = 42;
+  const Network a(g, p, channel_w_um(p.process, true), p.process.v_gate_volt, p.process.v_high_volt);
+  double s2 = 0.0, s1 = 0.0;
+  for (const auto& ch : a.channels()) s1 += ch.dvt_volt, s2 += ch.dvt_volt * ch.dvt_volt;
+  const double n = static_cast<double>(a.channels().size());
+  const double sigma = std::sqrt(s2 / n - (s1 / n) * (s1 / n));
+  const double expect = p.process.a_vt_volt_um / std::sqrt(a.w_um() * p.process.l_um);
+  EXPECT_NEAR(sigma / expect, 1.0, 0.03);
+  EXPECT_NEAR(s1 / n, 0.0, 4 * expect / std::sqrt(n));
+  // Same seed, same transistors, even after cells change kind.
+  Grid g2 = g;
+  g2.set(Coord{5, 5}, CellKind::NeumannObstacle);
+  const Network b(g2, p, a.w_um(), p.process.v_gate_volt, p.process.v_high_volt);
+  ASSERT_EQ(a.channels().size(), b.channels().size());
+  for (std::size_t k = 0; k < a.channels().size(); ++k)
+    EXPECT_EQ(a.channels()[k].dvt_volt, b.channels()[k].dvt_volt);
+}
+
+TEST(EmulatorParamsTest, PresetsAndTheirLinearisation) {
+  for (const auto& name : process_preset_names()) {
+    EmulatorParams p;
+    p.process = process_preset(name);
+    EXPECT_NO_THROW(validate(p)) << name;
+    // W is sized so the level-1 conductance at Vds -> 0, V_s = V_high / 2 is 1 / R_on.
+    const double w = channel_w_um(p.process, true);
+    const double vs = 0.5 * p.process.v_high_volt;
+    const double vt = p.process.vt0_volt + p.process.gamma_sqrt_volt * (std::sqrt(p.process.phi_volt + vs) -
+                                                                        std::sqrt(p.process.phi_volt));
+    const double g = p.process.kp_amp_per_volt2 * w / p.process.l_um * (p.process.v_gate_volt - vs - vt);
+    EXPECT_NEAR(g * p.process.r_on_ohm, 1.0, 1e-12) << name;
+  }
+  EXPECT_THROW(process_preset("1um"), InputError);
+}
+
+TEST(EmulatorParamsTest, BadParametersAreInputErrors) {
+  const Grid g{GridShape({4, 4})};
+  auto expect_bad = [&](auto mutate, const char* field) {
+    EmulatorParams p;
+    mutate(p);
+    try {
+      Emulator emu(g, p);
+      ADD_FAILURE() << "no error for " << field;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  expect_bad([](EmulatorParams& p) { p.process.c_node_farad = -1e-15; }, "c_node_farad");
+  expect_bad([](EmulatorParams& p) { p.process.c_node_farad = 0.0; }, "c_node_farad");
+  expect_bad([](EmulatorParams& p) { p.process.r_on_ohm = 0.0; }, "r_on_ohm");
+  expect_bad([](EmulatorParams& p) { p.process.r_on_ohm = -5.0; }, "r_on_ohm");
+  expect_bad([](EmulatorParams& p) { p.process.r_on_ohm = std::nan(""); }, "r_on_ohm");
+  expect_bad([](EmulatorParams& p) { p.process.v_high_volt = std::nan(""); }, "v_high_volt");
+  expect_bad([](EmulatorParams& p) { p.init_volt = INFINITY; }, "init_volt");
+  expect_bad([](EmulatorParams& p) { p.process.v_gate_volt = 0.5; }, "v_gate_volt");  // below VTO = 0.8 V
+  expect_bad([](EmulatorParams& p) { p.process.r_switch_ohm = 0.0; }, "r_switch_ohm");
+  Emulator emu(g, EmulatorParams{});
+  EXPECT_THROW(emu.set_gate_voltage(0.1), InputError);
+  EXPECT_THROW(emu.advance_to(-1.0), InputError);
+  EXPECT_THROW(emu.reconfigure(Grid{GridShape({5, 4})}), InputError);
+  EXPECT_THROW(emu.run_until_settled(-1e-3, 1.0), InputError);
+}
+
+// ---- the CLI ----
+
+int run_cli(const std::string& args, std::string* out = nullptr) {
+  const std::string dir = testing::TempDir();
+  const std::string o = dir + "/hfgrid_emulate_stdout.txt";
+  const int rc = std::system(
+      (std::string(HFGRID_CLI) + " " + args + " > " + o + " 2> " + dir + "/hfgrid_emulate_stderr.txt")
+          .c_str());
+  if (out) {
+    std::ifstream f(o);
+    out->assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  }
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string write_map(const std::string& name) {
+  const std::string path = testing::TempDir() + "/" + name;
+  std::ofstream f(path);
+  f << "type octile\nheight 12\nwidth 14\nmap\n";
+  for (int y = 0; y < 12; ++y) f << (y == 6 ? "....@@@@......\n" : "..............\n");
+  return path;
+}
+
+TEST(EmulateCli, JsonAndExitCodes) {
+  const std::string map = write_map("emu_cli.map");
+  const std::string npy = testing::TempDir() + "/emu_cli_v.npy";
+  std::string out;
+  ASSERT_EQ(run_cli("emulate --map " + map + " --goal 2,2 --ideal-clamps --until-settled --json --out " + npy,
+                    &out),
+            0)
+      << out;
+  for (const char* key :
+       {"\"settled\":true", "\"settling_time_s\"", "\"t_end_s\"", "\"steps\"", "\"wall_s\"", "\"nodes\":168"})
+    EXPECT_NE(out.find(key), std::string::npos) << key << " in " << out;
+  std::vector<Index> ext;
+  const std::vector<double> v = read_npy_field(npy, &ext);
+  EXPECT_EQ(ext, (std::vector<Index>{14, 12}));
+  EXPECT_EQ(v[2 + 14 * 2], 0.0);  // the goal, ideally clamped
+  EXPECT_EQ(v[5 + 14 * 6], 1.0);  // an obstacle at V_high
+  // The cap hit: settled false, exit 1.
+  ASSERT_EQ(run_cli("emulate --map " + map + " --until-settled --t-max 1e-10 --json", &out), 1);
+  EXPECT_NE(out.find("\"settled\":false"), std::string::npos) << out;
+  // Bad parameters: exit 2.
+  EXPECT_EQ(run_cli("emulate --map " + map + " --t-end 1e-8 --c-node -1e-15"), 2);
+  EXPECT_EQ(run_cli("emulate --map " + map + " --t-end 1e-8 --r-on 0"), 2);
+  EXPECT_EQ(run_cli("emulate --map " + map + " --t-end 1e-8 --r-on nan"), 2);
+  EXPECT_EQ(run_cli("emulate --map " + map + " --t-end 1e-8 --v-gate 0.3"), 2);
+  EXPECT_EQ(run_cli("emulate --map " + map + " --t-end 1e-8 --model bjt"), 2);
+  EXPECT_EQ(run_cli("emulate --map " + map), 2);  // neither --t-end nor --until-settled
+  EXPECT_EQ(run_cli("emulate --map " + map + " --t-end 1e-8 --until-settled"), 2);  // both
+  EXPECT_EQ(run_cli("emulate --map " + map + " --t-end 1e-8 --goal 99,1"), 2);
+  EXPECT_EQ(run_cli("emulate --map /nonexistent.map --t-end 1e-8"), 2);
+}
+
+}  // namespace
+}  // namespace hfgrid::emulator

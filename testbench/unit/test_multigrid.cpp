@@ -1,0 +1,401 @@
+// Tests of the multigrid solver: every solution against CHOLMOD (Eigen's CholmodSupernodalLLT on
+// the assembled matrix, independent of hfgrid's solvers), iteration bounds (h-independence), warm
+// starts, and the reporting of non-convergence and bad input.
+#include "hfgrid/core/multigrid_solver.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "hfgrid/core/error.h"
+#include "test_util.h"
+
+namespace hfgrid {
+namespace {
+
+using test::cholmod_reference;
+using test::max_rel_diff;
+using test::random_grid;
+
+/// A serpentine corridor of width `width`: walls of `wall` kind every width+1 rows, each with a
+/// gap of `width` cells at alternating ends; the goal at the far end (a long 1-D-like problem).
+Grid serpentine(Index w, Index h, Index width, CellKind wall) {
+  Grid g{GridShape({w, h})};
+  int k = 0;
+  for (Index y = width; y < h; y += width + 1, ++k)
+    for (Index x = 0; x < w; ++x) {
+      const bool gap = k % 2 == 0 ? x >= w - width : x < width;
+      if (!gap) g[y * w + x] = wall;
+    }
+  g[0] = CellKind::Goal;
+  return g;
+}
+
+/// A perfect maze (randomised depth-first search) with corridors `width` wide and walls 1 wide.
+Grid dfs_maze(Index nodes_x, Index nodes_y, Index width, CellKind wall, unsigned seed) {
+  const Index pitch = width + 1;
+  const Index w = nodes_x * pitch + 1, h = nodes_y * pitch + 1;
+  Grid g{GridShape({w, h}), wall};
+  auto carve = [&](Index x0, Index y0, Index x1, Index y1) {
+    for (Index y = y0; y < y1; ++y)
+      for (Index x = x0; x < x1; ++x) g[y * w + x] = CellKind::Free;
+  };
+  std::vector<char> seen(static_cast<std::size_t>(nodes_x * nodes_y), 0);
+  std::mt19937_64 rng(seed);
+  std::vector<Index> stack{0};
+  seen[0] = 1;
+  carve(1, 1, 1 + width, 1 + width);
+  while (!stack.empty()) {
+    const Index cur = stack.back();
+    const Index cx = cur % nodes_x, cy = cur / nodes_x;
+    std::vector<Index> next;
+    if (cx > 0 && !seen[static_cast<std::size_t>(cur - 1)]) next.push_back(cur - 1);
+    if (cx + 1 < nodes_x && !seen[static_cast<std::size_t>(cur + 1)]) next.push_back(cur + 1);
+    if (cy > 0 && !seen[static_cast<std::size_t>(cur - nodes_x)]) next.push_back(cur - nodes_x);
+    if (cy + 1 < nodes_y && !seen[static_cast<std::size_t>(cur + nodes_x)]) next.push_back(cur + nodes_x);
+    if (next.empty()) {
+      stack.pop_back();
+      continue;
+    }
+    const Index nb = next[std::uniform_int_distribution<std::size_t>(0, next.size() - 1)(rng)];
+    seen[static_cast<std::size_t>(nb)] = 1;
+    const Index nx = nb % nodes_x, ny = nb / nodes_x;
+    carve(1 + std::min(cx, nx) * pitch, 1 + std::min(cy, ny) * pitch, 1 + std::max(cx, nx) * pitch + width,
+          1 + std::max(cy, ny) * pitch + width);
+    stack.push_back(nb);
+  }
+  g[(h - 2) * w + (w - 2)] = CellKind::Goal;
+  return g;
+}
+
+/// A street map: building blocks (obstacles of `wall` kind) of random sizes separated by streets
+/// 2 or 3 cells wide, some blocks missing (squares), like the MovingAI city maps.
+Grid street_map(Index w, Index h, CellKind wall, unsigned seed) {
+  Grid g{GridShape({w, h})};
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<Index> block(6, 20), street(2, 3);
+  std::bernoulli_distribution square(0.15);
+  for (Index y0 = 0; y0 < h;) {
+    const Index bh = block(rng);
+    for (Index x0 = 0; x0 < w;) {
+      const Index bw = block(rng);
+      if (!square(rng))
+        for (Index y = y0; y < std::min(h, y0 + bh); ++y)
+          for (Index x = x0; x < std::min(w, x0 + bw); ++x) g[y * w + x] = wall;
+      x0 += bw + street(rng);
+    }
+    y0 += bh + street(rng);
+  }
+  for (Index i = 0; i < g.size(); ++i)
+    if (g[i] == CellKind::Free) {
+      g[i] = CellKind::Goal;
+      break;
+    }
+  return g;
+}
+
+struct Solved {
+  LaplaceSystem system;
+  Eigen::VectorXd u;
+  SolveReport report;
+};
+
+Solved solve_mg(const Grid& g, MultigridParams p = {}) {
+  Solved s{assemble_laplace(g), {}, {}};
+  MultigridSolver mg(p);
+  s.report = mg.solve(s.system, s.u);
+  return s;
+}
+
+/// Solves with multigrid (tolerance 1e-12) and compares with CHOLMOD to 1e-8 relative.
+void expect_matches_cholmod(const Grid& g, long max_iterations = 60) {
+  MultigridParams p;
+  p.tol = 1e-12;
+  const Solved s = solve_mg(g, p);
+  ASSERT_GT(s.system.unknowns(), 0);
+  EXPECT_EQ(s.report.status, SolveStatus::Converged) << s.report.reason;
+  EXPECT_LE(s.report.iterations, max_iterations) << g.shape().to_string();
+  EXPECT_LE(relative_residual(s.system, s.u), 1e-12);
+  const Eigen::VectorXd ref = cholmod_reference(s.system);
+  EXPECT_LT(max_rel_diff(s.u, ref), 1e-8) << g.shape().to_string();
+}
+
+TEST(Multigrid, Random2DDirichletMatchesCholmod) {
+  for (unsigned seed = 1; seed <= 3; ++seed) expect_matches_cholmod(random_grid({67, 45}, {}, 0.2, seed), 30);
+}
+
+TEST(Multigrid, Random2DNeumannAndPeriodicMatchesCholmod) {
+  // Odd and even periodic extents, Neumann obstacles (the field is carried by the ring and goals).
+  expect_matches_cholmod(random_grid({37, 29}, {true, true}, 0.2, 4, CellKind::NeumannObstacle, 3));
+  expect_matches_cholmod(random_grid({40, 33}, {true, false}, 0.2, 5, CellKind::NeumannObstacle, 3));
+  expect_matches_cholmod(random_grid({31, 64}, {false, true}, 0.25, 6, CellKind::DirichletObstacle, 3));
+}
+
+TEST(Multigrid, Random3DMatchesCholmod) {
+  expect_matches_cholmod(random_grid({21, 18, 15}, {false, false, true}, 0.2, 7));
+  expect_matches_cholmod(random_grid({16, 17, 12}, {true, true, true}, 0.2, 8, CellKind::NeumannObstacle, 3));
+}
+
+TEST(Multigrid, MixedObstacleKindsMatchCholmod) {
+  Grid g = random_grid({50, 40}, {false, true}, 0.1, 9, CellKind::NeumannObstacle, 2);
+  std::mt19937_64 rng(10);
+  std::bernoulli_distribution pick(0.1);
+  for (Index i = 0; i < g.size(); ++i)
+    if (g[i] == CellKind::Free && pick(rng)) g[i] = CellKind::DirichletObstacle;
+  g[7] = CellKind::Source;
+  expect_matches_cholmod(g);
+}
+
+TEST(Multigrid, MazesMatchCholmod) {
+  for (Index width = 1; width <= 4; ++width) {
+    SCOPED_TRACE("corridor width " + std::to_string(width));
+    expect_matches_cholmod(dfs_maze(10, 8, width, CellKind::DirichletObstacle, 11), 30);
+    expect_matches_cholmod(dfs_maze(9, 9, width, CellKind::NeumannObstacle, 12), 30);
+    expect_matches_cholmod(serpentine(48, 48, width, CellKind::DirichletObstacle), 30);
+    expect_matches_cholmod(serpentine(48, 48, width, CellKind::NeumannObstacle), 30);
+  }
+}
+
+TEST(Multigrid, StreetMapsMatchCholmod) {
+  expect_matches_cholmod(street_map(200, 150, CellKind::DirichletObstacle, 31), 30);
+  expect_matches_cholmod(street_map(200, 150, CellKind::NeumannObstacle, 32), 40);
+}
+
+TEST(Multigrid, OneDimensionalMatchesCholmod) {
+  Grid chain{GridShape({1000})};
+  chain[0] = CellKind::Goal;
+  chain[613] = CellKind::NeumannObstacle;
+  chain[900] = CellKind::DirichletObstacle;
+  expect_matches_cholmod(chain);
+  Grid ring{GridShape({777}, {true})};  // periodic: only the goal and the source clamp it
+  ring[5] = CellKind::Goal;
+  ring[400] = CellKind::Source;
+  expect_matches_cholmod(ring);
+}
+
+TEST(Multigrid, ExactOnAOneDimensionalChain) {
+  // Independent analytic reference: a chain of n free cells between the goal (u = 1, at x = 0)
+  // and the ring (u = 0, beyond x = n): the discrete harmonic function is linear, u_k = 1 - k/(n+1).
+  const Index n = 500;
+  Grid g{GridShape({n + 1})};
+  g[0] = CellKind::Goal;
+  const Solved s = solve_mg(g);
+  ASSERT_TRUE(s.report) << s.report.reason;
+  for (Index k = 1; k <= n; ++k)
+    EXPECT_NEAR(s.u[k - 1], 1.0 - static_cast<double>(k) / static_cast<double>(n + 1), 1e-8);
+}
+
+TEST(Multigrid, HigherDimensionsMatchCholmod) {
+  expect_matches_cholmod(random_grid({9, 8, 7, 6}, {false, true, false, true}, 0.2, 13));
+  expect_matches_cholmod(random_grid({5, 4, 5, 4, 3}, {true, false, false, true, false}, 0.15, 14));
+  expect_matches_cholmod(random_grid({4, 4, 3, 4, 3, 4}, {}, 0.15, 15, CellKind::NeumannObstacle, 3));
+}
+
+TEST(Multigrid, SmallPeriodicExtentsMatchCholmod) {
+  // Periodic extents 1 and 2 (a cell's two neighbours coincide, or are itself) and odd 3.
+  expect_matches_cholmod(random_grid({24, 2, 3}, {false, true, true}, 0.1, 16));
+  expect_matches_cholmod(random_grid({1, 30, 2}, {true, false, true}, 0.1, 17));
+  expect_matches_cholmod(
+      random_grid({3, 1, 5, 2}, {true, true, true, true}, 0.0, 18, CellKind::DirichletObstacle, 1));
+  expect_matches_cholmod(random_grid({2, 2}, {true, true}, 0.0, 19, CellKind::DirichletObstacle, 1));
+}
+
+TEST(Multigrid, FloatingComponentsAreExcluded) {
+  // A box of Neumann walls encloses free cells that touch no clamp: they are not unknowns.
+  Grid g{GridShape({40, 30})};
+  for (Index x = 10; x <= 20; ++x) g.set(std::vector<Index>{x, 10}, CellKind::NeumannObstacle);
+  for (Index x = 10; x <= 20; ++x) g.set(std::vector<Index>{x, 20}, CellKind::NeumannObstacle);
+  for (Index y = 10; y <= 20; ++y) g.set(std::vector<Index>{10, y}, CellKind::NeumannObstacle);
+  for (Index y = 10; y <= 20; ++y) g.set(std::vector<Index>{20, y}, CellKind::NeumannObstacle);
+  g.set(std::vector<Index>{3, 3}, CellKind::Goal);
+  const LaplaceSystem sys = assemble_laplace(g);
+  ASSERT_EQ(sys.floating_cells, 81);
+  expect_matches_cholmod(g);
+}
+
+TEST(Multigrid, IterationsAreBoundedIndependentlyOfSize) {
+  for (double density : {0.0, 0.2}) {
+    long first = 0;
+    for (Index n : {64, 128, 256, 512}) {
+      Grid g = random_grid({n, n}, {}, density, 20, CellKind::DirichletObstacle, 0);
+      g[n / 2 * n + n / 2] = CellKind::Goal;
+      const Solved s = solve_mg(g);
+      ASSERT_TRUE(s.report) << s.report.reason;
+      EXPECT_LE(s.report.iterations, 16) << n << "^2, density " << density;
+      if (first == 0) first = s.report.iterations;
+      EXPECT_LE(s.report.iterations, first + 2) << "growth with size at " << n << "^2, density " << density;
+    }
+  }
+}
+
+TEST(Multigrid, MazeIterationsAreBounded) {
+  // Long Neumann-walled corridors are the hard case of box aggregation: boxes of the coarse
+  // levels would join corridors on both sides of a wall (see MultigridParams::max_split_boxes).
+  for (Index width = 1; width <= 4; ++width)
+    for (Index n : {64, 192}) {
+      const Solved s = solve_mg(serpentine(n, n, width, CellKind::NeumannObstacle));
+      ASSERT_TRUE(s.report) << s.report.reason;
+      EXPECT_LE(s.report.iterations, 20) << n << "^2, corridor width " << width;
+      const Solved d =
+          solve_mg(dfs_maze(n / (width + 1), n / (width + 1), width, CellKind::NeumannObstacle, 26));
+      ASSERT_TRUE(d.report) << d.report.reason;
+      // Two-grid on chains of 1-D corridors: slower than the K-cycle on open space, still bounded.
+      EXPECT_LE(d.report.iterations, 40) << n << "^2 random maze, corridor width " << width;
+    }
+}
+
+TEST(Multigrid, ReportedResidualIsTheTrueResidual) {
+  const Solved s = solve_mg(random_grid({80, 70}, {}, 0.2, 21));
+  ASSERT_TRUE(s.report);
+  const double independent = relative_residual(s.system, s.u);
+  EXPECT_LE(independent, 1e-10);
+  EXPECT_NEAR(s.report.residual, independent, 1e-3 * independent + 1e-18);
+  EXPECT_GT(s.report.seconds, 0.0);
+  EXPECT_EQ(s.report.method, "mg");
+}
+
+TEST(Multigrid, WarmStartFromTheSolutionTakesAtMostOneIteration) {
+  const Grid g = random_grid({90, 60}, {true, false}, 0.2, 22);
+  const LaplaceSystem sys = assemble_laplace(g);
+  Eigen::VectorXd u = cholmod_reference(sys);
+  MultigridSolver mg;
+  const SolveReport r = mg.solve(sys, u);
+  EXPECT_TRUE(r) << r.reason;
+  EXPECT_LE(r.iterations, 1);
+  EXPECT_LT(max_rel_diff(u, cholmod_reference(sys)), 1e-9);
+
+  // A warm start close to the solution needs fewer iterations than a cold one.
+  Eigen::VectorXd near = cholmod_reference(sys) * (1.0 + 1e-6);
+  const SolveReport warm = mg.solve(sys, near);
+  Eigen::VectorXd cold;
+  const SolveReport from_zero = mg.solve(sys, cold);
+  EXPECT_TRUE(warm);
+  EXPECT_LT(warm.iterations, from_zero.iterations);
+}
+
+TEST(Multigrid, OneSolverObjectServesDifferentGrids) {
+  // The solver keeps its buffers between solves: grids of other sizes, dimensions and kinds must
+  // not see stale data.
+  MultigridParams p;
+  p.tol = 1e-12;
+  MultigridSolver mg(p);
+  const std::vector<Grid> grids = {random_grid({40, 30, 20}, {false, true, false}, 0.2, 27),
+                                   random_grid({150, 120}, {}, 0.2, 28),
+                                   serpentine(64, 64, 2, CellKind::NeumannObstacle),
+                                   random_grid({30, 20}, {true, true}, 0.1, 29, CellKind::NeumannObstacle, 2),
+                                   random_grid({150, 120}, {}, 0.3, 30)};
+  for (const Grid& g : grids) {
+    const LaplaceSystem sys = assemble_laplace(g);
+    Eigen::VectorXd u;
+    const SolveReport r = mg.solve(sys, u);
+    ASSERT_TRUE(r) << g.shape().to_string() << ": " << r.reason;
+    EXPECT_LT(max_rel_diff(u, cholmod_reference(sys)), 1e-8) << g.shape().to_string();
+  }
+}
+
+TEST(Multigrid, IterationLimitIsReported) {
+  const Grid g = random_grid({64, 64}, {}, 0.2, 23);
+  SolverParams params;
+  params.max_iter = 1;
+  auto solver = make_solver(Method::Multigrid, params);
+  EXPECT_EQ(solver->name(), "mg");
+  const LaplaceSystem sys = assemble_laplace(g);
+  Eigen::VectorXd u;
+  const SolveReport r = solver->solve(sys, u);
+  EXPECT_EQ(r.status, SolveStatus::MaxIterations);
+  EXPECT_FALSE(r);
+  EXPECT_EQ(r.iterations, 1);
+  EXPECT_GT(r.residual, 1e-10);
+  EXPECT_NEAR(r.residual, relative_residual(sys, u), 1e-6 * r.residual);
+  EXPECT_FALSE(r.reason.empty());
+}
+
+TEST(Multigrid, UnreachableToleranceStagnates) {
+  // Round-off puts a floor near 1e-16 under the residual: 1e-19 cannot be met, and the solver
+  // must say so rather than loop or claim convergence.
+  MultigridParams p;
+  p.tol = 1e-19;
+  const Solved s = solve_mg(random_grid({60, 50}, {}, 0.2, 24), p);
+  EXPECT_EQ(s.report.status, SolveStatus::Stagnated) << s.report.reason;
+  EXPECT_LT(s.report.iterations, p.max_iter);
+  EXPECT_LT(relative_residual(s.system, s.u), 1e-13);
+}
+
+TEST(Multigrid, ThreadCountDoesNotChangeTheAnswer) {
+  // 120 000 cells: the fine level runs its kernels in parallel (kParallelCells = 65 536).
+  const Grid g = random_grid({400, 300}, {false, true}, 0.2, 25);
+  MultigridParams one;
+  one.threads = 1;
+  MultigridParams two;
+  two.threads = 2;
+  const Solved a = solve_mg(g, one), b = solve_mg(g, two);
+  ASSERT_TRUE(a.report);
+  ASSERT_TRUE(b.report);
+  EXPECT_LT(max_rel_diff(a.u, b.u), 1e-9);
+}
+
+TEST(Multigrid, TrivialSystems) {
+  Grid no_goal{GridShape({20, 20})};  // b = 0: the solution is u = 0 (phi = 1 everywhere)
+  const LaplaceSystem sys = assemble_laplace(no_goal);
+  Eigen::VectorXd u = Eigen::VectorXd::Constant(sys.unknowns(), 0.3);
+  MultigridSolver mg;
+  const SolveReport r = mg.solve(sys, u);
+  EXPECT_TRUE(r);
+  EXPECT_EQ(u.cwiseAbs().maxCoeff(), 0.0);
+
+  Grid all_blocked{GridShape({5, 5}), CellKind::DirichletObstacle};
+  const LaplaceSystem empty = assemble_laplace(all_blocked);
+  Eigen::VectorXd v;
+  EXPECT_TRUE(mg.solve(empty, v));
+  EXPECT_EQ(v.size(), 0);
+
+  // One unknown beside a goal: on a 1 x 1 x 2 grid its other five faces are the ring, u = 1/6
+  // (eq. (3): 6 u = 1); with the two extent-1 axes periodic those four faces link the cell to
+  // itself and carry nothing, u = 1/2.
+  for (const bool periodic : {false, true}) {
+    Grid pair{GridShape({1, 1, 2}, {periodic, periodic, false})};
+    pair[0] = CellKind::Goal;
+    const LaplaceSystem ps = assemble_laplace(pair);
+    ASSERT_EQ(ps.unknowns(), 1);
+    Eigen::VectorXd x;
+    const SolveReport one = mg.solve(ps, x);
+    EXPECT_TRUE(one) << one.reason;
+    EXPECT_NEAR(x[0], periodic ? 0.5 : 1.0 / 6.0, 1e-12);
+  }
+
+  Grid single{GridShape({1})};  // a lone goal: no unknowns
+  single[0] = CellKind::Goal;
+  Eigen::VectorXd w;
+  EXPECT_TRUE(mg.solve(assemble_laplace(single), w));
+}
+
+TEST(Multigrid, BadParametersAndSystemsAreRejected) {
+  MultigridParams p;
+  p.tol = 0.0;
+  EXPECT_THROW(MultigridSolver{p}, InputError);
+  p = {};
+  p.pre_smooth = 0;
+  p.post_smooth = 0;
+  EXPECT_THROW(MultigridSolver{p}, InputError);
+  SolverParams sp;
+  sp.max_iter = -1;
+  EXPECT_THROW(make_solver(Method::Multigrid, sp), InputError);
+
+  // A matrix entry between cells that are not grid neighbours is not a grid stencil.
+  Grid g{GridShape({10, 10})};
+  g[0] = CellKind::Goal;
+  LaplaceSystem sys = assemble_laplace(g);
+  sys.a.coeffRef(0, 50) = -0.5;
+  sys.a.coeffRef(50, 0) = -0.5;
+  Eigen::VectorXd u;
+  MultigridSolver mg;
+  EXPECT_THROW(mg.solve(sys, u), InputError);
+
+  // A system whose sizes do not match its grid.
+  LaplaceSystem bad = assemble_laplace(g);
+  bad.b.resize(3);
+  EXPECT_THROW(mg.solve(bad, u), InputError);
+}
+
+}  // namespace
+}  // namespace hfgrid

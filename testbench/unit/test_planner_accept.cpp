@@ -1,0 +1,106 @@
+// Acceptance of issue 3 in the suite: a seeded sample of the MovingAI street-map scenarios for
+// k = 0, 0.5 and 1 (the full sets run as `make accept`), and serpentine mazes at 100% validity
+// for pure Dirichlet fields.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "hfgrid/core/map_generator.h"
+#include "hfgrid/core/map_io.h"
+#include "hfgrid/host/planner.h"
+#include "hfgrid/host/scenario_runner.h"
+#include "test_planner_helpers.h"
+
+namespace hfgrid {
+namespace {
+
+const char* const kStreetMaps[] = {"Berlin_1_256", "Boston_2_256", "Denver_2_256", "Milan_2_256"};
+
+class StreetMapSample : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(StreetMapSample, EveryQueryReachesItsGoalWithoutCrossingABlockedCell) {
+  const std::string dir = HFGRID_MOVINGAI_DIR;
+  const std::string map_path = dir + "/" + GetParam() + ".map", scen_path = map_path + ".scen";
+  ASSERT_TRUE(std::filesystem::exists(map_path)) << map_path;
+  const Grid map = read_movingai_map(map_path);
+  const auto all = read_scenarios(scen_path);
+  std::vector<Scenario> sample;
+  for (std::size_t i : sample_scenarios(all.size(), 30, 2026)) sample.push_back(all[i]);
+  const auto runs = run_scenarios(map, sample, scen_path, BoundaryMix::Mixed, {0.0, 0.5, 1.0}, {}, true);
+  ASSERT_EQ(runs.size(), 3u);
+  for (const auto& run : runs) {
+    EXPECT_EQ(run.failures, 0) << GetParam() << " k = " << run.k;
+    EXPECT_EQ(run.reached, 30) << GetParam() << " k = " << run.k;
+    for (const auto& r : run.results) {
+      Grid g = map;
+      g.set(r.scenario.goal, CellKind::Goal);
+      EXPECT_TRUE(r.reachable);
+      EXPECT_TRUE(test::ends_in_goal(g, r.path)) << "line " << r.scenario.line << " k = " << run.k;
+      EXPECT_EQ(test::first_blocked_crossing(g, r.path), "")
+          << "line " << r.scenario.line << " k = " << run.k;
+      // a path can be no shorter than the straight line
+      const double dx = static_cast<double>(r.scenario.goal[0] - r.scenario.start[0]);
+      const double dy = static_cast<double>(r.scenario.goal[1] - r.scenario.start[1]);
+      EXPECT_GE(r.length_cells, std::hypot(dx, dy) - 1.0);
+    }
+    // the harmonic paths are smooth and not much longer than optimal on street maps
+    EXPECT_GT(run.mean_length_ratio, 0.9);
+    EXPECT_LT(run.mean_length_ratio, 1.6) << GetParam() << " k = " << run.k;
+    std::cout << "[ planner  ] " << GetParam() << " k = " << run.k << ": " << run.reached
+              << "/30 reached, mean length ratio " << run.mean_length_ratio << ", escapes " << run.escapes
+              << ", turning p50/p95/p99/max " << run.turning_p50_rad << "/" << run.turning_p95_rad << "/"
+              << run.turning_p99_rad << "/" << run.turning_max_rad << " rad, " << run.turning_per_cell_rad
+              << " rad per cell\n";
+    // smooth: almost every point turns by a few degrees at most
+    EXPECT_LT(run.turning_p95_rad, 0.35) << GetParam() << " k = " << run.k;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Planner, StreetMapSample, ::testing::ValuesIn(kStreetMaps));
+
+struct MazeCase {
+  Index size, width;
+};
+
+std::string maze_name(const ::testing::TestParamInfo<MazeCase>& p) {
+  return "size" + std::to_string(p.param.size) + "_width" + std::to_string(p.param.width);
+}
+
+class SerpentineMaze : public ::testing::TestWithParam<MazeCase> {};
+
+TEST_P(SerpentineMaze, DirichletValidityIsComplete) {
+  const auto [size, width] = GetParam();
+  const Grid maze = generate_maze({size, size}, width);
+  Planner pl;
+  pl.set_grid(maze);
+  pl.set_goals({{0, 0}});
+  pl.set_boundary(BoundaryMix::Dirichlet, 1.0);
+  pl.compute_field();
+  const ValidityReport v = pl.validity();
+  EXPECT_EQ(v.reachable_cells, maze.count(CellKind::Free) - 1);
+  EXPECT_EQ(v.percent, 100.0) << v.failed_cells.size() << " failures";
+  EXPECT_EQ(v.cells_with_escapes, 0);
+  // the far end (the last cell of the serpentine) by a plain query, checked independently
+  Coord far{0, 0};
+  const auto dist = goal_distance(pl.grid());
+  Index best = 0;
+  for (Index c = 0; c < maze.size(); ++c)
+    if (dist[static_cast<std::size_t>(c)] > dist[static_cast<std::size_t>(best)]) best = c;
+  far = maze.shape().coord(best);
+  const PlanResult r = pl.plan(far);
+  ASSERT_TRUE(r.reached) << r.reason;
+  EXPECT_EQ(r.escapes, 0);
+  EXPECT_TRUE(test::ends_in_goal(pl.grid(), r.path));
+  EXPECT_EQ(test::first_blocked_crossing(pl.grid(), r.path), "");
+  EXPECT_GE(r.path.length_cells, static_cast<double>(dist[static_cast<std::size_t>(best)]) * 0.7);
+}
+
+INSTANTIATE_TEST_SUITE_P(Planner, SerpentineMaze,
+                         ::testing::Values(MazeCase{128, 1}, MazeCase{128, 2}, MazeCase{128, 4},
+                                           MazeCase{512, 1}, MazeCase{512, 2}, MazeCase{512, 4}),
+                         maze_name);
+
+}  // namespace
+}  // namespace hfgrid

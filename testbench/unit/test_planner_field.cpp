@@ -1,0 +1,164 @@
+// The wide-exponent field: arithmetic, agreement with double-precision CHOLMOD where double is
+// accurate, and the analytic corridor decay where double underflows.
+#include <gtest/gtest.h>
+
+#include <Eigen/CholmodSupport>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "hfgrid/core/laplace_system.h"
+#include "hfgrid/core/map_generator.h"
+#include "hfgrid/host/planning_field.h"
+#include "hfgrid/host/wide.h"
+#include "hfgrid/host/wide_field.h"
+
+namespace hfgrid {
+namespace {
+
+TEST(Wide, SumsAndOrderAgreeWithLogArithmetic) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> lg(-5000.0, 5000.0), c(0.0, 4.0);
+  for (int i = 0; i < 2000; ++i) {
+    const double la = lg(rng), lb = lg(rng) * (i % 3 == 0 ? 1e-3 : 1.0), cc = c(rng);
+    Wide a = Wide::from_log(la);
+    const Wide b = Wide::from_log(lb);
+    EXPECT_NEAR(a.log(), la, 1e-12 * std::max(1.0, std::abs(la)));
+    add_scaled(a, cc, b);
+    // log(e^la + c e^lb) by log-sum-exp
+    const double hi = std::max(la, std::log(cc) + lb), lo = std::min(la, std::log(cc) + lb);
+    const double ref = hi + std::log1p(std::exp(lo - hi));
+    EXPECT_NEAR(a.log(), ref, 1e-12 * std::max(1.0, std::abs(ref)));
+    EXPECT_EQ(Wide::from_log(la) < Wide::from_log(lb), la < lb);
+  }
+  EXPECT_TRUE(Wide{}.is_zero());
+  EXPECT_EQ(Wide::from_double(0.75).to_double(), 0.75);
+  EXPECT_EQ(Wide::from_double(4.9e-324).to_double(), 4.9e-324);  // subnormal
+  EXPECT_TRUE(std::isinf(Wide{}.log()));
+}
+
+// Random obstacle maps where the field stays in double range: the wide solve against CHOLMOD in
+// double, called through Eigen directly.
+void expect_matches_double(const Grid& g) {
+  const LaplaceSystem sys = assemble_laplace(g);
+  if (sys.unknowns() == 0) return;
+  Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower> llt(sys.a);
+  const Eigen::VectorXd ref = llt.solve(sys.b);
+  const WideField w = solve_wide(g, nullptr, 7);  // small bands: many constraint sets
+  double worst = 0.0;
+  for (Index i = 0; i < sys.unknowns(); ++i) {
+    const double r = ref[i];
+    const Wide& x = w.u[static_cast<std::size_t>(sys.cell_of_unknown[static_cast<std::size_t>(i)])];
+    if (r > 1e-200) worst = std::max(worst, std::abs(x.to_double() / r - 1.0));
+  }
+  EXPECT_LT(worst, 1e-9) << g.shape().to_string();
+}
+
+TEST(WideField, MatchesDoubleCholmodOnRandomMaps) {
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    Grid g2 = generate_random({41, 37}, 0.25, seed);
+    g2[17] = CellKind::Goal;
+    g2[900] = CellKind::Goal;
+    expect_matches_double(g2);
+    Grid n2 = g2;
+    n2.set_obstacle_kind(CellKind::NeumannObstacle);
+    expect_matches_double(n2);  // Neumann: nearly singular blocks, linear decay
+    Grid p3 = generate_random({13, 11, 9}, 0.2, seed + 10);
+    p3.shape().set_periodic(0, true);
+    p3.shape().set_periodic(2, true);
+    p3[5] = CellKind::Goal;
+    expect_matches_double(p3);
+    p3.set_obstacle_kind(CellKind::NeumannObstacle);
+    expect_matches_double(p3);
+  }
+}
+
+// A straight corridor of width w and length L: goal cells fill column x = 0, the ghost ring
+// closes the other three sides. Separation of variables gives the exact discrete solution
+//   u(x, y) = sum_m c_m s_m(y) sinh(a_m (L - x)) / sinh(a_m L),
+//   s_m(y) = sin(m pi (y + 1) / (w + 1)), c_m = 2 / (w + 1) sum_y s_m(y),
+//   cosh a_m = 2 - cos(m pi / (w + 1))   (the 5-point stencil's dispersion relation),
+// evaluated here in log form: log u = -a_1 x + log(sum_m c_m s_m(y) g_m(x) e^{-(a_m - a_1) x}).
+double corridor_log_u(Index w, Index len, Index x, Index y) {
+  const double pi = std::numbers::pi;
+  const double a1 = std::acosh(2.0 - std::cos(pi / static_cast<double>(w + 1)));
+  double sum = 0.0;
+  for (Index m = 1; m <= w; ++m) {
+    const double th = static_cast<double>(m) * pi / static_cast<double>(w + 1);
+    const double am = std::acosh(2.0 - std::cos(th));
+    double cm = 0.0;
+    for (Index yy = 0; yy < w; ++yy) cm += std::sin(th * static_cast<double>(yy + 1));
+    cm *= 2.0 / static_cast<double>(w + 1);
+    const double sm = std::sin(th * static_cast<double>(y + 1));
+    const double gm = -std::expm1(-2.0 * am * static_cast<double>(len - x)) /
+                      -std::expm1(-2.0 * am * static_cast<double>(len));
+    sum += cm * sm * gm * std::exp(-(am - a1) * static_cast<double>(x));
+  }
+  return -a1 * static_cast<double>(x) + std::log(sum);
+}
+
+TEST(WideField, StraightCorridorFollowsTheAnalyticDecayWhereDoubleUnderflows) {
+  for (Index w : {1, 2, 4}) {
+    const Index len = 3000;
+    Grid g{GridShape({len, w})};
+    for (Index y = 0; y < w; ++y) g.set(std::vector<Index>{0, y}, CellKind::Goal);
+    const WideField f = solve_wide(g);
+    double worst = 0.0;
+    for (Index x = 1; x < len; ++x)
+      for (Index y = 0; y < w; ++y) {
+        const double ref = corridor_log_u(w, len, x, y);
+        const double got = f.u[static_cast<std::size_t>(g.shape().index(std::vector<Index>{x, y}))].log();
+        worst = std::max(worst, std::abs(got - ref) / std::max(1.0, std::abs(ref)));
+      }
+    EXPECT_LT(worst, 1e-12) << "w = " << w;
+    // the premise: double precision has lost the far end (u below the smallest double)
+    EXPECT_LT(corridor_log_u(w, len, len - 1, 0), std::log(4.9e-324)) << "w = " << w;
+  }
+}
+
+TEST(WideField, SerpentineMazeKeepsEveryReachableCellPositiveWithTheCorridorRate) {
+  // 512^2, 4-cell corridors: 1 - phi at the far end is about 10^-8600 (issue 3).
+  Grid g = generate_maze({512, 512}, 4);
+  g.set(std::vector<Index>{0, 0}, CellKind::Goal);
+  const WideField f = solve_wide(g);
+  const auto dist = goal_distance(g);
+  double lowest = 0.0;
+  for (Index c = 0; c < g.size(); ++c) {
+    if (g[c] != CellKind::Free) continue;
+    ASSERT_GE(dist[static_cast<std::size_t>(c)], 0);
+    ASSERT_FALSE(f.u[static_cast<std::size_t>(c)].is_zero()) << "cell " << c;
+    lowest = std::min(lowest, f.u[static_cast<std::size_t>(c)].log());
+  }
+  EXPECT_LT(lowest / std::log(10.0), -8000.0);
+  // In the middle of a long straight corridor the field decays at the analytic rate a(4).
+  const double a4 = std::acosh(2.0 - std::cos(std::numbers::pi / 5.0));
+  const Index y = 5 * 40 + 1;  // a corridor row, far from the goal
+  double rate_sum = 0.0;
+  int n = 0;
+  for (Index x = 200; x < 300; ++x) {
+    const double l0 = f.u[static_cast<std::size_t>(g.shape().index(std::vector<Index>{x, y}))].log();
+    const double l1 = f.u[static_cast<std::size_t>(g.shape().index(std::vector<Index>{x + 1, y}))].log();
+    rate_sum += std::abs(l1 - l0);
+    ++n;
+  }
+  EXPECT_NEAR(rate_sum / n, a4, 1e-6);
+}
+
+TEST(PlanningField, MixedDirectionFollowsDirichletWhereNeumannIsFlat) {
+  // A corridor along x with a 1-wide dead end hanging down at x = 20: in the dead end phi_N is
+  // exactly constant (no flow), so only phi_D's gradient says where to go.
+  Grid g{GridShape({40, 12})};
+  for (auto& c : g.cells()) c = CellKind::DirichletObstacle;
+  for (Index x = 0; x < 40; ++x) g.set(std::vector<Index>{x, 1}, CellKind::Free);
+  for (Index y = 2; y < 11; ++y) g.set(std::vector<Index>{20, y}, CellKind::Free);
+  g.set(std::vector<Index>{0, 1}, CellKind::Goal);
+  const PlanningField mixed = PlanningField::compute(g, BoundaryMix::Mixed, 0.5);
+  std::vector<double> p{20.0, 9.0}, d(2);
+  ASSERT_EQ(mixed.direction(p, d), DirectionStatus::Ok);
+  EXPECT_LT(d[1], -0.5);  // up the dead end, towards the corridor (x: away from the wall corner at 21,9)
+  const PlanningField neumann = PlanningField::compute(g, BoundaryMix::Neumann, 0.0);
+  EXPECT_EQ(neumann.direction(p, d), DirectionStatus::Flat);
+}
+
+}  // namespace
+}  // namespace hfgrid
