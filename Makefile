@@ -43,7 +43,7 @@ accept: build
 	@mkdir -p $(BUILD_DIR)/accept && rm -f $(BUILD_DIR)/accept/summary.txt
 	@status=0; for m in $(ACCEPT_MAPS); do \
 	  $(BUILD_DIR)/bin/hfgrid plan --map $(ACCEPT_DATA)/$$m.map --scen $(ACCEPT_DATA)/$$m.map.scen \
-	    --bc mixed --k 0 --k 0.5 --k 1 --json > $(BUILD_DIR)/accept/$$m.json 2> $(BUILD_DIR)/accept/$$m.log || status=1; \
+	    --bc mixed --k 0 --k 0.5 --k 1 --verify --json > $(BUILD_DIR)/accept/$$m.json 2> $(BUILD_DIR)/accept/$$m.log || status=1; \
 	  grep '^plan --scen' $(BUILD_DIR)/accept/$$m.log | tee -a $(BUILD_DIR)/accept/summary.txt; \
 	done; exit $$status
 

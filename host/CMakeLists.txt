@@ -29,3 +29,10 @@ target_sources(hfgrid_host PRIVATE
   src/arm_plan.cpp
   src/arm_render.cpp)
 target_link_libraries(hfgrid_host PRIVATE OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
+
+# reactive planning (issue 8)
+target_sources(hfgrid_host PRIVATE
+  src/react_admittance.cpp
+  src/react_sim.cpp
+  src/react_render.cpp
+  src/react_scenarios.cpp)

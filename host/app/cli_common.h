@@ -38,5 +38,6 @@ void add_map_command(CLI::App& app, std::function<int()>& run);
 void add_emulate_command(CLI::App& app, std::function<int()>& run);
 void add_plan_command(CLI::App& app, std::function<int()>& run);
 void add_arm_command(CLI::App& app, std::function<int()>& run);
+void add_react_command(CLI::App& app, std::function<int()>& run);
 
 }  // namespace hfgrid::cli

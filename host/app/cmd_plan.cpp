@@ -25,7 +25,45 @@ struct PlanOptions {
   std::uint64_t seed = 1;
   bool json = false;
   bool validity = false;
+  bool verify = false;
 };
+
+// --verify: every segment of a 2-D path against every blocked cell (and the ghost ring) near it
+// by the separating-axis test (Ericson, "Real-Time Collision Detection", §5.3.3), written
+// independently of the planner's own segment check. Touching a cell's boundary does not count.
+bool segment_meets_open_square(double ax, double ay, double bx, double by, double cx, double cy) {
+  const double mx = 0.5 * (ax + bx) - cx, my = 0.5 * (ay + by) - cy;
+  const double hx = 0.5 * (bx - ax), hy = 0.5 * (by - ay);
+  if (std::abs(mx) >= 0.5 + std::abs(hx) || std::abs(my) >= 0.5 + std::abs(hy)) return false;
+  return std::abs(mx * hy - my * hx) < 0.5 * (std::abs(hx) + std::abs(hy));
+}
+
+Index blocked_crossings(const Grid& g, const Streamline& path) {
+  const auto& s = g.shape();
+  if (s.dims() != 2) throw InputError("--verify: 2-D maps only");
+  Index crossings = 0;
+  for (Index i = 0; i + 1 < path.size(); ++i) {
+    const double ax = path.point(i)[0], ay = path.point(i)[1];
+    double bx = path.point(i + 1)[0], by = path.point(i + 1)[1];
+    if (s.periodic(0)) bx = ax + std::remainder(bx - ax, static_cast<double>(s.extent(0)));
+    if (s.periodic(1)) by = ay + std::remainder(by - ay, static_cast<double>(s.extent(1)));
+    bool hit = false;
+    for (auto y = static_cast<Index>(std::floor(std::min(ay, by))) - 1;
+         y <= static_cast<Index>(std::ceil(std::max(ay, by))) + 1 && !hit; ++y)
+      for (auto x = static_cast<Index>(std::floor(std::min(ax, bx))) - 1;
+           x <= static_cast<Index>(std::ceil(std::max(ax, bx))) + 1 && !hit; ++x) {
+        Index cx = x, cy = y;
+        if (s.periodic(0)) cx = ((x % s.extent(0)) + s.extent(0)) % s.extent(0);
+        if (s.periodic(1)) cy = ((y % s.extent(1)) + s.extent(1)) % s.extent(1);
+        const bool outside = cx < 0 || cy < 0 || cx >= s.extent(0) || cy >= s.extent(1);
+        const bool blocked = outside || is_blocked(g.at(std::vector<Index>{cx, cy}));
+        hit = blocked &&
+              segment_meets_open_square(ax, ay, bx, by, static_cast<double>(x), static_cast<double>(y));
+      }
+    crossings += hit;
+  }
+  return crossings;
+}
 
 nlohmann::json path_json(const Streamline& s) {
   nlohmann::json pts = nlohmann::json::array();
@@ -101,13 +139,21 @@ int run_scen(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
   std::vector<Scenario> chosen;
   for (std::size_t i : sample_scenarios(all.size(), cmd.count("--sample") ? o.sample : all.size(), o.seed))
     chosen.push_back(all[i]);
-  const bool keep = !o.png.empty();
+  const bool keep = !o.png.empty() || o.verify;
   const auto runs = run_scenarios(grid, chosen, o.scen, mix, o.ks, {}, keep);
   nlohmann::json out = nlohmann::json::array();
   bool failed = false;
   for (const auto& run : runs) {
     nlohmann::json results = nlohmann::json::array();
-    for (const auto& r : run.results)
+    Index crossing_paths = 0;
+    for (const auto& r : run.results) {
+      Index crossings = 0;
+      if (o.verify && r.reached) {
+        Grid g = grid;
+        g.set(r.scenario.goal, CellKind::Goal);
+        crossings = blocked_crossings(g, r.path);
+        crossing_paths += crossings > 0;
+      }
       results.push_back({{"start", r.scenario.start},
                          {"goal", r.scenario.goal},
                          {"line", r.scenario.line},
@@ -116,7 +162,9 @@ int run_scen(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
                          {"escapes", r.escapes},
                          {"length", r.length_cells},
                          {"optimal_length", r.scenario.optimal_length}});
-    failed |= run.failures > 0;
+      if (o.verify) results.back()["blocked_crossings"] = crossings;
+    }
+    failed |= run.failures > 0 || crossing_paths > 0;
     note("plan --scen " + o.scen + " (" + std::string(boundary_mix_name(mix)) +
          ", k = " + std::to_string(run.k) + "): " + std::to_string(run.reached) + "/" +
          std::to_string(run.results.size()) + " reached, " + std::to_string(run.failures) +
@@ -129,6 +177,7 @@ int run_scen(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
                    {"bc", boundary_mix_name(mix)},
                    {"k", run.k},
                    {"escapes", run.escapes},
+                   {"paths_crossing_blocked", o.verify ? nlohmann::json(crossing_paths) : nlohmann::json()},
                    {"turning_p50_rad", run.turning_p50_rad},
                    {"turning_p95_rad", run.turning_p95_rad},
                    {"turning_p99_rad", run.turning_p99_rad},
@@ -245,6 +294,9 @@ void add_plan_command(CLI::App& app, std::function<int()>& run) {
       "it may repeat: every weight is planned on the same two components");
   cmd->add_option("--field", o->field,
                   "Plan on a field file written earlier (.npy of phi, or of log(1 - phi))");
+  cmd->add_flag("--verify", o->verify,
+                "With --scen (2-D): check every path against every blocked cell by an independent "
+                "separating-axis test; a crossing counts as a failure");
   cmd->add_flag("--validity", o->validity,
                 "Also compute the validity score (% of reachable cells whose path arrives)");
   cmd->add_option("--png", o->png, "Write a picture of the field (log10(1 - phi)) with the path(s)");

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   cli::add_emulate_command(app, run);
   cli::add_plan_command(app, run);
   cli::add_arm_command(app, run);
+  cli::add_react_command(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

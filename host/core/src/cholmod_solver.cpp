@@ -15,13 +15,22 @@ SolveReport CholmodSolver::solve(const LaplaceSystem& system, Eigen::VectorXd& u
     r.reason = "no unknowns";
     return r;
   }
-  Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower> llt;
-  llt.analyzePattern(system.a);
-  llt.factorize(system.a);
+  // CHOLMOD's long-index interface (cholmod_l_*): the factor of a 3-D grid outgrows 32-bit
+  // indices long before the matrix does (128^3 fails with "problem too large" in cholmod_*).
+  using LongMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, SuiteSparse_long>;
+  const LongMatrix a(system.a);
+  Eigen::CholmodSupernodalLLT<LongMatrix, Eigen::Lower> llt;
+  llt.analyzePattern(a);
   if (llt.info() != Eigen::Success) {
     r.status = SolveStatus::NumericalFailure;
-    r.reason = "CHOLMOD factorisation failed (matrix not positive definite?)";
+    r.reason = "CHOLMOD analysis failed (out of memory or problem too large)";
   } else {
+    llt.factorize(a);
+  }
+  if (r.reason.empty() && llt.info() != Eigen::Success) {
+    r.status = SolveStatus::NumericalFailure;
+    r.reason = "CHOLMOD factorisation failed (matrix not positive definite, or out of memory)";
+  } else if (r.reason.empty()) {
     u = llt.solve(system.b);
     r.iterations = 1;
     r.residual = relative_residual(system, u);

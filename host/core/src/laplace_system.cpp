@@ -70,8 +70,9 @@ LaplaceSystem assemble_laplace(const Grid& grid) {
   // Column-major with both triangles: column i holds the entries of row i (A is symmetric).
   const int dims = shape.dims();
   sys.a.resize(static_cast<int>(m), static_cast<int>(m));
-  sys.a.reserve(Eigen::VectorXi::Constant(static_cast<int>(m), 2 * dims + 1));
   sys.b = Eigen::VectorXd::Zero(m);
+  if (m == 0) return sys;  // every free cell floats or none exists (Eigen's reserve needs a column)
+  sys.a.reserve(Eigen::VectorXi::Constant(static_cast<int>(m), 2 * dims + 1));
   for (Index i = 0; i < m; ++i) {
     const Index c = sys.cell_of_unknown[static_cast<std::size_t>(i)];
     double diag = 0.0;

@@ -1,0 +1,105 @@
+// Reactive planning (Connolly & Grupen 1993, §4): an effector in a grid C-space (2-D, 3-D, or the
+// 2-link arm's C-space with periodic axes) moving in a true world that holds obstacles its model
+// does not know, driven by the controller of eq. (10) (react_admittance.h) while the model's
+// harmonic field is corrected and relaxed concurrently (§4.3, Fig. 9).
+//
+// World and contact: the effector is a point p in continuous cell coordinates (cell centres at
+// integers); it occupies cell round(p). It moves in steps of `step_cells`, one axis at a time, so
+// no step cuts the corner of a cell. A move whose end lies in a true obstacle (or beyond a
+// non-periodic edge) is refused: the effector stops at the face (p_a = c_a +- 0.499), the cell is
+// sensed and injected into the model as a Dirichlet obstacle, and while the effector touches the
+// face and the command presses into it, it feels the contact normal w = -dir e_a (out of the
+// obstacle), summed over touched faces and normalised.
+//
+// Field update (ReactUpdate): the model field is u = 1 - phi on the model's free cells (Dirichlet
+// walls, goal at u = 1), initially the converged CHOLMOD solution on the known map. After new
+// cells are sensed the system is re-assembled and u carried over cell by cell (warm start); every
+// control step then runs `iters_per_step` Jacobi sweeps (paper eq. 4) or multigrid V-cycles
+// (`Solver`) on it, so the effector follows a field that is not yet converged.
+//
+// The wide-range problem: a double u underflows to 0 about 225 (w + 1) cells down a corridor of
+// width w (docs/planner.md), and a Jacobi-relaxed u is also 0 wherever relaxation has not yet
+// arrived. Directions are taken from the relaxing u where its multilinear stencil is nonzero and
+// not flat; elsewhere from the planner's wide-exponent field of the known map (the last converged
+// field, planning_field.h), which never underflows but does not know the sensed obstacles there.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "hfgrid/core/grid.h"
+#include "hfgrid/core/png_image.h"
+
+namespace hfgrid {
+
+enum class ReactUpdate {
+  None,    ///< the field is never recomputed (Fig. 7): admittance alone feels around obstacles
+  Jacobi,  ///< iters_per_step Jacobi sweeps per control step (§4.3, Fig. 9)
+  Solver,  ///< iters_per_step warm-started multigrid V-cycles per control step
+};
+ReactUpdate parse_react_update(const std::string& text, const std::string& what = "--update");
+
+enum class ReactController {
+  Admittance,       ///< eq. (10): g + K_EQ (I - g g^T) w, speed normalised after contact clipping
+  GradientDescent,  ///< q_dot = g only; moves into contacts are simply refused (the baseline)
+};
+
+struct ReactParams {
+  ReactUpdate update = ReactUpdate::Jacobi;
+  ReactController controller = ReactController::Admittance;
+  int iters_per_step = 20;      ///< Jacobi sweeps or V-cycles per control step
+  long max_steps = 20000;       ///< the step budget
+  double step_cells = 0.5;      ///< effector step length, cells (0 < step <= 0.5)
+  double eps_eq = 1e-3;         ///< eps_EQ of eq. (12)
+  long stall_limit = 200;       ///< consecutive steps without displacement that end a run (stalled)
+  long frame_every = 0;         ///< snapshot every this many steps (0: no frames)
+  std::size_t max_frames = 64;  ///< snapshots kept (older ones are thinned out evenly)
+};
+
+enum class ReactStatus {
+  Reached,          ///< the effector is in the goal cell
+  BudgetExhausted,  ///< max_steps ran out
+  Enclosed,         ///< the model (known + sensed obstacles) separates the effector from the goal
+  Stalled,          ///< no displacement for stall_limit steps
+};
+std::string_view to_string(ReactStatus status);
+
+/// One snapshot for pictures: the model grid and field, and the trail so far.
+struct ReactFrame {
+  long step = 0;
+  Grid model;
+  std::vector<double> u;  ///< u = 1 - phi per cell of the model (double)
+  Polyline trail;         ///< (x, y) of the path so far
+};
+
+struct ReactResult {
+  ReactStatus status = ReactStatus::BudgetExhausted;
+  bool reached = false;
+  std::string reason;
+  long steps = 0;
+  long contacts = 0;                      ///< steps with at least one contact (felt or refused move)
+  long sensed_cells = 0;                  ///< true obstacle cells injected into the model
+  long worst_stall_steps = 0;             ///< longest run of steps without displacement
+  long worst_contact_run = 0;             ///< longest run of consecutive steps in contact
+  long fallback_directions = 0;           ///< steps whose direction came from the wide field
+  double path_length = 0.0;               ///< cells
+  std::vector<std::vector<double>> path;  ///< every position, incl. the axis-by-axis corners
+  bool entered_obstacle = false;          ///< set if the effector ever stood in a true obstacle
+  double wall_s = 0.0;
+  std::vector<ReactFrame> frames;
+};
+
+/// Runs one reactive episode. `truth` and `known` must have the same shape (extents and
+/// periodicity); every obstacle of `known` must be an obstacle of `truth` (the model may only
+/// lack obstacles); start and goal must be free in both. Violations are InputError naming the
+/// `truth_name` / `known_name` files.
+ReactResult simulate_react(const Grid& truth, const Grid& known, const Coord& start, const Coord& goal,
+                           const ReactParams& params, const std::string& truth_name = "true map",
+                           const std::string& known_name = "known map");
+
+/// Breadth-first search over the 2n neighbours (periodic axes wrapped): does `grid` connect the
+/// two cells through unblocked cells?
+bool grid_connected(const Grid& grid, Index from, Index to);
+
+}  // namespace hfgrid
