@@ -159,21 +159,13 @@ SolveReport RelaxationSolver::solve(const LaplaceSystem& system, Eigen::VectorXd
       for (const auto* colour : {&red, &black}) {
         const Index* idx = colour->data();
         const Index count = static_cast<Index>(colour->size());
-        if (rb_parallel) {
-#pragma omp parallel for schedule(static) if (count > kParallelMin) num_threads(threads)
-          for (Index k = 0; k < count; ++k) {
-            const Index i = idx[k];
-            double d, off;
-            split_row(rows, i, uu, d, off);
-            uu[i] += omega * ((b[i] - off) / d - uu[i]);
-          }
-        } else {
-          for (Index k = 0; k < count; ++k) {
-            const Index i = idx[k];
-            double d, off;
-            split_row(rows, i, uu, d, off);
-            uu[i] += omega * ((b[i] - off) / d - uu[i]);
-          }
+        // In parallel only when no two cells of a colour are neighbours (see red_black_colours).
+#pragma omp parallel for schedule(static) if (rb_parallel && count > kParallelMin) num_threads(threads)
+        for (Index k = 0; k < count; ++k) {
+          const Index i = idx[k];
+          double d, off;
+          split_row(rows, i, uu, d, off);
+          uu[i] += omega * ((b[i] - off) / d - uu[i]);
         }
       }
     } else {
