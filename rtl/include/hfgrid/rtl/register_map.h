@@ -301,6 +301,13 @@ constexpr const Register* find_register(std::uint32_t offset) {
 }
 
 // ---- compile-time consistency of the table ----
+// (by value, not through find_register's pointer: GCC does not fold pointer comparisons in
+// constant expressions under -fsanitize=undefined)
+constexpr bool has_register(std::uint32_t offset) {
+  for (unsigned i = 0; i < kRegisterCount; ++i)
+    if (kRegisters[i].offset == offset) return true;
+  return false;
+}
 constexpr bool offsets_ascending_and_aligned() {
   for (unsigned i = 0; i < kRegisterCount; ++i) {
     if (kRegisters[i].offset % 4 != 0) return false;
@@ -311,7 +318,7 @@ constexpr bool offsets_ascending_and_aligned() {
 constexpr bool fields_fit_and_do_not_overlap() {
   for (unsigned i = 0; i < kFieldCount; ++i) {
     const Field& f = kFields[i];
-    if (f.width == 0 || f.lsb + f.width > 32 || find_register(f.offset) == nullptr) return false;
+    if (f.width == 0 || f.lsb + f.width > 32 || !has_register(f.offset)) return false;
     for (unsigned j = 0; j < i; ++j)
       if (kFields[j].offset == f.offset &&
           (field_mask(kFields[j].lsb, kFields[j].width) & field_mask(f.lsb, f.width)) != 0)
