@@ -17,6 +17,20 @@ namespace hfgrid::cli {
 
 namespace {
 
+// The JSON object of `hfgrid solve --json` (issue 2's keys; the MPI path adds its own).
+nlohmann::json solve_json(const SolveReport& rep, BoundaryMix mix, Index cells, Index free_cells) {
+  return {{"method", rep.method},
+          {"bc", boundary_mix_name(mix)},
+          {"converged", static_cast<bool>(rep)},
+          {"status", to_string(rep.status)},
+          {"reason", rep.reason},
+          {"iterations", rep.iterations},
+          {"residual", rep.residual},
+          {"solve_s", rep.seconds},
+          {"cells", cells},
+          {"free_cells", free_cells}};
+}
+
 struct SolveOptions {
   MapOptions map;
   std::vector<std::string> goals;
@@ -47,8 +61,8 @@ int run_solve(const SolveOptions& o, const CLI::App& cmd) {
 
   const FieldResult res = compute_field(grid, mix, o.k, method, o.params);
   const auto& rep = res.report;
-  note(std::string(method_name(method)) + ": " + rep.reason + ", relative residual " + std::to_string(rep.residual) +
-       ", " + std::to_string(rep.seconds) + " s");
+  note(std::string(method_name(method)) + ": " + rep.reason + ", relative residual " +
+       std::to_string(rep.residual) + ", " + std::to_string(rep.seconds) + " s");
   if (!o.out.empty()) write_npy_field(o.out, res.field.shape, res.field.phi_values());
   if (!o.out_log.empty()) {
     // log(1 - phi) from the planner's wide-exponent solve (host/, docs/planner.md): finite in
@@ -63,16 +77,7 @@ int run_solve(const SolveOptions& o, const CLI::App& cmd) {
     write_field_png(o.png, grid, res.field.phi_values(), po);
   }
   if (o.json) {
-    print_json({{"method", method_name(method)},
-                {"bc", boundary_mix_name(mix)},
-                {"converged", static_cast<bool>(rep)},
-                {"status", to_string(rep.status)},
-                {"reason", rep.reason},
-                {"iterations", rep.iterations},
-                {"residual", rep.residual},
-                {"solve_s", rep.seconds},
-                {"cells", grid.size()},
-                {"free_cells", res.free_cells}});
+    print_json(solve_json(rep, mix, grid.size(), res.free_cells));
   }
   return rep ? kOk : kFailed;
 }
@@ -144,21 +149,13 @@ int run_solve_mpi(const SolveOptions& o, const CLI::App& cmd) {
                             {"setup_s", r.times.setup_s},
                             {"solve_s", r.times.solve_s},
                             {"write_s", r.write_s}});
-      print_json({{"method", rep.method},
-                  {"bc", boundary_mix_name(mix)},
-                  {"converged", static_cast<bool>(rep)},
-                  {"status", to_string(rep.status)},
-                  {"reason", rep.reason},
-                  {"iterations", rep.iterations},
-                  {"residual", rep.residual},
-                  {"solve_s", rep.seconds},
-                  {"cells", grid.size()},
-                  {"free_cells", res.free_cells},
-                  {"unknowns", res.unknowns},
-                  {"floating_cells", res.floating_cells},
-                  {"ranks", mpi.size()},
-                  {"process_grid", res.partition.procs()},
-                  {"per_rank", per_rank}});
+      nlohmann::json j = solve_json(rep, mix, grid.size(), res.free_cells);
+      j.update({{"unknowns", res.unknowns},
+                {"floating_cells", res.floating_cells},
+                {"ranks", mpi.size()},
+                {"process_grid", res.partition.procs()},
+                {"per_rank", per_rank}});
+      print_json(j);
     }
     return rep ? kOk : kFailed;
   } catch (const InputError&) {
@@ -174,15 +171,19 @@ int run_solve_mpi(const SolveOptions& o, const CLI::App& cmd) {
 
 void add_solve_command(CLI::App& app, std::function<int()>& run) {
   auto o = std::make_shared<SolveOptions>();
-  auto* cmd = app.add_subcommand("solve", "Solve Laplace's equation on a map's free cells (the harmonic field)");
+  auto* cmd =
+      app.add_subcommand("solve", "Solve Laplace's equation on a map's free cells (the harmonic field)");
   add_map_options(*cmd, o->map);
   cmd->add_option("--goal", o->goals, "Goal cell X,Y[,Z...] (repeatable)")->required();
-  cmd->add_option("--bc", o->bc, "Obstacle boundary condition: dirichlet|neumann|mixed|given (given: as the .npy codes say)")->capture_default_str();
+  cmd->add_option("--bc", o->bc,
+                  "Obstacle boundary condition: dirichlet|neumann|mixed|given (given: as the .npy codes say)")
+      ->capture_default_str();
   cmd->add_option("--k", o->k, "Mixing weight of eq. (9), phi = k phi_D + (1-k) phi_N (with --bc mixed)")
       ->capture_default_str();
   cmd->add_option("--method", o->method, "Solver: cholmod|jacobi|gs|sor|rbsor|mg")->capture_default_str();
   cmd->add_option("--omega", o->params.omega, "SOR relaxation factor (0 < omega < 2)")->capture_default_str();
-  cmd->add_option("--tol", o->params.tol, "Relative residual to stop at (iterative methods)")->capture_default_str();
+  cmd->add_option("--tol", o->params.tol, "Relative residual to stop at (iterative methods)")
+      ->capture_default_str();
   cmd->add_option("--max-iter", o->params.max_iter, "Iteration limit (0: the method's default)")
       ->capture_default_str();
   cmd->add_option("--out", o->out, "Write phi as a float64 .npy");
