@@ -35,17 +35,22 @@ inline std::string slurp(const std::filesystem::path& p) {
   return ss.str();
 }
 
-/// `args` is a shell-quoted argument string.
-inline CliResult run_cli(const std::string& args) {
+/// Runs a whole shell command line (e.g. an mpirun launch) with stdin closed.
+inline CliResult run_command(const std::string& command) {
   const auto dir = temp_dir();
   const auto out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = std::string(HFGRID_BIN) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+  const std::string cmd = command + " >" + out.string() + " 2>" + err.string() + " </dev/null";
   const int status = std::system(cmd.c_str());
   CliResult r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   r.out = slurp(out);
   r.err = slurp(err);
   return r;
+}
+
+/// Runs the hfgrid binary; `args` is a shell-quoted argument string.
+inline CliResult run_cli(const std::string& args) {
+  return run_command(std::string(HFGRID_BIN) + " " + args);
 }
 
 inline std::string source_path(const std::string& rel) { return std::string(HFGRID_SOURCE_DIR) + "/" + rel; }

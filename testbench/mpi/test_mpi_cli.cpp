@@ -19,22 +19,9 @@ namespace {
 
 const std::string kBerlin = std::string(HFGRID_SHARED_DIR) + "/data/maps/movingai/Berlin_1_256.map";
 
-// `launch` is the mpirun part (ranks, MPMD sections); `args` follow the binary.
-CliResult run_shell(const std::string& command) {
-  const auto dir = temp_dir();
-  const auto out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = command + " >" + out.string() + " 2>" + err.string() + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  CliResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
-
 CliResult run_mpi(const std::string& args, int ranks = 2) {
-  return run_shell(std::string(HFGRID_MPIEXEC) + " -np " + std::to_string(ranks) + " --oversubscribe " +
-                   HFGRID_BIN + " " + args);
+  return run_command(std::string(HFGRID_MPIEXEC) + " -np " + std::to_string(ranks) + " --oversubscribe " +
+                     HFGRID_BIN + " " + args);
 }
 
 std::size_t count(const std::string& text, const std::string& what) {
@@ -129,9 +116,9 @@ TEST(MpiCli, MalformedMapOnOneRankStopsBothWithOneError) {
   const std::string bad = (dir / "bad.map").string();
   std::ofstream(bad) << "type octile\nheight 3\nwidth 3\nmap\n...\n.Z.\n...\n";  // 'Z' is no map character
   // MPMD: rank 0 reads the good map, rank 1 the bad one (one rank's view of a broken file system).
-  const auto r = run_shell(std::string(HFGRID_MPIEXEC) + " --oversubscribe -np 1 " + HFGRID_BIN +
-                           " solve --mpi --map " + kBerlin + " --goal 231,224 : -np 1 " + HFGRID_BIN +
-                           " solve --mpi --map " + bad + " --goal 231,224");
+  const auto r = run_command(std::string(HFGRID_MPIEXEC) + " --oversubscribe -np 1 " + HFGRID_BIN +
+                             " solve --mpi --map " + kBerlin + " --goal 231,224 : -np 1 " + HFGRID_BIN +
+                             " solve --mpi --map " + bad + " --goal 231,224");
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_EQ(count(r.err, "hfgrid: error:"), 1u) << r.err;
   EXPECT_NE(r.err.find("rank 1: " + bad), std::string::npos) << r.err;
