@@ -4,8 +4,6 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <exception>
-#include <thread>
 
 #include "hfgrid/core/error.h"
 
@@ -185,35 +183,13 @@ PlanningField PlanningField::compute(const Grid& grid, BoundaryMix mix, double k
     return f;
   };
   if (mix == BoundaryMix::Mixed) {
-    // the two components are independent solves: the Dirichlet one on a second thread
-    std::shared_ptr<const WideField> fd;
-    std::exception_ptr failure;
-    PlanningFieldStats st_d;
-    std::thread worker([&] {
-      try {
-        Grid g = grid;
-        g.set_obstacle_kind(CellKind::DirichletObstacle);
-        WideFactorStats fs;
-        fd = std::make_shared<const WideField>(solve_wide(g, &fs));
-        st_d.unknowns = fs.unknowns;
-        st_d.nnz_l = fs.nnz_l;
-        st_d.bands = fs.bands;
-      } catch (...) {
-        failure = std::current_exception();
-      }
-    });
-    std::shared_ptr<const WideField> fn;
-    try {
-      fn = solve(CellKind::NeumannObstacle);
-    } catch (...) {
-      worker.join();
-      throw;
-    }
-    worker.join();
-    if (failure) std::rethrow_exception(failure);
-    st.unknowns = std::max(st.unknowns, st_d.unknowns);
-    st.nnz_l += st_d.nnz_l;
-    st.bands = std::max(st.bands, st_d.bands);
+    // one ordering and symbolic analysis for both components, numeric work on two threads
+    WideFieldPair pair = solve_wide_pair(grid);
+    auto fd = std::make_shared<const WideField>(std::move(pair.dirichlet));
+    auto fn = std::make_shared<const WideField>(std::move(pair.neumann));
+    st.unknowns = std::max(pair.dirichlet_stats.unknowns, pair.neumann_stats.unknowns);
+    st.nnz_l = pair.dirichlet_stats.nnz_l + pair.neumann_stats.nnz_l;
+    st.bands = std::max(pair.dirichlet_stats.bands, pair.neumann_stats.bands);
     pf.add_component(std::move(fd), false, pf.k_);
     pf.add_component(std::move(fn), true, 1.0 - pf.k_);
   } else if (mix == BoundaryMix::Dirichlet) {
@@ -237,6 +213,26 @@ PlanningField PlanningField::from_values(const Grid& grid, std::vector<Wide> u, 
   pf.k_ = neumann_walls ? 0.0 : 1.0;
   pf.add_component(std::make_shared<const WideField>(WideField{grid.shape(), std::move(u)}), neumann_walls,
                    1.0);
+  return pf;
+}
+
+PlanningField PlanningField::from_components(const Grid& grid, std::vector<Wide> u_dirichlet,
+                                             std::vector<Wide> u_neumann, double k) {
+  if (!(k >= 0.0 && k <= 1.0)) throw InputError("--k: must lie in [0, 1], got " + std::to_string(k));
+  if (static_cast<Index>(u_dirichlet.size()) != grid.size() ||
+      static_cast<Index>(u_neumann.size()) != grid.size())
+    throw InputError("field: the components have " + std::to_string(u_dirichlet.size()) + " and " +
+                     std::to_string(u_neumann.size()) + " values, the grid has " +
+                     std::to_string(grid.size()) + " cells");
+  PlanningField pf;
+  pf.grid_ = std::make_shared<const Grid>(grid);
+  pf.mix_ = BoundaryMix::Mixed;
+  pf.k_ = k;
+  pf.add_component(std::make_shared<const WideField>(WideField{grid.shape(), std::move(u_dirichlet)}), false,
+                   k);
+  pf.add_component(std::make_shared<const WideField>(WideField{grid.shape(), std::move(u_neumann)}), true,
+                   1.0 - k);
+  pf.tie_comp_ = 0;
   return pf;
 }
 

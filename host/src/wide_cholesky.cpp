@@ -17,8 +17,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-/// Flops per entry of L above which CHOLMOD factors supernodally (see factor()).
-constexpr double kSupernodalSwitch = 120.0;
+/// Flops per entry of L above which CHOLMOD factors supernodally (see analyze()).
+constexpr double kSupernodalSwitch = 400.0;
 
 }  // namespace
 
@@ -47,10 +47,37 @@ WideCholesky::~WideCholesky() = default;
 WideCholesky::WideCholesky(WideCholesky&&) noexcept = default;
 WideCholesky& WideCholesky::operator=(WideCholesky&&) noexcept = default;
 
-void WideCholesky::factor(const SparseMatrix& a_in, std::span<const int> band) {
+void WideCholesky::factor(const SparseMatrix& a, std::span<const int> band) {
+  analyze(a, band);
+  factorize(a);
+}
+
+namespace {
+
+// A non-owning CHOLMOD view of a compressed Eigen matrix; CHOLMOD reads its lower triangle.
+cholmod_sparse cholmod_view(SparseMatrix& a) {
+  cholmod_sparse view{};
+  view.nrow = static_cast<std::size_t>(a.rows());
+  view.ncol = static_cast<std::size_t>(a.cols());
+  view.nzmax = static_cast<std::size_t>(a.nonZeros());
+  view.p = a.outerIndexPtr();
+  view.i = a.innerIndexPtr();
+  view.x = a.valuePtr();
+  view.stype = -1;  // lower triangle used; A is symmetric
+  view.itype = CHOLMOD_INT;
+  view.xtype = CHOLMOD_REAL;
+  view.dtype = CHOLMOD_DOUBLE;
+  view.sorted = 1;
+  view.packed = 1;
+  return view;
+}
+
+}  // namespace
+
+void WideCholesky::analyze(const SparseMatrix& a_in, std::span<const int> band) {
   const int n = static_cast<int>(a_in.rows());
   if (a_in.cols() != n || static_cast<int>(band.size()) != n)
-    throw Error("WideCholesky::factor: matrix and band sizes disagree");
+    throw Error("WideCholesky::analyze: matrix and band sizes disagree");
   stats_ = {};
   stats_.unknowns = n;
   if (impl_->factor != nullptr) cholmod_free_factor(&impl_->factor, &impl_->common);
@@ -76,27 +103,19 @@ void WideCholesky::factor(const SparseMatrix& a_in, std::span<const int> band) {
   stats_.order_s = seconds_since(t0);
 
   t0 = std::chrono::steady_clock::now();
-  cholmod_sparse view{};
-  view.nrow = static_cast<std::size_t>(n);
-  view.ncol = static_cast<std::size_t>(n);
-  view.nzmax = static_cast<std::size_t>(a.nonZeros());
-  view.p = a.outerIndexPtr();
-  view.i = a.innerIndexPtr();
-  view.x = a.valuePtr();
-  view.stype = -1;  // lower triangle used; A is symmetric
-  view.itype = CHOLMOD_INT;
-  view.xtype = CHOLMOD_REAL;
-  view.dtype = CHOLMOD_DOUBLE;
-  view.sorted = 1;
-  view.packed = 1;
+  cholmod_sparse view = cholmod_view(a);
   cholmod_common& c = impl_->common;
   c.nmethods = 1;
   c.method[0].ordering = CHOLMOD_GIVEN;
   c.postorder = 1;  // an etree postorder yields the same factor entries (same elimination DAG)
   // CHOLMOD chooses between the simplicial and the supernodal factorisation by flops per entry
   // of L. Measured here on 2-D maps, the simplicial one is 5-8x faster up to about 60 flops per
-  // entry (a 256^2 street map has 45, where CHOLMOD's default switch of 40 picks supernodal);
-  // both are left in LL^T form and walked by solve().
+  // entry (a 256^2 street map has 45, where CHOLMOD's default switch of 40 picks supernodal),
+  // and still as fast at 141 (Milan_2_256 scaled to 1024^2: 2.4 s simplicial, 2.3-3.2 s
+  // supernodal), where the supernodal code's per-supernode OpenMP regions (libgomp futex calls,
+  // 30-50% system time) make two factorisations on two threads cost twice the CPU time of
+  // the simplicial ones; 3-D C-spaces (thousands of flops per entry) stay supernodal.
+  // Both are left in LL^T form and walked by solve().
   c.supernodal = CHOLMOD_AUTO;
   c.supernodal_switch = kSupernodalSwitch;
   c.final_ll = 1;
@@ -104,15 +123,47 @@ void WideCholesky::factor(const SparseMatrix& a_in, std::span<const int> band) {
   impl_->factor = cholmod_analyze_p(&view, perm.data(), nullptr, 0, &c);
   if (impl_->factor == nullptr || c.status < CHOLMOD_OK)
     throw Error("cholmod_analyze_p failed (status " + std::to_string(c.status) + ")");
+  stats_.nnz_l = c.lnz;
+  stats_.flops = c.fl;
+  stats_.supernodal = impl_->factor->is_super != 0;
+  stats_.analyze_s = seconds_since(t0);
+}
+
+void WideCholesky::factorize(const SparseMatrix& a_in) {
+  if (stats_.unknowns == 0) return;
+  if (impl_->factor == nullptr || a_in.rows() != stats_.unknowns || a_in.cols() != stats_.unknowns)
+    throw Error("WideCholesky::factorize: no analysis of a matrix of this size");
+  const auto t0 = std::chrono::steady_clock::now();
+  SparseMatrix a = a_in;
+  a.makeCompressed();
+  cholmod_sparse view = cholmod_view(a);
+  cholmod_common& c = impl_->common;
   cholmod_factorize(&view, impl_->factor, &c);
   if (c.status != CHOLMOD_OK || impl_->factor->minor < impl_->factor->n)
     throw Error("cholmod_factorize failed: the Laplace matrix is not positive definite (status " +
                 std::to_string(c.status) + ")");
   if (!impl_->factor->is_ll) throw Error("CHOLMOD returned an LDL^T factor; LL^T expected");
-  stats_.nnz_l = c.lnz;
-  stats_.flops = c.fl;
-  stats_.supernodal = impl_->factor->is_super != 0;
   stats_.factor_s = seconds_since(t0);
+}
+
+WideCholesky WideCholesky::copy_symbolic() const {
+  WideCholesky out;
+  out.stats_ = stats_;
+  out.stats_.factor_s = out.stats_.solve_s = 0.0;
+  if (impl_->factor == nullptr) return out;
+  if (impl_->factor->xtype != CHOLMOD_PATTERN)
+    throw Error("WideCholesky::copy_symbolic: the factor is already numeric");
+  // copy the settings analyze() chose, so factorize() behaves the same in the copy
+  out.impl_->common.nmethods = impl_->common.nmethods;
+  out.impl_->common.method[0].ordering = impl_->common.method[0].ordering;
+  out.impl_->common.postorder = impl_->common.postorder;
+  out.impl_->common.supernodal = impl_->common.supernodal;
+  out.impl_->common.supernodal_switch = impl_->common.supernodal_switch;
+  out.impl_->common.final_ll = impl_->common.final_ll;
+  out.impl_->common.final_super = impl_->common.final_super;
+  out.impl_->factor = cholmod_copy_factor(impl_->factor, &out.impl_->common);
+  if (out.impl_->factor == nullptr) throw Error("cholmod_copy_factor failed (out of memory?)");
+  return out;
 }
 
 std::vector<Wide> WideCholesky::solve(const Eigen::VectorXd& b) {

@@ -73,6 +73,51 @@ TEST(WideField, MatchesDoubleCholmodOnRandomMaps) {
   }
 }
 
+// The pair solve (one ordering and symbolic analysis for both components) against CHOLMOD in
+// double on each component's own system, including a pocket of free cells walled in by
+// obstacles: an unknown of the Dirichlet system, a no-flow component (u = 0) of the Neumann one.
+void expect_pair_matches_double(const Grid& g) {
+  const WideFieldPair pair = solve_wide_pair(g, 7);
+  for (CellKind kind : {CellKind::DirichletObstacle, CellKind::NeumannObstacle}) {
+    Grid gk = g;
+    gk.set_obstacle_kind(kind);
+    const WideField& w = kind == CellKind::DirichletObstacle ? pair.dirichlet : pair.neumann;
+    const LaplaceSystem sys = assemble_laplace(gk);
+    Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower> llt(sys.a);
+    const Eigen::VectorXd ref = llt.solve(sys.b);
+    double worst = 0.0;
+    for (Index c = 0; c < gk.size(); ++c) {
+      const Index i = sys.unknown_of_cell[static_cast<std::size_t>(c)];
+      const double x = w.u[static_cast<std::size_t>(c)].to_double();
+      if (i < 0) {
+        EXPECT_EQ(x, gk[c] == CellKind::Goal ? 1.0 : 0.0) << "cell " << c;
+        continue;
+      }
+      if (ref[i] > 1e-200) worst = std::max(worst, std::abs(x / ref[i] - 1.0));
+    }
+    EXPECT_LT(worst, 1e-9) << gk.shape().to_string() << " kind " << static_cast<int>(kind);
+  }
+}
+
+TEST(WideField, PairSolveMatchesDoubleCholmodPerComponent) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    Grid g = generate_random({41, 37}, 0.25, seed);
+    // a walled 3x3 pocket at (30..34, 20..24): its inner free cells touch only obstacles
+    for (Index y = 20; y <= 24; ++y)
+      for (Index x = 30; x <= 34; ++x) {
+        const bool wall = x == 30 || x == 34 || y == 20 || y == 24;
+        g.set(std::vector<Index>{x, y}, wall ? CellKind::DirichletObstacle : CellKind::Free);
+      }
+    g[17] = CellKind::Goal;
+    g[900] = CellKind::Goal;
+    expect_pair_matches_double(g);
+    Grid p3 = generate_random({13, 11, 9}, 0.2, seed + 10);
+    p3.shape().set_periodic(0, true);
+    p3[5] = CellKind::Goal;
+    expect_pair_matches_double(p3);
+  }
+}
+
 // A straight corridor of width w and length L: goal cells fill column x = 0, the ghost ring
 // closes the other three sides. Separation of variables gives the exact discrete solution
 //   u(x, y) = sum_m c_m s_m(y) sinh(a_m (L - x)) / sinh(a_m L),

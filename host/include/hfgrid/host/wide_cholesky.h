@@ -39,7 +39,8 @@ struct WideFactorStats {
   double nnz_l = 0;         ///< entries of L (CHOLMOD's lnz)
   int bands = 0;            ///< elimination bands used
   double order_s = 0.0;     ///< CAMD ordering, seconds
-  double factor_s = 0.0;    ///< CHOLMOD symbolic + numeric factorisation, seconds
+  double analyze_s = 0.0;   ///< CHOLMOD symbolic analysis, seconds
+  double factor_s = 0.0;    ///< CHOLMOD numeric factorisation, seconds
   double solve_s = 0.0;     ///< the last wide solve, seconds
   bool supernodal = false;  ///< CHOLMOD chose the supernodal factorisation
   double flops = 0.0;       ///< CHOLMOD's flop count of the factorisation
@@ -58,6 +59,17 @@ class WideCholesky {
   /// `band[i] >= 0` is unknown i's elimination band: higher bands are eliminated first. Throws
   /// hfgrid::Error when CHOLMOD fails or `a` is not positive definite.
   void factor(const SparseMatrix& a, std::span<const int> band);
+
+  /// The two halves of factor(): analyze() orders `a` and computes the symbolic factorisation;
+  /// factorize() computes the numeric factor of a matrix with exactly the analysed pattern
+  /// (explicit zeros allowed). Several matrices with one pattern (the Dirichlet and Neumann
+  /// systems of one map differ only in values) share one analysis through copy_symbolic().
+  void analyze(const SparseMatrix& a, std::span<const int> band);
+  void factorize(const SparseMatrix& a);
+  /// A new factorisation object holding a copy of this one's symbolic analysis (call after
+  /// analyze(), before factorize()); it has its own CHOLMOD workspace, so the two may factorize
+  /// and solve on different threads.
+  WideCholesky copy_symbolic() const;
 
   /// Solves A u = b (b >= 0) with wide-exponent substitutions.
   std::vector<Wide> solve(const Eigen::VectorXd& b);

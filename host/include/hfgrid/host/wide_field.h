@@ -36,4 +36,15 @@ std::vector<Index> goal_distance(const Grid& grid);
 /// `band_cells` 0 picks elimination_band_cells(grid.dims()).
 WideField solve_wide(const Grid& grid, WideFactorStats* stats = nullptr, Index band_cells = 0);
 
+/// The Dirichlet and the Neumann field of one map (its obstacles made Dirichlet, then Neumann),
+/// as solve_wide() computes each, with one ordering and one symbolic factorisation: the two
+/// systems have the same unknowns (the Neumann system's no-flow components are carried as
+/// decoupled rows with u = 0) and the same pattern, and differ only in values. The two numeric
+/// factorisations and wide solves run on two threads.
+struct WideFieldPair {
+  WideField dirichlet, neumann;
+  WideFactorStats dirichlet_stats, neumann_stats;
+};
+WideFieldPair solve_wide_pair(const Grid& grid, Index band_cells = 0);
+
 }  // namespace hfgrid
