@@ -7,3 +7,10 @@ target_compile_definitions(hfgrid_cli_tests PRIVATE
   HFGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(hfgrid_cli_tests hfgrid_cli)
 gtest_discover_tests(hfgrid_cli_tests DISCOVERY_TIMEOUT 60)
+# hfgrid arm: paths checked with forward kinematics and the workcell image (test_cli_arm.cpp).
+add_executable(hfgrid_cli_arm_tests test_cli_arm.cpp)
+hfgrid_target_warnings(hfgrid_cli_arm_tests)
+target_link_libraries(hfgrid_cli_arm_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(hfgrid_cli_arm_tests PRIVATE HFGRID_BIN="$<TARGET_FILE:hfgrid_cli>" HFGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(hfgrid_cli_arm_tests hfgrid_cli)
+gtest_discover_tests(hfgrid_cli_arm_tests DISCOVERY_TIMEOUT 60)
