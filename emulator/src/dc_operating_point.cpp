@@ -1,8 +1,10 @@
 // The DC operating point: the node voltages the array settles to.
 //
 // Linear model: the nodal equations G v = i_s are linear; one direct solve with KLU for small
-// arrays, or multigrid-preconditioned flexible CG (grid_preconditioner.h) to a relative residual
-// of 1e-12 from 4096 state nodes on (KLU's fill and work grow too fast on large grids). MOSFET model:
+// arrays, or from 4096 state nodes on the core's multigrid solver (multigrid_solver.h: aggregation
+// K-cycle preconditioning flexible CG, OpenMP) on G as a weighted grid Laplacian, to a relative
+// residual of 1e-12 (KLU's fill and work grow too fast on large grids: 4 s at 1024^2 for the
+// previous FCG with a V-cycle, 33 s under load). MOSFET model:
 // Newton's method on the nodal currents with KLU, started from the linear model's operating point, damped by
 // a step limit (0.5 V, as SPICE limits junction voltages) and a backtracking line search on ||I||_2 (Dennis &
 // Schnabel 1983, Numerical Methods for Unconstrained Optimization, §6.3). The symbolic analysis is done once,
@@ -16,8 +18,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "grid_preconditioner.h"
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/laplace_system.h"
+#include "hfgrid/core/multigrid_solver.h"
 #include "hfgrid/emulator/emulator.h"
 
 namespace hfgrid::emulator {
@@ -29,6 +32,71 @@ std::size_t uz(Index i) { return static_cast<std::size_t>(i); }
 /// From this many state nodes on, the linear DC point is solved by multigrid (O(N)) rather than
 /// KLU (whose fill on a 2-D grid grows as N log N and its work faster).
 constexpr Index kMultigridDcNodes = 4096;
+/// Relative residual ||i_s - G v|| / ||i_s|| of the multigrid DC solve.
+constexpr double kMultigridDcTol = 1e-12;
+
+/// The linear DC point of the anchored nodes by the core's multigrid: G (scaled by the largest
+/// diagonal to O(1) entries, so single precision represents it well) over the anchored nodes is a
+/// symmetric, diagonally dominant M-matrix on the grid stencil, i.e. a LaplaceSystem whose clamp
+/// terms are the ring channels and switches. Floating nodes are not unknowns (no conductance joins
+/// them to anchored nodes). `v` holds the floating nodes' voltages on entry and every node's on exit.
+void multigrid_dc(const Network& net, const std::vector<char>& anchored, const std::vector<double>& jac,
+                  const std::vector<double>& i_supply_amp, std::vector<double>& v) {
+  const Index ns = net.states();
+  LaplaceSystem sys;
+  sys.shape = net.shape();
+  sys.unknown_of_cell.assign(uz(net.shape().size()), -1);
+  std::vector<Index> unknown_of_state(uz(ns), -1);
+  for (Index s = 0; s < ns; ++s)
+    if (anchored[uz(s)]) {
+      unknown_of_state[uz(s)] = sys.unknowns();
+      sys.unknown_of_cell[uz(net.cell_of_state(s))] = sys.unknowns();
+      sys.cell_of_unknown.push_back(net.cell_of_state(s));  // ascending: states are in cell order
+    }
+  const Index nu = sys.unknowns();
+  if (nu == 0) return;
+  const auto& cp = net.col_ptr();
+  const auto& ri = net.row_idx();
+  double gmax = 0.0;
+  for (Index s = 0; s < ns; ++s)
+    for (std::int64_t k = cp[uz(s)]; k < cp[uz(s) + 1]; ++k)
+      if (ri[uz(k)] == s) gmax = std::max(gmax, -jac[uz(k)]);
+  if (!(gmax > 0.0)) throw Error("DC operating point: the nodal matrix has no positive diagonal");
+  // The CSC of G over the unknowns, written directly (the network's columns are sorted, and
+  // unknowns keep the states' order).
+  sys.a.resize(static_cast<int>(nu), static_cast<int>(nu));
+  sys.a.resizeNonZeros(static_cast<Eigen::Index>(net.nnz()));
+  sys.b.resize(nu);
+  int* outer = sys.a.outerIndexPtr();
+  int* inner = sys.a.innerIndexPtr();
+  double* val = sys.a.valuePtr();
+  int nz = 0;
+  for (Index s = 0; s < ns; ++s) {
+    const Index j = unknown_of_state[uz(s)];
+    if (j < 0) continue;
+    outer[j] = nz;
+    sys.b[j] = i_supply_amp[uz(s)] / gmax;
+    for (std::int64_t k = cp[uz(s)]; k < cp[uz(s) + 1]; ++k) {
+      const Index i = unknown_of_state[uz(ri[uz(k)])];
+      if (i < 0 || jac[uz(k)] == 0.0) continue;
+      inner[nz] = static_cast<int>(i);
+      val[nz] = -jac[uz(k)] / gmax;
+      ++nz;
+    }
+  }
+  outer[nu] = nz;
+  sys.a.resizeNonZeros(nz);
+  MultigridParams mp;
+  mp.tol = kMultigridDcTol;
+  MultigridSolver mg(mp);
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(nu);
+  const SolveReport rep = mg.solve(sys, u);
+  if (!rep)
+    throw Error("DC operating point: multigrid did not reach a relative residual of 1e-12 (" + rep.reason +
+                ")");
+  for (Index s = 0; s < ns; ++s)
+    if (unknown_of_state[uz(s)] >= 0) v[uz(s)] = u[unknown_of_state[uz(s)]];
+}
 
 /// KLU (Davis & Palamadai Natarajan 2010, ACM TOMS 37(3)) with 64-bit indices, RAII.
 class Klu {
@@ -123,27 +191,11 @@ std::vector<double> dc_operating_point(const Network& net, const std::vector<dou
     if (iterations) *iterations = 1;
     net.jacobian(v.data(), jac.data());
     if (ns >= std::min<Index>(p.krylov_min_nodes, kMultigridDcNodes)) {
-      // -J is a symmetric M-matrix on the grid stencil: flexible CG with the aggregation
-      // multigrid V-cycle of grid_preconditioner.h. Floating nodes become identity rows.
-      const auto& cp = net.col_ptr();
-      const auto& ri = net.row_idx();
-      std::vector<double> gv(uz(net.nnz()));
-      for (Index c = 0; c < ns; ++c)
-        for (std::int64_t k = cp[uz(c)]; k < cp[uz(c) + 1]; ++k) {
-          const Index r = ri[uz(k)];
-          gv[uz(k)] = (anchored[uz(r)] && anchored[uz(c)]) ? -jac[uz(k)] : 0.0;
-        }
-      detail::GridPreconditioner pc;
-      pc.build(net, gv, true);
-      pc.setup(1.0, 0.0);
       std::vector<double> x = v;
       for (Index s = 0; s < ns; ++s)
         if (anchored[uz(s)]) x[uz(s)] = 0.0;
       residual(x, f);  // supply currents into the anchored nodes with every anchored node at 0 V
-      for (Index s = 0; s < ns; ++s)
-        if (!anchored[uz(s)]) f[uz(s)] = v[uz(s)];
-      if (pc.solve(f.data(), v.data(), 1e-12, 500) < 0)
-        throw Error("DC operating point: multigrid-preconditioned CG did not reach 1e-12 in 500 iterations");
+      multigrid_dc(net, anchored, jac, f, v);
       return v;
     }
     residual(v, f);

@@ -1,11 +1,16 @@
 // The emulator: CVODE (BDF, Hindmarsh et al. 2005, ACM TOMS 31(3)) on C dv/dt = I(v), with KLU
-// on the analytic sparse Jacobian, or flexible GMRES preconditioned by grid_preconditioner.h.
+// on the analytic sparse Jacobian, or a Krylov method preconditioned by grid_preconditioner.h:
+// preconditioned CG for the linear model (its Newton matrix I + (gamma/C) G is symmetric
+// positive definite, the W-cycle a fixed SPD operator), flexible GMRES for the MOSFET model
+// (its Jacobian is not symmetric).
 #include "hfgrid/emulator/emulator.h"
 
 #include <cvode/cvode.h>
 #include <cvode/cvode_ls.h>
+#include <nvector/nvector_openmp.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_klu.h>
+#include <sunlinsol/sunlinsol_pcg.h>
 #include <sunlinsol/sunlinsol_spfgmr.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
@@ -17,8 +22,11 @@
 #include <limits>
 #include <string>
 
+#include "fast_vector_ops.h"
 #include "grid_preconditioner.h"
 #include "hfgrid/core/error.h"
+#include "linear_stencil.h"
+#include "parallel.h"
 #include "stencil_system.h"
 #include "sundials_handles.h"
 
@@ -31,6 +39,9 @@ namespace {
 std::size_t uz(Index i) { return static_cast<std::size_t>(i); }
 using Clock = std::chrono::steady_clock;
 constexpr double kBoltzmannJoulePerKelvin = 1.380649e-23;  // CODATA 2018 (exact)
+/// PCG iterations per linear solve before CVODE counts a convergence failure (SUNDIALS' default
+/// is 5; the W-cycle needs about 2.4 per Newton iteration on average at 1024^2).
+constexpr int kPcgMaxIterations = 50;
 }  // namespace
 
 struct Emulator::Impl {
@@ -59,6 +70,10 @@ struct Emulator::Impl {
   detail::GridPreconditioner pc;
   bool pc_built = false;
   std::vector<double> jac_scratch;
+  // Linear model on the Krylov path: the right-hand side and J v as a grid stencil.
+  detail::LinearStencil stencil;
+  bool use_stencil = false;
+  int threads = 1;  // OpenMP threads of the Krylov path's kernels and vectors
 
   std::exception_ptr callback_error;
 
@@ -70,6 +85,10 @@ struct Emulator::Impl {
     auto* self = static_cast<Impl*>(ud);
     try {
       double* out = N_VGetArrayPointer(ydot);
+      if (self->use_stencil) {
+        self->stencil.rhs(N_VGetArrayPointer(yv), out);
+        return 0;
+      }
       self->net->currents(N_VGetArrayPointer(yv), out);
       const double inv_c = 1.0 / self->net->c_node_farad();
       const Index n = self->ns();
@@ -99,6 +118,17 @@ struct Emulator::Impl {
       return -1;
     }
   }
+  /// J v = -G v / C for the linear model (exact, no difference quotient).
+  static int jtimes(N_Vector v, N_Vector jv, sunrealtype, N_Vector, N_Vector, void* ud, N_Vector) {
+    auto* self = static_cast<Impl*>(ud);
+    try {
+      self->stencil.jv(N_VGetArrayPointer(v), N_VGetArrayPointer(jv));
+      return 0;
+    } catch (...) {
+      self->callback_error = std::current_exception();
+      return -1;
+    }
+  }
   static int psetup(sunrealtype, N_Vector yv, N_Vector, sunbooleantype jok, sunbooleantype* jcur,
                     sunrealtype gamma, void* ud) {
     auto* self = static_cast<Impl*>(ud);
@@ -107,13 +137,17 @@ struct Emulator::Impl {
       const bool linear = nw.params().model == ChannelModel::Linear;
       // The linear model's G is constant: its hierarchy is built once per network. The MOSFET
       // model's is rebuilt from the symmetrised Jacobian whenever CVODE asks for a fresh one.
-      if (!self->pc_built || (!linear && !jok)) {
+      if (!self->pc_built && self->use_stencil) {
+        self->pc.build(nw, self->stencil.g_values(), self->threads);
+        self->pc_built = true;
+        *jcur = SUNTRUE;
+      } else if (!self->pc_built || (!linear && !jok)) {
         self->jac_scratch.resize(uz(nw.nnz()));
         nw.jacobian(N_VGetArrayPointer(yv), self->jac_scratch.data());
         const SparseMatrix g = detail::conductance_matrix(nw, self->jac_scratch.data(), !linear);
         if (g.nonZeros() != nw.nnz()) return -1;
         std::vector<double> gv(g.valuePtr(), g.valuePtr() + g.nonZeros());
-        self->pc.build(nw, gv, true);
+        self->pc.build(nw, gv, self->threads);
         self->pc_built = true;
         *jcur = SUNTRUE;
       } else {
@@ -168,6 +202,7 @@ struct Emulator::Impl {
   void build_integrator(const std::vector<double>& v, bool same_states) {
     const Index n = ns();
     if (n == 0) {
+      use_stencil = false;
       harvest_stats();
       cvode.reset();
       ls.reset();
@@ -179,6 +214,7 @@ struct Emulator::Impl {
     }
     if (same_states && cvode) {
       harvest_stats();
+      if (use_stencil) stencil.build(*net, threads);  // new conductances, same pattern
       std::memcpy(yd(), v.data(), uz(n) * sizeof(double));
       cv(CVodeReInit(cvode.get(), t, y.get()), "CVodeReInit");
       base.reinits += 1;
@@ -190,19 +226,31 @@ struct Emulator::Impl {
     if (cvode) base.reinits += 1;
     cvode.reset();
     pc_built = false;
+    const bool want_krylov =
+        params.linear_solver == EmulatorParams::LinearSolver::Krylov ||
+        (params.linear_solver == EmulatorParams::LinearSolver::Auto && n >= params.krylov_min_nodes);
+    const bool linear = net->params().model == ChannelModel::Linear;
+    threads = !want_krylov ? 1 : params.threads > 0 ? params.threads : detail::auto_threads(n);
+    use_stencil = want_krylov && linear;
+    if (use_stencil) stencil.build(*net, threads);
     // context -> vectors -> integrator -> sparse matrix -> linear solver -> Jacobian
     if (!ctx) ctx = detail::make_context();
-    y = detail::Vector(detail::check_ptr(N_VNew_Serial(n, ctx.get()), "N_VNew_Serial"));
-    work = detail::Vector(detail::check_ptr(N_VNew_Serial(n, ctx.get()), "N_VNew_Serial"));
+    auto new_vector = [&]() {
+      // OpenMP vectors for CVODE's own vector operations on large arrays (memory-bound sums,
+      // norms and linear combinations are a third of a step's time at 1024^2).
+      return threads > 1
+                 ? detail::Vector(detail::check_ptr(N_VNew_OpenMP(n, threads, ctx.get()), "N_VNew_OpenMP"))
+                 : detail::Vector(detail::check_ptr(N_VNew_Serial(n, ctx.get()), "N_VNew_Serial"));
+    };
+    y = new_vector();
+    work = new_vector();
+    detail::install_fast_reductions(y.get());
     std::memcpy(yd(), v.data(), uz(n) * sizeof(double));
     cvode = detail::CvodeMem(detail::check_ptr(CVodeCreate(CV_BDF, ctx.get()), "CVodeCreate"));
     cv(CVodeInit(cvode.get(), &Impl::rhs, t, y.get()), "CVodeInit");
     cv(CVodeSStolerances(cvode.get(), params.rtol, params.atol_volt), "CVodeSStolerances");
     cv(CVodeSetUserData(cvode.get(), this), "CVodeSetUserData");
     cv(CVodeSetMaxNumSteps(cvode.get(), -1), "CVodeSetMaxNumSteps");  // no limit: t_max caps the run
-    const bool want_krylov =
-        params.linear_solver == EmulatorParams::LinearSolver::Krylov ||
-        (params.linear_solver == EmulatorParams::LinearSolver::Auto && n >= params.krylov_min_nodes);
     if (!want_krylov) {
       detail::Matrix na(
           detail::check_ptr(SUNSparseMatrix(n, n, net->nnz(), CSC_MAT, ctx.get()), "SUNSparseMatrix"));
@@ -221,6 +269,17 @@ struct Emulator::Impl {
       cv(CVodeSetLinearSolver(cvode.get(), ls.get(), a.get()), "CVodeSetLinearSolver");
       cv(CVodeSetJacFn(cvode.get(), &Impl::jac), "CVodeSetJacFn");
       krylov = false;
+    } else if (linear) {
+      // I - gamma J = I + (gamma / C) G is SPD (G a symmetric M-matrix, one C for every node), and
+      // so is the W-cycle: plain CG. CVODE hands PCG its error weights as the residual scaling
+      // (a norm only; CG itself runs on the unscaled system).
+      a.reset();
+      ls = detail::LinearSolver(detail::check_ptr(
+          SUNLinSol_PCG(y.get(), SUN_PREC_LEFT, kPcgMaxIterations, ctx.get()), "SUNLinSol_PCG"));
+      cv(CVodeSetLinearSolver(cvode.get(), ls.get(), nullptr), "CVodeSetLinearSolver");
+      cv(CVodeSetPreconditioner(cvode.get(), &Impl::psetup, &Impl::psolve), "CVodeSetPreconditioner");
+      cv(CVodeSetJacTimes(cvode.get(), nullptr, &Impl::jtimes), "CVodeSetJacTimes");
+      krylov = true;
     } else {
       a.reset();
       ls = detail::LinearSolver(
@@ -264,11 +323,7 @@ struct Emulator::Impl {
     base.dc_s += std::chrono::duration<double>(Clock::now() - t0).count();
   }
 
-  double max_err(const double* v) const {
-    double m = 0.0;
-    for (Index s = 0; s < ns(); ++s) m = std::max(m, std::fabs(v[s] - dc_state[uz(s)]));
-    return m;
-  }
+  double max_err(const double* v) const { return detail::max_abs_diff(v, dc_state.data(), ns(), threads); }
   double l2_err(const double* v) const {
     double s2 = 0.0;
     for (Index s = 0; s < ns(); ++s) {

@@ -2,46 +2,95 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "hfgrid/core/error.h"
+#include "parallel.h"
 
 namespace hfgrid::emulator::detail {
 
 namespace {
 std::size_t uz(Index i) { return static_cast<std::size_t>(i); }
-constexpr Index kCoarsestCells = 512;
-
-void make_neighbours(const GridShape& s, int dirs, std::vector<Index>& nbr) {
-  nbr.assign(uz(s.size() * dirs), -1);
-  for (Index i = 0; i < s.size(); ++i)
-    for (int a = 0; a < s.dims(); ++a)
-      for (int d = 0; d < 2; ++d) {
-        const Index j = s.neighbor(i, a, d == 0 ? +1 : -1);
-        nbr[uz(i * dirs + 2 * a + d)] = j;  // -1 (none) and i (self) are fixed up by the caller
-      }
-}
+/// Coarsening stops at this many cells (dense Cholesky; the W-cycle visits it 2^(levels-1) times).
+constexpr Index kCoarsestCells = 64;
+/// Levels with fewer cells run on one thread (a parallel region would cost more than it saves).
+constexpr Index kParallelLevelCells = 65536;
+/// Iterations of the next level's cycle per coarse solve: 2 is the W-cycle.
+constexpr int kCoarseIterations = 2;
+constexpr Index kNone = -1;
 }  // namespace
 
-void GridPreconditioner::build(const Network& net, const std::vector<double>& g, bool /*symmetric*/) {
+bool GridPreconditioner::parallel(const Level& l) const {
+  return threads_ > 1 && l.cells >= kParallelLevelCells;
+}
+
+void GridPreconditioner::init_geometry(Level& l, int n, const std::array<Index, kMaxDims>& e,
+                                       const std::array<bool, kMaxDims>& per) {
+  l.n = n;
+  l.e = e;
+  l.per = per;
+  Index size = 1;
+  for (int a = 0; a < n; ++a) {
+    l.s[uz(a)] = size;
+    size *= e[uz(a)];
+  }
+  l.cells = size;
+  l.e0 = e[0];
+  l.lines = size / l.e0;
+  l.red_black = true;
+  for (int a = 0; a < n; ++a)
+    if (per[uz(a)] && e[uz(a)] > 2 && e[uz(a)] % 2 == 1) l.red_black = false;  // the wrap joins one colour
+  const std::size_t na = uz(std::max(n - 1, 0));
+  l.lp.assign(uz(l.lines) * na, kNone);
+  l.lm.assign(uz(l.lines) * na, kNone);
+  l.lpar.assign(uz(l.lines), 0);
+  for (Index L = 0; L < l.lines; ++L) {
+    const Index base = L * l.e0;
+    Index parity = 0;
+    for (int a = 1; a < n; ++a) {
+      const Index ea = e[uz(a)], sa = l.s[uz(a)], xa = (base / sa) % ea;
+      parity += xa;
+      Index plus = kNone, minus = kNone;
+      if (ea > 1) {
+        if (xa + 1 < ea)
+          plus = base + sa;
+        else if (per[uz(a)])
+          plus = base - (ea - 1) * sa;
+        if (xa >= 1)
+          minus = base - sa;
+        else if (per[uz(a)])
+          minus = base + (ea - 1) * sa;
+      }
+      l.lp[uz(L) * na + uz(a - 1)] = plus;
+      l.lm[uz(L) * na + uz(a - 1)] = minus;
+    }
+    l.lpar[uz(L)] = static_cast<std::uint8_t>(parity & 1);
+  }
+  l.w.assign(uz(n), std::vector<float>(uz(l.cells), 0.0f));
+  l.clamp.assign(uz(l.cells), 0.0f);
+  l.mass.assign(uz(l.cells), 0.0f);
+}
+
+void GridPreconditioner::build(const Network& net, const std::vector<double>& g, int threads) {
   lv_.clear();
+  threads_ = std::max(threads, 1);
   const GridShape& shape = net.shape();
-  const int dirs = 2 * shape.dims();
+  const int n = shape.dims();
+  std::array<Index, kMaxDims> e{};
+  std::array<bool, kMaxDims> per{};
+  for (int a = 0; a < n; ++a) e[uz(a)] = shape.extent(a), per[uz(a)] = shape.periodic(a);
   Level f;
-  f.shape = shape;
-  f.dirs = dirs;
-  make_neighbours(shape, dirs, f.nbr);
-  const Index cells = shape.size();
-  f.w.assign(uz(cells * dirs), 0.0);
-  f.clamp.assign(uz(cells), 0.0);
-  f.mass.assign(uz(cells), 0.0);
-  cell_of_state_.resize(uz(net.states()));
-  state_of_cell_ = net.state_of_cell();
+  init_geometry(f, n, e, per);
   const auto& cp = net.col_ptr();
   const auto& ri = net.row_idx();
-  for (Index s = 0; s < net.states(); ++s) {
+  const Index ns = net.states();
+  cell_of_state_.resize(uz(ns));
+  identity_map_ = ns == f.cells;
+  for (Index s = 0; s < ns; ++s) {
     const Index c = net.cell_of_state(s);
     cell_of_state_[uz(s)] = c;
-    f.mass[uz(c)] = 1.0;
+    identity_map_ = identity_map_ && c == s;
+    f.mass[uz(c)] = 1.0f;
     double diag = 0.0, off = 0.0;
     for (std::int64_t k = cp[uz(s)]; k < cp[uz(s) + 1]; ++k) {
       const Index r = ri[uz(k)];
@@ -49,84 +98,91 @@ void GridPreconditioner::build(const Network& net, const std::vector<double>& g,
         diag = g[uz(k)];
         continue;
       }
-      // The entry couples cell c and cell_of_state(r): find the direction(s) that reach it.
-      const Index rc = net.cell_of_state(r);
-      int hits = 0;
-      for (int d = 0; d < dirs; ++d) hits += f.nbr[uz(c * dirs + d)] == rc;
-      const double w = std::max(0.0, -g[uz(k)]);
-      for (int d = 0; d < dirs; ++d)
-        if (f.nbr[uz(c * dirs + d)] == rc) f.w[uz(c * dirs + d)] = w / hits;
-      off += w;
+      const double wv = std::max(0.0, -g[uz(k)]);
+      off += wv;
+      // Column s of the symmetric G is row s: the entry is the link to cell_of_state(r), stored at
+      // the lower end as its +1 link (both halves at each end for a periodic axis of extent 2).
+      const Index delta = net.cell_of_state(r) - c;
+      bool matched = false;
+      for (int a = 0; a < n && !matched; ++a) {
+        const Index ea = e[uz(a)], sa = f.s[uz(a)], xa = (c / sa) % ea;
+        const Index none = shape.size();  // equals no cell difference
+        const Index plus = xa + 1 < ea ? sa : (per[uz(a)] && ea > 1 ? -(ea - 1) * sa : none);
+        const Index minus = xa >= 1 ? -sa : (per[uz(a)] && ea > 1 ? (ea - 1) * sa : none);
+        if (delta == plus) {
+          f.w[uz(a)][uz(c)] = static_cast<float>(wv / (plus == minus ? 2.0 : 1.0));
+          matched = true;
+        } else if (delta == minus) {
+          matched = true;
+        }
+      }
+      if (!matched) throw Error("multigrid preconditioner: the conductance matrix links non-neighbours");
     }
-    f.clamp[uz(c)] = std::max(0.0, diag - off);
+    f.clamp[uz(c)] = static_cast<float>(std::max(0.0, diag - off));
   }
-  // Links to cells that are not state nodes carry nothing (those cells stay at 0).
-  for (Index c = 0; c < cells; ++c)
-    for (int d = 0; d < dirs; ++d) {
-      const Index j = f.nbr[uz(c * dirs + d)];
-      if (j < 0 || f.mass[uz(c)] == 0.0 || f.mass[uz(j)] == 0.0) f.w[uz(c * dirs + d)] = 0.0;
-    }
   finish_level(f);
   lv_.push_back(std::move(f));
-  while (lv_.back().shape.size() > kCoarsestCells) {
+  while (lv_.back().cells > kCoarsestCells) {
     Level c;
     coarsen(lv_.back(), c);
-    if (c.shape.size() == lv_.back().shape.size()) break;
+    if (c.cells == lv_.back().cells) break;
     finish_level(c);
     lv_.push_back(std::move(c));
-  }
-  for (auto& l : lv_) {
-    l.diag.assign(uz(l.shape.size()), 1.0);
-    l.x.assign(uz(l.shape.size()), 0.0);
-    l.b.assign(uz(l.shape.size()), 0.0);
-    l.r.assign(uz(l.shape.size()), 0.0);
   }
 }
 
 void GridPreconditioner::finish_level(Level& l) {
-  // Missing neighbours (-1) and self-loops point at the cell itself with weight 0, so the
-  // kernels need no branch.
-  for (Index i = 0; i < l.shape.size(); ++i)
-    for (int d = 0; d < l.dirs; ++d) {
-      Index& j = l.nbr[uz(i * l.dirs + d)];
-      if (j < 0 || j == i) {
-        j = i;
-        l.w[uz(i * l.dirs + d)] = 0.0;
+  l.gdiag.assign(uz(l.cells), 0.0f);
+  const std::size_t na = uz(std::max(l.n - 1, 0));
+  for (Index L = 0; L < l.lines; ++L) {
+    const Index base = L * l.e0;
+    for (Index i = 0; i < l.e0; ++i) {
+      const Index c = base + i;
+      double s = l.clamp[uz(c)];
+      s += l.w[0][uz(c)] + l.w[0][uz(i > 0 ? c - 1 : base + l.e0 - 1)];  // non-periodic ends carry 0
+      for (int a = 1; a < l.n; ++a) {
+        const Index mb = l.lm[uz(L) * na + uz(a - 1)];
+        s += l.w[uz(a)][uz(c)] + (mb == kNone ? 0.0f : l.w[uz(a)][uz(mb + i)]);
       }
+      l.gdiag[uz(c)] = static_cast<float>(s);
     }
+  }
+  l.zeros.assign(uz(l.e0), 0.0f);
+  for (auto* v : {&l.d, &l.dinv, &l.x, &l.b, &l.r, &l.xs, &l.bs}) v->assign(uz(l.cells), 0.0f);
 }
 
-void GridPreconditioner::coarsen(const Level& f, Level& c) {
-  std::vector<Index> ext;
-  for (int a = 0; a < f.shape.dims(); ++a) ext.push_back((f.shape.extent(a) + 1) / 2);
-  c.shape = GridShape(ext, f.shape.periodic_axes());
-  c.dirs = f.dirs;
-  make_neighbours(c.shape, c.dirs, c.nbr);
-  const Index cc = c.shape.size();
-  c.w.assign(uz(cc * c.dirs), 0.0);
-  c.clamp.assign(uz(cc), 0.0);
-  c.mass.assign(uz(cc), 0.0);
-  Level& fm = const_cast<Level&>(f);
-  fm.parent.resize(uz(f.shape.size()));
-  for (Index i = 0; i < f.shape.size(); ++i) {
-    const Coord x = f.shape.coord(i);
-    Coord p(x.size());
-    for (std::size_t a = 0; a < x.size(); ++a) p[a] = x[a] / 2;
-    fm.parent[uz(i)] = c.shape.index(p);
+void GridPreconditioner::coarsen(Level& f, Level& c) {
+  std::array<Index, kMaxDims> e{};
+  for (int a = 0; a < f.n; ++a) e[uz(a)] = (f.e[uz(a)] + 1) / 2;
+  init_geometry(c, f.n, e, f.per);
+  f.parent_base.assign(uz(f.lines), 0);
+  std::vector<Index> count(uz(c.lines) + 1, 0);
+  for (Index L = 0; L < f.lines; ++L) {
+    const Index base = L * f.e0;
+    Index pb = 0;
+    for (int a = 1; a < f.n; ++a) pb += ((base / f.s[uz(a)]) % f.e[uz(a)]) / 2 * c.s[uz(a)];
+    f.parent_base[uz(L)] = pb;
+    count[uz(pb / c.e0) + 1] += 1;
   }
-  for (Index i = 0; i < f.shape.size(); ++i) {
-    const Index pi = f.parent[uz(i)];
-    c.clamp[uz(pi)] += f.clamp[uz(i)];
-    c.mass[uz(pi)] += f.mass[uz(i)];
-    for (int d = 0; d < f.dirs; ++d) {
-      const double w = f.w[uz(i * f.dirs + d)];
-      if (w == 0.0) continue;
-      const Index pj = f.parent[uz(f.nbr[uz(i * f.dirs + d)])];  // w > 0: a real neighbour
-      if (pj == pi) continue;                                    // inside one box
-      if (c.nbr[uz(pi * c.dirs + d)] == pj) {  // (coarse nbr not yet fixed up: -1 never equals pj)
-        c.w[uz(pi * c.dirs + d)] += w;
-      } else {  // the other direction reaches it (a periodic coarse axis of extent 2)
-        c.w[uz(pi * c.dirs + (d ^ 1))] += w;
+  c.child_begin.assign(uz(c.lines) + 1, 0);
+  for (Index L = 0; L < c.lines; ++L) c.child_begin[uz(L) + 1] = c.child_begin[uz(L)] + count[uz(L) + 1];
+  c.child_lines.assign(uz(f.lines), 0);
+  std::vector<Index> fill(c.child_begin.begin(), c.child_begin.end() - 1);
+  for (Index L = 0; L < f.lines; ++L) c.child_lines[uz(fill[uz(f.parent_base[uz(L)] / c.e0)]++)] = L;
+  for (Index L = 0; L < f.lines; ++L) {
+    const Index base = L * f.e0;
+    for (Index i = 0; i < f.e0; ++i) {
+      const Index fc = base + i, pc = f.parent_base[uz(L)] + i / 2;
+      c.clamp[uz(pc)] += f.clamp[uz(fc)];
+      c.mass[uz(pc)] += f.mass[uz(fc)];
+      for (int a = 0; a < f.n; ++a) {
+        const float wv = f.w[uz(a)][uz(fc)];
+        if (wv == 0.0f) continue;
+        // The +1 neighbour along a (wrapping: wv > 0 means it exists); inside the box when both
+        // coordinates halve to the same coarse coordinate.
+        const Index ea = f.e[uz(a)], xa = (fc / f.s[uz(a)]) % ea, xn = (xa + 1) % ea;
+        if (xa / 2 == xn / 2) continue;
+        c.w[uz(a)][uz(pc)] += wv;  // the coarse +1 link of the parent (or its wrap)
       }
     }
   }
@@ -135,148 +191,191 @@ void GridPreconditioner::coarsen(const Level& f, Level& c) {
 void GridPreconditioner::setup(double alpha, double mass_scale) {
   alpha_ = alpha;
   for (auto& l : lv_) {
-    for (Index i = 0; i < l.shape.size(); ++i) {
-      double s = l.clamp[uz(i)];
-      for (int d = 0; d < l.dirs; ++d) s += l.w[uz(i * l.dirs + d)];
-      const double dg = mass_scale * l.mass[uz(i)] + alpha * s;
-      l.diag[uz(i)] = dg > 0.0 ? dg : 1.0;
-    }
+    const bool par = parallel(l);
+    for_range(l.cells, threads_, par, [&](Index i) {
+      const double dg = mass_scale * l.mass[uz(i)] + alpha * l.gdiag[uz(i)];
+      l.d[uz(i)] = static_cast<float>(dg > 0.0 ? dg : 1.0);  // a cell that is not a state node
+      l.dinv[uz(i)] = 1.0f / l.d[uz(i)];
+    });
   }
+  // The coarsest level's matrix, assembled from its stencil.
   Level& c = lv_.back();
-  const Index n = c.shape.size();
+  const Index n = c.cells;
   Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n, n);
   for (Index i = 0; i < n; ++i) {
-    m(i, i) = c.diag[uz(i)];
-    for (int d = 0; d < c.dirs; ++d) {
-      const Index j = c.nbr[uz(i * c.dirs + d)];
-      if (j != i) m(i, j) -= alpha * c.w[uz(i * c.dirs + d)];
+    m(i, i) += c.d[uz(i)];
+    for (int a = 0; a < c.n; ++a) {
+      const double wv = c.w[uz(a)][uz(i)];
+      if (wv == 0.0) continue;
+      const Index ea = c.e[uz(a)], sa = c.s[uz(a)], xa = (i / sa) % ea;
+      const Index j = i + ((xa + 1) % ea - xa) * sa;
+      m(i, j) -= alpha * wv;
+      m(j, i) -= alpha * wv;
     }
   }
-  m = 0.5 * (m + m.transpose()).eval();
   coarsest_.compute(m);
   if (coarsest_.info() != Eigen::Success)
     throw Error("multigrid preconditioner: coarsest level is not positive definite");
+  coarsest_rhs_.resize(n);
 }
 
-void GridPreconditioner::smooth(Level& l, bool forward) {
-  const Index n = l.shape.size();
-  const int dirs = l.dirs;
-  const double a = alpha_;
-  auto relax = [&](Index i) {
-    double s = l.b[uz(i)];
-    const Index* nb = &l.nbr[uz(i * dirs)];
-    const double* w = &l.w[uz(i * dirs)];
-    double t = 0.0;
-    for (int d = 0; d < dirs; ++d) t += w[d] * l.x[uz(nb[d])];
-    l.x[uz(i)] = (s + a * t) / l.diag[uz(i)];
+void GridPreconditioner::relax(Level& l, int colour) {
+  const std::size_t na = uz(std::max(l.n - 1, 0));
+  const float a = static_cast<float>(alpha_);
+  float* x = l.x.data();
+  const float* b = l.b.data();
+  const float* dinv = l.dinv.data();
+  const float* w0 = l.w[0].data();
+  const Index e0 = l.e0;
+  auto line = [&](Index L, Index start, Index step, bool reverse) {
+    const Index base = L * e0;
+    std::array<const float*, kMaxDims> xp{}, xm{}, wp{}, wm{};
+    for (int ax = 1; ax < l.n; ++ax) {
+      const Index pb = l.lp[uz(L) * na + uz(ax - 1)], mb = l.lm[uz(L) * na + uz(ax - 1)];
+      xp[uz(ax)] = x + (pb == kNone ? base : pb);  // a missing + neighbour has weight 0
+      wp[uz(ax)] = l.w[uz(ax)].data() + base;
+      xm[uz(ax)] = x + (mb == kNone ? base : mb);
+      wm[uz(ax)] = mb == kNone ? l.zeros.data() : l.w[uz(ax)].data() + mb;
+    }
+    auto update = [&](Index i) {
+      const Index c = base + i;
+      const Index right = i + 1 < e0 ? c + 1 : base, left = i > 0 ? c - 1 : base + e0 - 1;
+      float t = w0[c] * x[right] + w0[left] * x[left];  // non-periodic ends carry weight 0
+      for (int ax = 1; ax < l.n; ++ax) t += wp[uz(ax)][i] * xp[uz(ax)][i] + wm[uz(ax)][i] * xm[uz(ax)][i];
+      x[c] = (b[c] + a * t) * dinv[c];
+    };
+    if (reverse)
+      for (Index i = e0 - 1 - start; i >= 0; i -= step) update(i);
+    else
+      for (Index i = start; i < e0; i += step) update(i);
   };
-  if (forward)
-    for (Index i = 0; i < n; ++i) relax(i);
-  else
-    for (Index i = n - 1; i >= 0; --i) relax(i);
-}
-
-void GridPreconditioner::residual(Level& l) {
-  const Index n = l.shape.size();
-  const int dirs = l.dirs;
-  for (Index i = 0; i < n; ++i) {
-    double s = l.diag[uz(i)] * l.x[uz(i)];
-    const Index* nb = &l.nbr[uz(i * dirs)];
-    const double* w = &l.w[uz(i * dirs)];
-    double t = 0.0;
-    for (int d = 0; d < dirs; ++d) t += w[d] * l.x[uz(nb[d])];
-    l.r[uz(i)] = l.b[uz(i)] - (s - alpha_ * t);
+  if (colour >= 0) {
+    const bool par = parallel(l);
+    for_range(l.lines, threads_, par, [&](Index L) { line(L, (colour ^ l.lpar[uz(L)]) & 1, 2, false); });
+  } else if (colour == -1) {
+    for (Index L = 0; L < l.lines; ++L) line(L, 0, 1, false);
+  } else {
+    for (Index L = l.lines - 1; L >= 0; --L) line(L, 0, 1, true);
   }
 }
 
-void GridPreconditioner::vcycle(std::size_t k) {
+void GridPreconditioner::residual(Level& l, int colour) {
+  const std::size_t na = uz(std::max(l.n - 1, 0));
+  const float a = static_cast<float>(alpha_);
+  const float* x = l.x.data();
+  const float* b = l.b.data();
+  const float* d = l.d.data();
+  const float* w0 = l.w[0].data();
+  float* r = l.r.data();
+  const Index e0 = l.e0;
+  const bool par = parallel(l);
+  for_range(l.lines, threads_, par, [&](Index L) {
+    const Index base = L * e0;
+    std::array<const float*, kMaxDims> xp{}, xm{}, wp{}, wm{};
+    for (int ax = 1; ax < l.n; ++ax) {
+      const Index pb = l.lp[uz(L) * na + uz(ax - 1)], mb = l.lm[uz(L) * na + uz(ax - 1)];
+      xp[uz(ax)] = x + (pb == kNone ? base : pb);
+      wp[uz(ax)] = l.w[uz(ax)].data() + base;
+      xm[uz(ax)] = x + (mb == kNone ? base : mb);
+      wm[uz(ax)] = mb == kNone ? l.zeros.data() : l.w[uz(ax)].data() + mb;
+    }
+    Index start = 0, step = 1;
+    if (colour >= 0) {
+      // Only cells of `colour`: the other colour was relaxed last, its residual is 0.
+      start = (colour ^ l.lpar[uz(L)]) & 1;
+      step = 2;
+      for (Index i = 1 - start; i < e0; i += 2) r[base + i] = 0.0f;
+    }
+    for (Index i = start; i < e0; i += step) {
+      const Index c = base + i;
+      const Index right = i + 1 < e0 ? c + 1 : base, left = i > 0 ? c - 1 : base + e0 - 1;
+      float t = w0[c] * x[right] + w0[left] * x[left];
+      for (int ax = 1; ax < l.n; ++ax) t += wp[uz(ax)][i] * xp[uz(ax)][i] + wm[uz(ax)][i] * xm[uz(ax)][i];
+      r[c] = b[c] - (d[c] * x[c] - a * t);
+    }
+  });
+}
+
+void GridPreconditioner::cycle(std::size_t k) {
   Level& l = lv_[k];
   if (k + 1 == lv_.size()) {
-    const Index n = l.shape.size();
-    const Eigen::VectorXd x = coarsest_.solve(Eigen::Map<const Eigen::VectorXd>(l.b.data(), n));
-    std::copy(x.data(), x.data() + n, l.x.begin());
+    for (Index i = 0; i < l.cells; ++i) coarsest_rhs_[i] = l.b[uz(i)];
+    const Eigen::VectorXd x = coarsest_.solve(coarsest_rhs_);
+    for (Index i = 0; i < l.cells; ++i) l.x[uz(i)] = static_cast<float>(x[i]);
     return;
   }
-  std::fill(l.x.begin(), l.x.end(), 0.0);
-  smooth(l, true);  // forward Gauss-Seidel before, backward after: a symmetric cycle
-  residual(l);
+  const bool par = parallel(l);
+  // Pre-smoothing from x = 0: red (whose neighbours are all black, still 0: x = b / d) then black.
+  if (l.red_black) {
+    const float* b = l.b.data();
+    const float* dinv = l.dinv.data();
+    float* x = l.x.data();
+    const Index e0 = l.e0;
+    for_range(l.lines, threads_, par, [&](Index L) {
+      const Index base = L * e0;
+      for (Index i = l.lpar[uz(L)] & 1; i < e0; i += 2) x[base + i] = b[base + i] * dinv[base + i];
+    });
+    relax(l, 1);
+    residual(l, 0);  // black was relaxed last: its residual is 0
+  } else {
+    std::fill(l.x.begin(), l.x.end(), 0.0f);
+    relax(l, -1);
+    residual(l, -1);
+  }
   Level& c = lv_[k + 1];
-  std::fill(c.b.begin(), c.b.end(), 0.0);
-  for (Index i = 0; i < l.shape.size(); ++i) c.b[uz(l.parent[uz(i)])] += l.r[uz(i)];
-  vcycle(k + 1);
-  // Energy-minimising scale of the coarse correction e = P x_c: s = (x_c . b_c) / (x_c . A_c x_c).
-  double num = 0.0, den = 0.0;
-  {
-    const Index n = c.shape.size();
-    for (Index i = 0; i < n; ++i) {
-      double ax = c.diag[uz(i)] * c.x[uz(i)];
-      for (int d = 0; d < c.dirs; ++d) {
-        ax -= alpha_ * c.w[uz(i * c.dirs + d)] * c.x[uz(c.nbr[uz(i * c.dirs + d)])];
+  {  // restriction: the sum of the fine residuals over each box
+    const bool cpar = parallel(c);
+    const Index fe0 = l.e0, ce0 = c.e0;
+    for_range(c.lines, threads_, cpar, [&](Index L) {
+      float* cb = c.b.data() + L * ce0;
+      std::fill(cb, cb + ce0, 0.0f);
+      for (Index q = c.child_begin[uz(L)]; q < c.child_begin[uz(L) + 1]; ++q) {
+        const float* fr = l.r.data() + c.child_lines[uz(q)] * fe0;
+        for (Index i = 0; i < fe0; ++i) cb[i / 2] += fr[i];
       }
-      num += c.x[uz(i)] * c.b[uz(i)];
-      den += c.x[uz(i)] * ax;
-    }
+    });
   }
-  const double s = den > 0.0 ? std::clamp(num / den, 0.0, 3.0) : 1.0;
-  for (Index i = 0; i < l.shape.size(); ++i) l.x[uz(i)] += s * c.x[uz(l.parent[uz(i)])];
-  smooth(l, false);
-}
-
-void GridPreconditioner::apply_operator(const double* x, double* y) const {
-  const Level& l = lv_.front();
-  for (std::size_t s = 0; s < cell_of_state_.size(); ++s) {
-    const Index i = cell_of_state_[s];
-    const Index* nb = &l.nbr[uz(i * l.dirs)];
-    const double* w = &l.w[uz(i * l.dirs)];
-    double t = 0.0;
-    for (int d = 0; d < l.dirs; ++d) {
-      const Index sj = state_of_cell_[uz(nb[d])];
-      if (sj >= 0) t += w[d] * x[sj];
-    }
-    y[s] = l.diag[uz(i)] * x[s] - alpha_ * t;
+  cycle(k + 1);
+  const bool exact = k + 2 == lv_.size();  // the next level is the dense solve
+  for (int it = 1; it < kCoarseIterations && !exact; ++it) {
+    // x_c += B_c (b_c - A_c x_c): one more iteration of the coarse cycle.
+    c.xs = c.x;
+    c.bs = c.b;
+    residual(c, -1);
+    std::swap(c.b, c.r);
+    cycle(k + 1);
+    const bool cpar = parallel(c);
+    for_range(c.cells, threads_, cpar, [&](Index i) { c.x[uz(i)] += c.xs[uz(i)]; });
+    std::swap(c.b, c.bs);
   }
-}
-
-int GridPreconditioner::solve(const double* b, double* x, double rel_tol, int max_iter) {
-  // Flexible CG (Notay 2000, SIAM J. Sci. Comput. 22, FCG(1)) with the V-cycle, from x = 0.
-  const std::size_t n = cell_of_state_.size();
-  std::vector<double> r(b, b + n), z(n), p(n), q(n), r_old(n);
-  std::fill(x, x + n, 0.0);
-  auto dot = [&](const std::vector<double>& u, const std::vector<double>& v) {
-    double s = 0.0;
-    for (std::size_t i = 0; i < n; ++i) s += u[i] * v[i];
-    return s;
-  };
-  const double bnorm = std::sqrt(dot(r, r));
-  if (bnorm == 0.0) return 0;
-  double rz_old = 0.0;
-  for (int it = 1; it <= max_iter; ++it) {
-    apply(r.data(), z.data());
-    const double rz = dot(r, z);
-    if (it == 1) {
-      p = z;
-    } else {
-      double zdr = 0.0;
-      for (std::size_t i = 0; i < n; ++i) zdr += z[i] * (r[i] - r_old[i]);
-      const double beta = zdr / rz_old;
-      for (std::size_t i = 0; i < n; ++i) p[i] = z[i] + beta * p[i];
-    }
-    apply_operator(p.data(), q.data());
-    const double a = rz / dot(p, q);
-    r_old = r;
-    for (std::size_t i = 0; i < n; ++i) x[i] += a * p[i], r[i] -= a * q[i];
-    rz_old = rz;
-    if (std::sqrt(dot(r, r)) <= rel_tol * bnorm) return it;
+  {  // prolongation: x += P x_c
+    const Index e0 = l.e0;
+    for_range(l.lines, threads_, par, [&](Index L) {
+      const float* cx = c.x.data() + l.parent_base[uz(L)];
+      float* x = l.x.data() + L * e0;
+      for (Index i = 0; i < e0; ++i) x[i] += cx[i / 2];
+    });
   }
-  return -1;
+  if (l.red_black) {
+    relax(l, 1);  // black, then red: the reverse order of the pre-smoothing
+    relax(l, 0);
+  } else {
+    relax(l, -2);
+  }
 }
 
 void GridPreconditioner::apply(const double* r, double* z) {
   Level& f = lv_.front();
-  std::fill(f.b.begin(), f.b.end(), 0.0);
-  for (std::size_t s = 0; s < cell_of_state_.size(); ++s) f.b[uz(cell_of_state_[s])] = r[s];
-  vcycle(0);
-  for (std::size_t s = 0; s < cell_of_state_.size(); ++s) z[s] = f.x[uz(cell_of_state_[s])];
+  const Index ns = static_cast<Index>(cell_of_state_.size());
+  const bool par = parallel(f);
+  if (identity_map_) {
+    for_range(ns, threads_, par, [&](Index s) { f.b[uz(s)] = static_cast<float>(r[s]); });
+  } else {
+    std::fill(f.b.begin(), f.b.end(), 0.0f);
+    for (Index s = 0; s < ns; ++s) f.b[uz(cell_of_state_[uz(s)])] = static_cast<float>(r[s]);
+  }
+  cycle(0);
+  for_range(ns, threads_, par, [&](Index s) { z[s] = f.x[uz(cell_of_state_[uz(s)])]; });
 }
 
 }  // namespace hfgrid::emulator::detail

@@ -93,6 +93,7 @@ Network::Network(const Grid& grid, const EmulatorParams& params, double w_um, do
   }
   gmin_count_.assign(uz(states()), 0.0);
   const int n = shape_.dims();
+  channels_.reserve(uz(grid.size() * n) + uz(2 * grid.size() / std::max<Index>(shape_.extent(0), 1)));
   for (Index c = 0; c < grid.size(); ++c) {
     for (int a = 0; a < n; ++a) {
       const std::uint64_t base =
@@ -154,26 +155,27 @@ void Network::add_channel(Index cell_a, Index cell_b, double dvt_volt) {
 
 void Network::build_pattern() {
   const Index ns = states();
-  std::vector<std::vector<Index>> cols(uz(ns));
-  for (Index s = 0; s < ns; ++s) cols[uz(s)].push_back(s);
-  for (const auto& ch : channels_) {
-    if (ch.a < ns && ch.b < ns) {
-      cols[uz(ch.b)].push_back(ch.a);
-      cols[uz(ch.a)].push_back(ch.b);
-    }
-  }
+  // Counting sort into columns (no per-column allocation: 1M columns at 1024^2), then each
+  // column sorted and deduplicated in place.
+  std::vector<std::int64_t> start(uz(ns) + 1, 0);
+  for (Index s = 0; s < ns; ++s) start[uz(s) + 1] += 1;
+  for (const auto& ch : channels_)
+    if (ch.a < ns && ch.b < ns) start[uz(ch.a) + 1] += 1, start[uz(ch.b) + 1] += 1;
+  for (Index s = 0; s < ns; ++s) start[uz(s) + 1] += start[uz(s)];
+  std::vector<Index> rows(uz(start.back()));
+  std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
+  for (Index s = 0; s < ns; ++s) rows[uz(fill[uz(s)]++)] = s;
+  for (const auto& ch : channels_)
+    if (ch.a < ns && ch.b < ns) rows[uz(fill[uz(ch.b)]++)] = ch.a, rows[uz(fill[uz(ch.a)]++)] = ch.b;
   col_ptr_.assign(uz(ns) + 1, 0);
   row_idx_.clear();
+  row_idx_.reserve(rows.size());
   for (Index s = 0; s < ns; ++s) {
-    auto& c = cols[uz(s)];
-    std::sort(c.begin(), c.end());
-    c.erase(std::unique(c.begin(), c.end()), c.end());
-    col_ptr_[uz(s) + 1] = col_ptr_[uz(s)] + static_cast<std::int64_t>(c.size());
-  }
-  row_idx_.reserve(uz(col_ptr_.back()));
-  for (Index s = 0; s < ns; ++s) {
-    for (Index r : cols[uz(s)]) row_idx_.push_back(r);
-    std::vector<Index>().swap(cols[uz(s)]);
+    const auto b = rows.begin() + start[uz(s)], e = rows.begin() + start[uz(s) + 1];
+    std::sort(b, e);
+    const auto last = std::unique(b, e);
+    row_idx_.insert(row_idx_.end(), b, last);
+    col_ptr_[uz(s) + 1] = static_cast<std::int64_t>(row_idx_.size());
   }
   auto find = [&](Index row, Index col) -> std::int64_t {
     const auto b = row_idx_.begin() + col_ptr_[uz(col)], e = row_idx_.begin() + col_ptr_[uz(col) + 1];

@@ -114,6 +114,7 @@ void validate(const EmulatorParams& e) {
   require_positive(e.atol_volt, "atol_volt (--atol)");
   if (e.rtol >= 1.0) throw InputError("rtol (--rtol): must be < 1, got " + fmt(e.rtol));
   if (e.krylov_min_nodes < 1) throw InputError("krylov_min_nodes: must be >= 1");
+  if (e.threads < 0) throw InputError("threads: must be >= 0 (0 = automatic)");
   // Every channel sees a source voltage in [0, V_high]; it conducts only where
   // V_gate - V_s > Vt(V_s). With V_gate at or below Vt(0) = VTO no channel ever conducts.
   if (p.v_gate_volt <= p.vt0_volt)

@@ -4,6 +4,7 @@
 // write_spice_netlist() exports; its settling time is read from its output (last crossing of
 // max |v - v_op| through 1 mV, against its own .op).
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include <chrono>
 #include <cmath>
@@ -22,6 +23,21 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// CPU time (user + system) of this process, all threads, seconds (getrusage): the honest number
+/// on a shared machine, where wall time depends on the other users' load.
+double process_cpu_s() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+/// The 1-minute load average when the benchmark ran.
+double load_average() {
+  double l[1] = {0.0};
+  return getloadavg(l, 1) == 1 ? l[0] : -1.0;
 }
 
 /// Settling time from ngspice's transient plot against its operating point.
@@ -110,13 +126,25 @@ void BM_EmulatorSettle(benchmark::State& state) {
   const Grid grid{GridShape({n, n})};
   EmulatorParams p;
   p.linear_solver = state.range(1) ? EmulatorParams::LinearSolver::Krylov : EmulatorParams::LinearSolver::Klu;
+  // HFGRID_BENCH_THREADS fixes the Krylov path's OpenMP threads (default: automatic).
+  if (const char* t = std::getenv("HFGRID_BENCH_THREADS")) p.threads = std::atoi(t);
   SettleResult r;
   EmulatorStats st;
+  double cpu_s = 0.0, wall_s = 0.0;
   for (auto _ : state) {
+    const double c0 = process_cpu_s();
+    const auto t0 = Clock::now();
     Emulator emu(grid, p);
     r = emu.run_until_settled(1e-3, 1.0);
     st = emu.stats();
+    wall_s = seconds_since(t0);
+    cpu_s = process_cpu_s() - c0;
   }
+  state.counters["wall_s"] = wall_s;
+  state.counters["cpu_s"] = cpu_s;
+  state.counters["load1"] = load_average();
+  state.counters["rhs_evals"] = static_cast<double>(st.rhs_evals);
+  state.counters["threads"] = p.threads;
   state.counters["settled"] = r.settled;
   state.counters["settle_s"] = r.settling_time_s;
   state.counters["steps"] = static_cast<double>(r.steps);

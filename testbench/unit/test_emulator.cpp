@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <string>
+#include <thread>
 
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/laplace_system.h"
@@ -94,6 +95,153 @@ TEST(EmulatorLinear, KrylovPathMatchesCholmod) {
   ASSERT_TRUE(emu.run_until_settled(1e-8, 1.0).settled);
   const std::vector<double> v = emu.voltages(), phi = cholmod_phi(g);
   for (Index c = 0; c < g.size(); ++c) ASSERT_NEAR(v[uz(c)] / p.process.v_high_volt, phi[uz(c)], 1e-6) << c;
+}
+
+// The multigrid DC path (from 4096 state nodes on) against CHOLMOD on the core's Laplace system
+// (ideal clamps: v / V_high = phi), Dirichlet 2-D and Neumann 3-D with floating regions.
+TEST(EmulatorDc, MultigridDcMatchesCholmod) {
+  const Grid grids[] = {
+      test::random_grid({96, 80}, {false, false}, 0.2, 41, CellKind::DirichletObstacle, 3),
+      test::random_grid({20, 18, 16}, {false, true, false}, 0.25, 42, CellKind::NeumannObstacle, 2)};
+  for (const Grid& g : grids) {
+    EmulatorParams p = linear_ideal();
+    p.init_volt = p.process.v_high_volt;  // floating regions keep V_high: phi = 1 there
+    const Network net(g, p, channel_w_um(p.process, p.body_effect), p.process.v_gate_volt,
+                      p.process.v_high_volt);
+    ASSERT_GE(net.states(), 4096);
+    std::vector<double> v0(uz(net.states()), p.init_volt);
+    const std::vector<double> dc = dc_operating_point(net, v0);
+    const std::vector<double> phi = cholmod_phi(g);
+    double worst = 0.0;
+    for (Index s = 0; s < net.states(); ++s)
+      worst = std::max(worst, std::fabs(dc[uz(s)] / p.process.v_high_volt - phi[uz(net.cell_of_state(s))]));
+    EXPECT_LE(worst, 1e-9) << g.shape().to_string();
+  }
+}
+
+// The same with finite switches, Pelgrom mismatch and leakage (weighted links, clamp terms on the
+// diagonal): CHOLMOD on the network's own G v = i_s, assembled from Network::jacobian/currents.
+TEST(EmulatorDc, MultigridDcMatchesCholmodWithMismatchAndSwitches) {
+  Grid g = test::random_grid({90, 70}, {false, false}, 0.15, 43, CellKind::DirichletObstacle, 4);
+  for (Index c = 0; c < g.size(); c += 97)
+    if (g[c] == CellKind::Free) g[c] = CellKind::NeumannObstacle;
+  EmulatorParams p;
+  p.mismatch_seed = 7;
+  p.leakage = true;
+  const Network net(g, p, channel_w_um(p.process, p.body_effect), p.process.v_gate_volt,
+                    p.process.v_high_volt);
+  const Index ns = net.states();
+  ASSERT_GE(ns, 4096);
+  std::vector<double> zero(uz(ns), 0.0), jac(uz(net.nnz())), i0(uz(ns));
+  net.jacobian(zero.data(), jac.data());
+  net.currents(zero.data(), i0.data());
+  SparseMatrix gm(static_cast<int>(ns), static_cast<int>(ns));
+  std::vector<Eigen::Triplet<double>> trip;
+  for (Index c = 0; c < ns; ++c)
+    for (std::int64_t k = net.col_ptr()[uz(c)]; k < net.col_ptr()[uz(c) + 1]; ++k)
+      trip.emplace_back(static_cast<int>(net.row_idx()[uz(k)]), static_cast<int>(c), -jac[uz(k)] * 1e4);
+  gm.setFromTriplets(trip.begin(), trip.end());
+  Eigen::VectorXd b(ns);
+  for (Index s = 0; s < ns; ++s) b[s] = i0[uz(s)] * 1e4;
+  Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower> llt(gm);
+  ASSERT_EQ(llt.info(), Eigen::Success);
+  const Eigen::VectorXd ref = llt.solve(b);
+  const std::vector<double> dc = dc_operating_point(net, zero);
+  double worst = 0.0;
+  for (Index s = 0; s < ns; ++s) worst = std::max(worst, std::fabs(dc[uz(s)] - ref[s]));
+  EXPECT_LE(worst, 1e-9);
+}
+
+// The Krylov path of the linear model (PCG with the multigrid W-cycle, stencil right-hand side)
+// against the KLU path on 64^2 obstacle maps with switches and mismatch: node voltages at matched
+// times within 1e-6 V. The second map has a periodic axis of odd extent (no red-black colouring
+// on the fine level: the lexicographic smoother).
+TEST(EmulatorLinear, PcgPathMatchesKluOnObstacleMap) {
+  const Grid grids[] = {test::random_grid({64, 64}, {false, false}, 0.2, 51, CellKind::DirichletObstacle, 3),
+                        test::random_grid({63, 64}, {true, false}, 0.15, 52, CellKind::NeumannObstacle, 3)};
+  for (const Grid& g : grids) {
+    EmulatorParams p;
+    p.mismatch_seed = 3;
+    p.rtol = 1e-9;
+    p.atol_volt = 1e-10;
+    EmulatorParams pk = p;
+    p.linear_solver = EmulatorParams::LinearSolver::Klu;
+    pk.linear_solver = EmulatorParams::LinearSolver::Krylov;
+    Emulator klu(g, p), kry(g, pk);
+    ASSERT_STREQ(klu.linear_solver_name(), "klu");
+    ASSERT_STREQ(kry.linear_solver_name(), "krylov");
+    const double rc = p.process.r_on_ohm * p.process.c_node_farad;
+    double worst = 0.0;
+    for (double t : {2 * rc, 20 * rc, 200 * rc, 1000 * rc, 3000 * rc}) {
+      klu.advance_to(t);
+      kry.advance_to(t);
+      const std::vector<double> a = klu.voltages(), b = kry.voltages();
+      for (Index c = 0; c < g.size(); ++c) worst = std::max(worst, std::fabs(a[uz(c)] - b[uz(c)]));
+    }
+    EXPECT_LE(worst, 1e-6) << g.shape().to_string();
+    EXPECT_GT(kry.stats().lin_iters, 0);
+    std::printf("[ %s ] max |v_pcg - v_klu| = %.3g V over 5 times, %ld PCG iterations\n",
+                g.shape().to_string().c_str(), worst, kry.stats().lin_iters);
+  }
+}
+
+// The threaded Krylov path (OpenMP kernels, vectors and preconditioner levels of >= 2^16 cells)
+// against the single-threaded one on a 256^2 map with obstacles: the same voltages at matched
+// times (only the order of the reductions differs).
+TEST(EmulatorLinear, ThreadedKrylovPathMatchesSerial) {
+  // On an oversubscribed machine two threads spin at every OpenMP barrier (the reason for the
+  // automatic one-thread policy): the test would take minutes without testing anything more.
+  double load[1] = {0.0};
+  if (getloadavg(load, 1) == 1 && load[0] > 2.0 * std::thread::hardware_concurrency())
+    GTEST_SKIP() << "load average " << load[0] << ": two threads would be oversubscribed";
+  const Grid g = test::random_grid({256, 256}, {false, false}, 0.1, 71, CellKind::DirichletObstacle, 4);
+  EmulatorParams p;
+  p.mismatch_seed = 5;
+  p.linear_solver = EmulatorParams::LinearSolver::Krylov;
+  p.rtol = 1e-8;
+  p.atol_volt = 1e-9;
+  EmulatorParams p2 = p;
+  p.threads = 1;
+  p2.threads = 2;
+  Emulator one(g, p), two(g, p2);
+  const double rc = p.process.r_on_ohm * p.process.c_node_farad;
+  double worst = 0.0;
+  for (double t : {0.5 * rc, 2 * rc}) {
+    one.advance_to(t);
+    two.advance_to(t);
+    const std::vector<double> a = one.voltages(), b = two.voltages();
+    for (Index c = 0; c < g.size(); ++c) worst = std::max(worst, std::fabs(a[uz(c)] - b[uz(c)]));
+  }
+  EXPECT_LE(worst, 1e-7);
+  // A race in the preconditioner would not change the voltages (CG still converges) but its
+  // iteration count.
+  const double it1 = static_cast<double>(one.stats().lin_iters),
+               it2 = static_cast<double>(two.stats().lin_iters);
+  EXPECT_NEAR(it2, it1, 0.1 * it1 + 2);
+}
+
+// The MOSFET model's Krylov path (flexible GMRES with the W-cycle on the symmetrised Jacobian)
+// against its KLU path: node voltages at matched times within 1e-6 V.
+TEST(EmulatorMosfet, KrylovPathMatchesKlu) {
+  const Grid g = test::random_grid({32, 30}, {false, false}, 0.15, 61, CellKind::DirichletObstacle, 2);
+  EmulatorParams p;
+  p.model = ChannelModel::Mosfet;
+  p.rtol = 1e-9;
+  p.atol_volt = 1e-10;
+  EmulatorParams pk = p;
+  p.linear_solver = EmulatorParams::LinearSolver::Klu;
+  pk.linear_solver = EmulatorParams::LinearSolver::Krylov;
+  Emulator klu(g, p), kry(g, pk);
+  ASSERT_STREQ(kry.linear_solver_name(), "krylov");
+  const double rc = p.process.r_on_ohm * p.process.c_node_farad;
+  double worst = 0.0;
+  for (double t : {2 * rc, 20 * rc, 200 * rc, 1000 * rc}) {
+    klu.advance_to(t);
+    kry.advance_to(t);
+    const std::vector<double> a = klu.voltages(), b = kry.voltages();
+    for (Index c = 0; c < g.size(); ++c) worst = std::max(worst, std::fabs(a[uz(c)] - b[uz(c)]));
+  }
+  EXPECT_LE(worst, 1e-6);
 }
 
 // Settling of an empty N x N grid inside its ring from 0 V. With w = 1 - v / V_high the nodal

@@ -1,6 +1,7 @@
 // The analog emulator: the RC network of network.h integrated in time with SUNDIALS CVODE
-// (BDF) and the KLU sparse direct solver, or, for large arrays, a Krylov solver (flexible GMRES)
-// preconditioned by an aggregation multigrid V-cycle on the grid (src/grid_preconditioner.h).
+// (BDF) and the KLU sparse direct solver, or, for large arrays, a Krylov solver (PCG for the
+// linear model, flexible GMRES for the MOSFET model) preconditioned by an aggregation multigrid
+// W-cycle on the grid (src/grid_preconditioner.h).
 // docs/analog-model.md describes the model.
 //
 // The state is the voltage of every state node (network.h); ideally clamped cells are eliminated.
@@ -80,7 +81,7 @@ class Emulator {
 
   const Network& network() const;
   const EmulatorParams& params() const;
-  /// "klu" or "krylov" (flexible GMRES + multigrid V-cycle).
+  /// "klu" or "krylov" (PCG / flexible GMRES + multigrid W-cycle).
   const char* linear_solver_name() const;
   EmulatorStats stats() const;
 
@@ -91,8 +92,8 @@ class Emulator {
 
 /// The DC operating point of a network with the given present state voltages (which fix the
 /// charge of floating components): Newton with KLU (damped, with voltage limiting) for the
-/// MOSFET model, one direct solve for the linear one. Returns per-state voltages. Throws
-/// hfgrid::Error when Newton fails.
+/// MOSFET model, one direct solve (KLU, or the core's multigrid from 4096 nodes) for the linear one. Returns
+/// per-state voltages. Throws hfgrid::Error when Newton fails.
 std::vector<double> dc_operating_point(const Network& net, const std::vector<double>& v_state_volt,
                                        int* iterations = nullptr);
 

@@ -59,6 +59,9 @@ struct EmulatorParams {
   enum class LinearSolver { Auto, Klu, Krylov } linear_solver = LinearSolver::Auto;
   long krylov_min_nodes =
       8192;  ///< Auto picks the Krylov path from this many state nodes on (faster than KLU from about 100^2)
+  /// OpenMP threads of the Krylov path (kernels and vectors); 0 = automatic: OpenMP's default
+  /// from 2^18 state nodes on when a core is free (load average <= processors - 1), else one.
+  int threads = 0;
 };
 
 /// Throws InputError naming the offending field (e.g. "c_node_farad (--c-node)") for negative or

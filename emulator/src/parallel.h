@@ -1,0 +1,42 @@
+// OpenMP policy of the emulator's large-array kernels (the Krylov path's right-hand side,
+// Jacobian-vector product, preconditioner and N_Vector operations).
+#pragma once
+
+#include <omp.h>
+#include <stdlib.h>
+
+#include "hfgrid/core/grid.h"
+
+namespace hfgrid::emulator::detail {
+
+/// From this many state nodes on the emulator's kernels and vectors use OpenMP; below it one
+/// thread (a parallel region costs a few microseconds, a 256^2 vector operation about 30).
+inline constexpr Index kParallelNodes = Index{1} << 18;
+
+/// Threads for an array of `nodes` state nodes: OpenMP's default from kParallelNodes on, but one
+/// thread unless the machine has a free core (1-minute load average at most the processor count
+/// minus one). Stricter than the core's multigrid (host/core/src/multigrid_solver.cpp,
+/// default_threads: one thread above twice the processor count) because a settle run has
+/// thousands of parallel regions, each ending in a barrier that waits for a time slice of every
+/// thread: at 1024^2 and load 6-10 on 2 cores, two threads used more than 3x the CPU time of one.
+inline int auto_threads(Index nodes) {
+  const int max_threads = omp_get_max_threads();
+  if (max_threads <= 1 || nodes < kParallelNodes) return 1;
+  double load[1] = {0.0};
+  if (getloadavg(load, 1) == 1 && load[0] > omp_get_num_procs() - 1.0) return 1;
+  return max_threads;
+}
+
+/// f(k) for k in [0, count): an OpenMP loop when `parallel` and threads > 1, a plain loop
+/// otherwise (a parallel region with an if(false) clause still costs a libgomp call).
+template <class F>
+void for_range(Index count, int threads, bool parallel, F&& f) {
+  if (parallel && threads > 1) {
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (Index k = 0; k < count; ++k) f(k);
+  } else {
+    for (Index k = 0; k < count; ++k) f(k);
+  }
+}
+
+}  // namespace hfgrid::emulator::detail
