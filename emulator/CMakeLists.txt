@@ -25,3 +25,4 @@ target_include_directories(hfgrid_emulator PRIVATE ${SuiteSparse_INCLUDE_DIR})
 
 install(TARGETS hfgrid_emulator EXPORT hfgridTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+add_subdirectory(cosim)

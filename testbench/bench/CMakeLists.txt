@@ -7,7 +7,7 @@ hfgrid_target_warnings(hfgrid_bench_solvers)
 target_link_libraries(hfgrid_bench_solvers PRIVATE hfgrid::core SuiteSparse::CHOLMOD HYPRE::HYPRE benchmark::benchmark)
 
 # The other components' benchmark binaries (hfgrid_bench_<part>), one file each.
-foreach(part planner emulator arm)
+foreach(part planner emulator arm cosim)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}_bench.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${part}_bench.cmake)
   endif()

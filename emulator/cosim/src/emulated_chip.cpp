@@ -1,0 +1,295 @@
+// The emulated chip: rtl::Chip<W,H,B> + AnalogCore<W,H,B> + ApbTransport in one SystemC design,
+// elaborated once per process, driven from outside the simulation through sc_start / sc_pause.
+#include "hfgrid/cosim/emulated_chip.h"
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <memory>
+#include <string>
+#include <systemc>
+
+#include "apb_transport.h"
+#include "hfgrid/core/error.h"
+#include "hfgrid/cosim/analog_core.h"
+#include "hfgrid/rtl/chip.h"
+
+namespace hfgrid::cosim {
+
+namespace {
+
+std::atomic<bool> g_elaborated{false};  // SystemC elaborates one design per process
+
+// SystemC appends ".vcd" to the trace file's name.
+std::string vcd_base_name(const std::string& path) {
+  return path.size() > 4 && path.substr(path.size() - 4) == ".vcd" ? path.substr(0, path.size() - 4) : path;
+}
+
+/// The part of the design the owner talks to, independent of the array size.
+class ChipSim {
+ public:
+  virtual ~ChipSim() = default;
+  virtual ApbTransport& transport() = 0;
+  virtual bool irq() const = 0;
+  virtual std::exception_ptr take_error() = 0;
+  virtual void sync_analog() = 0;
+  virtual void trace(sc_core::sc_trace_file* tf) = 0;
+};
+
+template <unsigned W, unsigned H, unsigned B>
+class ChipSimT : public sc_core::sc_module, public ChipSim {
+ public:
+  using Chip = rtl::Chip<W, H, B>;
+
+  ChipSimT(const sc_core::sc_module_name& name, const CosimConfig& cfg, sc_core::sc_time period,
+           AnalogEngine& engine)
+      : sc_core::sc_module(name),
+        clk_("pclk", period, 0.5, sc_core::SC_ZERO_TIME, true),
+        transport_("apb_master", period, cfg.max_wait_states),
+        core_("analog", engine,
+              cfg.mode == StepMode::Cycle ? 1u : (cfg.traced_nodes.empty() ? 0u : cfg.trace_every_cycles),
+              cfg.traced_nodes) {
+    chip_.pclk(clk_), chip_.presetn(rst_n_), chip_.psel(psel_), chip_.penable(penable_),
+        chip_.pwrite(pwrite_);
+    chip_.paddr(paddr_), chip_.pwdata(pwdata_), chip_.prdata(prdata_), chip_.pready(pready_);
+    chip_.pslverr(pslverr_), chip_.irq(irq_), chip_.clamp_hi(clamp_hi_), chip_.clamp_lo(clamp_lo_);
+    chip_.h_edge_en(h_edge_), chip_.v_edge_en(v_edge_), chip_.gate_dac(gate_dac_),
+        chip_.clamp_dac(clamp_dac_);
+    chip_.adc_mux(adc_mux_), chip_.adc_sample(adc_sample_), chip_.sar_dac(sar_dac_), chip_.comp(comp_);
+
+    transport_.pclk(clk_), transport_.presetn(rst_n_), transport_.psel(psel_), transport_.penable(penable_);
+    transport_.pwrite(pwrite_), transport_.paddr(paddr_), transport_.pwdata(pwdata_);
+    transport_.prdata(prdata_), transport_.pready(pready_), transport_.pslverr(pslverr_),
+        transport_.irq(irq_);
+
+    core_.pclk(clk_), core_.clamp_hi(clamp_hi_), core_.clamp_lo(clamp_lo_), core_.h_edge_en(h_edge_);
+    core_.v_edge_en(v_edge_), core_.gate_dac(gate_dac_), core_.clamp_dac(clamp_dac_);
+    core_.adc_mux(adc_mux_), core_.adc_sample(adc_sample_), core_.sar_dac(sar_dac_), core_.comp(comp_);
+  }
+
+  ApbTransport& transport() override { return transport_; }
+  bool irq() const override { return irq_.read(); }
+  std::exception_ptr take_error() override {
+    std::exception_ptr e = transport_.take_error();
+    std::exception_ptr a = core_.take_error();
+    return e ? e : a;
+  }
+  void sync_analog() override { core_.sync(); }
+  void trace(sc_core::sc_trace_file* tf) override {
+    chip_.trace(tf);
+    core_.trace(tf);
+  }
+
+ private:
+  sc_core::sc_clock clk_;
+  sc_core::sc_signal<bool> rst_n_{"presetn"}, psel_{"psel"}, penable_{"penable"}, pwrite_{"pwrite"};
+  sc_core::sc_signal<rtl::Word> paddr_{"paddr"}, pwdata_{"pwdata"}, prdata_{"prdata"};
+  sc_core::sc_signal<bool> pready_{"pready"}, pslverr_{"pslverr"}, irq_{"irq"};
+  sc_core::sc_signal<sc_dt::sc_bv<Chip::kCells>> clamp_hi_{"clamp_hi"}, clamp_lo_{"clamp_lo"};
+  sc_core::sc_signal<sc_dt::sc_bv<Chip::kHEdges>> h_edge_{"h_edge_en"};
+  sc_core::sc_signal<sc_dt::sc_bv<Chip::kVEdges>> v_edge_{"v_edge_en"};
+  sc_core::sc_signal<sc_dt::sc_uint<rtl::regmap::kGateDacBits>> gate_dac_{"gate_dac"};
+  sc_core::sc_signal<sc_dt::sc_uint<rtl::regmap::kClampDacBits>> clamp_dac_{"clamp_dac"};
+  sc_core::sc_signal<typename Chip::Node> adc_mux_{"adc_mux"};
+  sc_core::sc_signal<bool> adc_sample_{"adc_sample"}, comp_{"comp"};
+  sc_core::sc_signal<typename Chip::Code> sar_dac_{"sar_dac"};
+  Chip chip_{"chip"};
+  ApbTransport transport_;
+  AnalogCore<W, H, B> core_;
+};
+
+template <unsigned W, unsigned H>
+std::unique_ptr<ChipSim> make_sim_bits(const CosimConfig& cfg, sc_core::sc_time period,
+                                       AnalogEngine& engine) {
+  switch (cfg.adc_bits) {
+    case 8: return std::make_unique<ChipSimT<W, H, 8>>("cosim", cfg, period, engine);
+    case 10: return std::make_unique<ChipSimT<W, H, 10>>("cosim", cfg, period, engine);
+    case 12: return std::make_unique<ChipSimT<W, H, 12>>("cosim", cfg, period, engine);
+    default: break;
+  }
+  throw InputError("adc_bits (--adc-bits): " + std::to_string(cfg.adc_bits) +
+                   " is not built (expected 8, 10 or 12)");
+}
+
+void validate(const CosimConfig& cfg) {
+  if (cfg.array != 16 && cfg.array != 64)
+    throw InputError("array (--array): " + std::to_string(cfg.array) + " is not built (expected 16 or 64)");
+  if (cfg.adc_bits != 8 && cfg.adc_bits != 10 && cfg.adc_bits != 12)
+    throw InputError("adc_bits (--adc-bits): " + std::to_string(cfg.adc_bits) +
+                     " is not built (expected 8, 10 or 12)");
+  if (!std::isfinite(cfg.clock_hz) || cfg.clock_hz < 1e3 || cfg.clock_hz > 1e11)
+    throw InputError("clock_hz (--clock-hz): must be in [1e3, 1e11] Hz (the period is counted in ps)");
+  const Index cells = static_cast<Index>(cfg.array) * cfg.array;
+  for (Index n : cfg.traced_nodes)
+    if (n < 0 || n >= cells)
+      throw InputError("traced node " + std::to_string(n) + " (--trace-node): outside the " +
+                       std::to_string(cfg.array) + "x" + std::to_string(cfg.array) + " array");
+  if (cfg.max_wait_states == 0) throw InputError("max_wait_states: must be >= 1");
+  emulator::validate(cfg.analog);
+}
+
+}  // namespace
+
+struct EmulatedChip::Impl {
+  CosimConfig cfg;
+  sc_core::sc_time period;
+  std::unique_ptr<AnalogEngine> engine;
+  std::unique_ptr<ChipSim> sim;
+  sc_core::sc_trace_file* tf = nullptr;
+  bool failed = false;
+  std::string failure;
+
+  void check_usable() const {
+    if (failed)
+      throw Error("EmulatedChip: an earlier error left the simulation in an undefined state: " + failure);
+  }
+
+  // Runs the posted command to its host point, at most `bound_cycles` cycles; rethrows a
+  // process's error; a command that does not finish in its bound is an Error (never a hang).
+  void run(std::uint64_t bound_cycles, const char* what) {
+    ApbTransport& t = sim->transport();
+    const double bound = static_cast<double>(bound_cycles) + 4.0;
+    sc_core::sc_start(period * bound);
+    if (std::exception_ptr e = sim->take_error()) {
+      failed = true;
+      try {
+        std::rethrow_exception(e);
+      } catch (const std::exception& ex) {
+        failure = ex.what();
+      }
+      std::rethrow_exception(e);
+    }
+    if (!t.done()) {
+      failed = true;
+      failure = std::string(what) + " did not finish within " + std::to_string(bound_cycles) + " cycles";
+      throw Error("EmulatedChip: " + failure);
+    }
+  }
+};
+
+EmulatedChip::EmulatedChip(const CosimConfig& config) : impl_(std::make_unique<Impl>()) {
+  validate(config);
+  Impl& m = *impl_;
+  m.cfg = config;
+  // The analog engine first (no SystemC): every parameter error is an InputError before the
+  // process's one elaboration is used up.
+  m.engine =
+      std::make_unique<AnalogEngine>(config.array, config.array, config.adc_bits, config.analog,
+                                     config.noise_seed, config.comparator_offset_volt, config.record_samples);
+  if (g_elaborated.exchange(true))
+    throw Error(
+        "EmulatedChip: one emulated chip per process (SystemC elaborates one design per process and "
+        "cannot start another after a simulation ran); run a second chip in another process");
+  setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 0);  // keep stdout clean (the CLI's JSON)
+  sc_core::sc_report_handler::set_actions(sc_core::SC_INFO,
+                                          sc_core::SC_DO_NOTHING);  // e.g. VCD timescale notes
+  const double period_ps = std::round(1e12 / config.clock_hz);
+  m.period = sc_core::sc_time(period_ps, sc_core::SC_PS);
+  if (config.array == 16) {
+    m.sim = make_sim_bits<16, 16>(config, m.period, *m.engine);
+  } else {
+    m.sim = make_sim_bits<64, 64>(config, m.period, *m.engine);
+  }
+  if (!config.vcd_path.empty()) {
+    m.tf = sc_core::sc_create_vcd_trace_file(vcd_base_name(config.vcd_path).c_str());
+    if (m.tf == nullptr) throw InputError("vcd_path (--vcd): cannot create " + config.vcd_path);
+    m.tf->set_time_unit(1, sc_core::SC_PS);  // the time resolution (and no SystemC info message)
+    m.sim->trace(m.tf);
+  }
+  m.sim->transport().post_reset();
+  m.run(16, "the reset");
+}
+
+EmulatedChip::~EmulatedChip() {
+  if (impl_ && impl_->tf != nullptr) sc_core::sc_close_vcd_trace_file(impl_->tf);
+}
+
+rtl::BusRead EmulatedChip::read(std::uint32_t addr) {
+  Impl& m = *impl_;
+  m.check_usable();
+  ApbTransport& t = m.sim->transport();
+  t.post_transfer(false, addr, 0);
+  m.run(static_cast<std::uint64_t>(m.cfg.max_wait_states) + 4, "an APB read");
+  rtl::BusRead r;
+  r.status = t.slave_error() ? rtl::BusStatus::SlaveError : rtl::BusStatus::Ok;
+  r.data = t.rdata();
+  return r;
+}
+
+rtl::BusStatus EmulatedChip::write(std::uint32_t addr, std::uint32_t data) {
+  Impl& m = *impl_;
+  m.check_usable();
+  ApbTransport& t = m.sim->transport();
+  t.post_transfer(true, addr, data);
+  m.run(static_cast<std::uint64_t>(m.cfg.max_wait_states) + 4, "an APB write");
+  return t.slave_error() ? rtl::BusStatus::SlaveError : rtl::BusStatus::Ok;
+}
+
+bool EmulatedChip::irq() const { return impl_->sim->irq(); }
+
+void EmulatedChip::run_cycles(std::uint64_t n) {
+  Impl& m = *impl_;
+  m.check_usable();
+  m.sim->transport().post_idle(n);
+  m.run(n, "run_cycles");
+}
+
+bool EmulatedChip::wait_irq(std::uint64_t max_cycles) {
+  Impl& m = *impl_;
+  m.check_usable();
+  m.sim->transport().post_wait_irq(max_cycles);
+  m.run(max_cycles, "wait_irq");
+  return m.sim->transport().irq_seen();
+}
+
+std::uint64_t EmulatedChip::cycles() const {
+  const sc_core::sc_time first = impl_->sim->transport().first_edge();
+  const sc_core::sc_time now = sc_core::sc_time_stamp();
+  if (now < first) return 0;
+  return static_cast<std::uint64_t>((now - first).value() / impl_->period.value()) + 1;
+}
+
+double EmulatedChip::sim_time_s() const { return sc_core::sc_time_stamp().to_seconds(); }
+double EmulatedChip::clock_period_s() const { return impl_->period.to_seconds(); }
+unsigned EmulatedChip::last_wait_states() const { return impl_->sim->transport().wait_states(); }
+std::uint64_t EmulatedChip::transfers() const { return impl_->sim->transport().transfers(); }
+
+std::vector<double> EmulatedChip::node_voltages() const {
+  impl_->check_usable();
+  impl_->sim->sync_analog();
+  return impl_->engine->emulator().voltages();
+}
+
+double EmulatedChip::max_error_to_dc_volt() const {
+  impl_->check_usable();
+  impl_->sim->sync_analog();
+  return impl_->engine->emulator().max_error_to_dc();
+}
+
+const emulator::Emulator& EmulatedChip::analog() const {
+  impl_->sim->sync_analog();
+  return impl_->engine->emulator();
+}
+
+const AnalogEngine& EmulatedChip::engine() const { return *impl_->engine; }
+const CosimConfig& EmulatedChip::config() const { return impl_->cfg; }
+
+double EmulatedChip::standalone_settling_time_s(double tol_volt, double t_max_s) const {
+  const AnalogEngine& a = *impl_->engine;
+  const double t_change = a.config_log().back().t_s;
+  emulator::Emulator e = AnalogEngine::replay(a.config_log(), a.params(), t_change);
+  const emulator::SettleResult r = e.run_until_settled(tol_volt, t_max_s);
+  return r.settled ? r.settling_time_s : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace hfgrid::cosim
+
+// libsystemc.so defines main() and references sc_main. Programs that use EmulatedChip have their
+// own main() (SystemC is started from inside EmulatedChip), so this weak definition only
+// satisfies the link; a program with its own sc_main overrides it.
+extern "C" __attribute__((weak)) int sc_main(int, char**) {
+  std::fputs("hfgrid::cosim: this program has no sc_main (it drives SystemC through EmulatedChip)\n", stderr);
+  return 2;
+}

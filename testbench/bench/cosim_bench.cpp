@@ -1,0 +1,80 @@
+// Co-simulation speed: PCLK cycles per second while the host burst-reads a settled 64x64 array
+// (12-bit ADC, time-stepped analog core) through the emulated chip's APB transport; and the idle
+// chip for comparison. One EmulatedChip per process, so every case shares one chip, programmed and
+// settled once. Rates are per wall second (UseRealTime) and per CPU second.
+//
+//   build-cosim/testbench/bench/hfgrid_bench_cosim [--benchmark_filter=Burst]
+#include <benchmark/benchmark.h>
+
+#include <memory>
+
+#include "chip_ops.h"
+#include "hfgrid/core/map_generator.h"
+#include "hfgrid/cosim/emulated_chip.h"
+#include "hfgrid/rtl/register_map.h"
+
+namespace {
+
+using namespace hfgrid;
+namespace rm = rtl::regmap;
+
+/// The shared chip: 64x64, 12 bits, time-stepped, linear model; an L-shaped wall, 2% random
+/// obstacles and three goals (the testbench's scenario map), settled.
+cosim::EmulatedChip& settled_chip() {
+  static std::unique_ptr<cosim::EmulatedChip> chip = [] {
+    cosim::CosimConfig cfg;
+    cfg.array = 64;
+    cfg.adc_bits = 12;
+    cfg.mode = cosim::StepMode::Time;
+    auto c = std::make_unique<cosim::EmulatedChip>(cfg);
+    const Index n = 64;
+    Grid g = generate_random({n, n}, 0.02, 1);
+    for (Index x = 0; x < 2 * n / 3; ++x) g[x + n * (n / 3)] = CellKind::DirichletObstacle;
+    for (Index y = n / 3; y < n - n / 8; ++y) g[2 * n / 3 + n * y] = CellKind::DirichletObstacle;
+    for (Index cell : {Index{16 + 16 * 64}, Index{48 + 32 * 64}, Index{25 + 51 * 64}})
+      g[cell] = CellKind::Goal;
+    tb::reg_write(*c, rm::kGateDac, 255, "GATE_DAC");
+    tb::reg_write(*c, rm::kIrqEnable, rm::irq::kSettled, "IRQ_ENABLE");
+    c->run_cycles(2000);
+    tb::program_grid(*c, g);
+    tb::settle(*c, 4000);
+    tb::burst_readout(*c);  // after one full readout the array is quiescent
+    return c;
+  }();
+  return *chip;
+}
+
+void BM_CosimBurstReadout(benchmark::State& state) {
+  cosim::EmulatedChip& chip = settled_chip();
+  std::uint64_t cycles = 0, integrations = 0;
+  for (auto _ : state) {
+    const std::uint64_t i0 = chip.engine().stats().integrations;
+    const tb::BurstResult r = tb::burst_readout(chip);
+    benchmark::DoNotOptimize(r.code.data());
+    cycles += r.cycles;
+    integrations += chip.engine().stats().integrations - i0;
+  }
+  state.counters["cycles_per_s"] =
+      benchmark::Counter(static_cast<double>(cycles), benchmark::Counter::kIsRate);
+  state.counters["nodes_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * 4096.0, benchmark::Counter::kIsRate);
+  state.counters["cvode_runs"] = static_cast<double>(integrations);
+}
+BENCHMARK(BM_CosimBurstReadout)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Name("BM_CosimBurstReadout/wall");
+BENCHMARK(BM_CosimBurstReadout)->Unit(benchmark::kMillisecond)->Name("BM_CosimBurstReadout/cpu");
+
+void BM_CosimIdle(benchmark::State& state) {
+  cosim::EmulatedChip& chip = settled_chip();
+  const std::uint64_t n = 100000;
+  for (auto _ : state) chip.run_cycles(n);
+  state.counters["cycles_per_s"] =
+      benchmark::Counter(static_cast<double>(n * state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_CosimIdle)->Unit(benchmark::kMillisecond)->UseRealTime()->Name("BM_CosimIdle/wall");
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,51 @@
+# Co-simulation testbench: the emulated chip (rtl + analog core) through its APB transport, scored
+# against CHOLMOD and the emulator on its own (docs/cosim.md). One scenario per process: SystemC
+# elaborates one design per process. Label `cosim`.
+add_executable(tb_cosim tb_cosim.cpp chip_ops.cpp scoreboard.cpp)
+target_link_libraries(tb_cosim PRIVATE hfgrid::cosim hfgrid::core CLI11::CLI11)
+hfgrid_target_warnings(tb_cosim)
+
+set(_cosim_tests "")
+# Scoreboard: both modes, 16x16 and 64x64, Dirichlet and Neumann (12-bit ADC, linear, ideal clamps).
+foreach(_n 16 64)
+  foreach(_mode time cycle)
+    foreach(_bc dirichlet neumann)
+      set(_t cosim_scoreboard_${_n}x${_n}_${_mode}_${_bc})
+      add_test(NAME ${_t} COMMAND tb_cosim --scenario scoreboard --array ${_n} --mode ${_mode} --bc ${_bc})
+      list(APPEND _cosim_tests ${_t})
+    endforeach()
+  endforeach()
+endforeach()
+# The other ADC widths.
+add_test(NAME cosim_scoreboard_16x16_adc8_time_neumann
+  COMMAND tb_cosim --scenario scoreboard --array 16 --adc-bits 8 --bc neumann --seed 2)
+add_test(NAME cosim_scoreboard_64x64_adc10_time_dirichlet
+  COMMAND tb_cosim --scenario scoreboard --array 64 --adc-bits 10 --seed 3)
+# Time- and cycle-stepped runs agree within 1e-6 V at every sample (each run in its own process).
+add_test(NAME cosim_modes_16x16_neumann COMMAND tb_cosim --scenario modes --array 16 --bc neumann)
+add_test(NAME cosim_modes_64x64_dirichlet COMMAND tb_cosim --scenario modes --array 64)
+# The transport, the chip boundary and one chip per process.
+add_test(NAME cosim_bus_16x16 COMMAND tb_cosim --scenario bus --array 16)
+add_test(NAME cosim_bus_64x64_adc8 COMMAND tb_cosim --scenario bus --array 64 --adc-bits 8 --mode cycle)
+# Realistic arrays (MOSFET, Pelgrom mismatch, kT/C noise, clamp switches): the LSB error
+# distribution; max |code - CHOLMOD code| <= 1536 LSB (3/8 of full scale; measured 1393 at 2um,
+# 1217 at 65nm: the clamp switches lift the goals), and within 1 LSB + 6 sigma(kT/C) of the same
+# network run alone.
+foreach(_p 2um 65nm)
+  add_test(NAME cosim_realistic_16x16_${_p}
+    COMMAND tb_cosim --scenario realistic --array 16 --model mosfet --process ${_p} --mismatch 7 --noise 11
+            --finite-clamps --max-lsb 1536)
+  list(APPEND _cosim_tests cosim_realistic_16x16_${_p})
+endforeach()
+add_test(NAME cosim_vcd COMMAND tb_cosim --scenario vcd --array 16 --vcd ${CMAKE_CURRENT_BINARY_DIR}/cosim_run.vcd)
+# Bad arguments exit 2.
+add_test(NAME cosim_bad_args COMMAND sh -c "$<TARGET_FILE:tb_cosim> --array 32; test $? -eq 2")
+list(APPEND _cosim_tests cosim_scoreboard_16x16_adc8_time_neumann cosim_scoreboard_64x64_adc10_time_dirichlet
+  cosim_modes_16x16_neumann cosim_modes_64x64_dirichlet cosim_bus_16x16 cosim_bus_64x64_adc8 cosim_vcd cosim_bad_args)
+set_tests_properties(${_cosim_tests} PROPERTIES LABELS "cosim" TIMEOUT 300)
+
+# The engine without SystemC elaboration (many cases in one process).
+add_executable(hfgrid_cosim_tests test_analog_engine.cpp)
+target_link_libraries(hfgrid_cosim_tests PRIVATE hfgrid::cosim hfgrid::core GTest::gtest_main)
+hfgrid_target_warnings(hfgrid_cosim_tests)
+gtest_discover_tests(hfgrid_cosim_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cosim" TIMEOUT 120)
