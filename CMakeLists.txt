@@ -40,6 +40,7 @@ add_subdirectory(distributed)
 add_subdirectory(rtl)
 add_subdirectory(emulator)
 add_subdirectory(host)
+add_subdirectory(host/sweep)
 add_subdirectory(host/app)
 
 if(HFGRID_BUILD_TESTS)

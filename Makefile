@@ -2,6 +2,7 @@
 #   make run    install missing Debian packages, build, run the main demo
 #   make test   the same set-up, then the whole test suite   (SANITIZE=1: under ASan + UBSan)
 #   make bench  the Google Benchmark cases
+#   make sweep  the quick settling/resolution sweep (testbench/sweeps/quick.json) -> out/sweep/
 SHELL := /bin/bash
 JOBS ?= $(shell nproc)
 ifeq ($(SANITIZE),1)
@@ -15,7 +16,7 @@ BUILD_DIR ?= build
 CMAKE_FLAGS += -DCMAKE_BUILD_TYPE=Release
 endif
 
-.PHONY: deps configure build run test bench accept clean format
+.PHONY: deps configure build run test bench accept sweep clean format
 deps:
 	@bash scripts/install-deps.sh
 
@@ -46,6 +47,14 @@ accept: build
 	    --bc mixed --k 0 --k 0.5 --k 1 --verify --json > $(BUILD_DIR)/accept/$$m.json 2> $(BUILD_DIR)/accept/$$m.log || status=1; \
 	  grep '^plan --scen' $(BUILD_DIR)/accept/$$m.log | tee -a $(BUILD_DIR)/accept/summary.txt; \
 	done; exit $$status
+
+# make sweep: the quick default sweep of docs/sweeps.md with the built hfgrid, resumed if
+# out/sweep/quick.csv exists (delete it for a fresh run); CSV, PNG plots and growth exponents in out/sweep/.
+SWEEP_CONFIG ?= testbench/sweeps/quick.json
+sweep: build
+	@mkdir -p out/sweep
+	@$(BUILD_DIR)/bin/hfgrid sweep $(SWEEP_CONFIG) --out out/sweep/$(basename $(notdir $(SWEEP_CONFIG))).csv \
+	  --plots out/sweep --jobs $(JOBS)
 
 format:
 	@git ls-files '*.cpp' '*.h' | xargs clang-format -i

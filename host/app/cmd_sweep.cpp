@@ -1,0 +1,88 @@
+// hfgrid sweep: settling-time and resolution sweeps of the emulated analog array (issue 9).
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+#include "cli_common.h"
+#include "hfgrid/core/error.h"
+#include "hfgrid/sweep/sweep_config.h"
+#include "hfgrid/sweep/sweep_driver.h"
+#include "hfgrid/sweep/sweep_plots.h"
+
+namespace hfgrid::cli {
+
+namespace {
+
+struct SweepOptions {
+  std::string config, out, plots;
+  int jobs = 0;
+  bool plots_only = false, dry_run = false;
+};
+
+int run_sweep_cmd(const SweepOptions& o) {
+  using namespace sweep;
+  if (o.jobs < 0) throw InputError("--jobs: must be >= 1 (0: one per core)");
+  // The whole config is validated before anything runs.
+  const SweepConfig cfg = load_sweep_config(o.config);
+  const std::string out = o.out.empty() ? std::filesystem::path(o.config).stem().string() + ".csv" : o.out;
+  note("sweep: " + o.config + ": " + std::to_string(cfg.runs.size()) + " runs" +
+       (cfg.description.empty() ? "" : " (" + cfg.description + ")"));
+  if (o.dry_run) {
+    for (const auto& r : cfg.runs)
+      std::printf("%s %s\n", run_key(r, cfg.settings).c_str(), canonical_text(r, cfg.settings).c_str());
+    return kOk;
+  }
+  int status = kOk;
+  if (!o.plots_only) {
+    const auto parent = std::filesystem::path(out).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent);
+    DriverOptions d;
+    d.out = out;
+    d.jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    d.tty = ::isatty(STDERR_FILENO) != 0;
+    const DriverSummary s = run_sweep(cfg, d);
+    note("sweep: " + out + ": " + std::to_string(s.ran) + " runs done now, " + std::to_string(s.skipped) +
+         " already present, " + std::to_string(s.not_settled) + " not settled by t_max_s, " +
+         std::to_string(s.errors) + " errors, " + format_duration(s.wall_s) + " wall");
+    if (s.errors > 0) status = kFailed;
+  }
+  if (!o.plots.empty()) {
+    const CsvTable table = read_csv(out);
+    const auto pngs = write_plots(table, o.plots);
+    for (const auto& p : pngs) note("sweep: wrote " + p);
+    const auto fits = fit_exponents(table);
+    for (const auto& f : fits) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    "  t ~ N^%.2f (theory %.2f, r2 %.3f, N %lld..%lld, %d sizes): ", f.exponent,
+                    f.theory_exponent, f.r2, static_cast<long long>(f.n_min), static_cast<long long>(f.n_max),
+                    f.points);
+      note(buf + f.label);
+    }
+    note("sweep: growth exponents in " + (std::filesystem::path(o.plots) / "sweep_exponents.csv").string() +
+         ", size limits (largest N with validity >= 99%) in " +
+         (std::filesystem::path(o.plots) / "sweep_size_limits.csv").string());
+  }
+  return status;
+}
+
+}  // namespace
+
+void add_sweep_command(CLI::App& app, std::function<int()>& run) {
+  auto o = std::make_shared<SweepOptions>();
+  auto* cmd = app.add_subcommand(
+      "sweep",
+      "Settling-time and resolution sweeps of the emulated array over a parameter grid (docs/sweeps.md)");
+  cmd->add_option("config", o->config, "Sweep configuration (JSON, docs/sweeps.md)")->required();
+  cmd->add_option("--out", o->out,
+                  "CSV of results, one row per run; resumed when it exists (default: CONFIG stem.csv)");
+  cmd->add_option("--plots", o->plots, "Write gnuplot PNGs, their scripts and the growth exponents into DIR");
+  cmd->add_option("--jobs", o->jobs, "Runs in parallel (default 0: one per core)")->capture_default_str();
+  cmd->add_flag("--plots-only", o->plots_only, "Do not run: only plot the existing --out CSV");
+  cmd->add_flag("--dry-run", o->dry_run, "Validate and list the runs (run key and parameters), run nothing");
+  cmd->callback([o, &run] { run = [o] { return run_sweep_cmd(*o); }; });
+}
+
+}  // namespace hfgrid::cli

@@ -1,0 +1,62 @@
+// The sweep's CSV: one row per run, written and flushed (one write(2) of the whole line) as the
+// run finishes, so a killed sweep loses at most the line being written; resumable.
+//
+// Resume: opening an existing file checks its header, truncates a partially written last line
+// (no trailing newline: the process died mid-write), and returns the run keys (column run_key)
+// already present; the driver skips those runs. Columns: docs/sweeps.md.
+#pragma once
+
+#include <mutex>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "hfgrid/sweep/sweep_config.h"
+#include "hfgrid/sweep/sweep_run.h"
+
+namespace hfgrid::sweep {
+
+/// The CSV's columns, in order. run_key is the first; wall_s is the only timing column.
+const std::vector<std::string>& csv_columns();
+/// The fields of one row (same order as csv_columns()).
+std::vector<std::string> csv_row(const RunSpec& run, const SweepSettings& settings, const RunResult& result);
+/// RFC 4180 quoting where needed (a comma, quote or newline), joined with commas, newline-terminated.
+std::string csv_line(const std::vector<std::string>& fields);
+/// Parses one RFC 4180 line (without its newline) into fields.
+std::vector<std::string> csv_split(const std::string& line);
+
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  /// Column index by name; throws InputError naming the file when missing.
+  std::size_t column(const std::string& name) const;
+  std::string path;
+};
+/// Reads a sweep CSV (complete lines only). Throws InputError naming the file and line.
+CsvTable read_csv(const std::string& path);
+
+class CsvSink {
+ public:
+  /// Opens (creating, or resuming) `path`. `truncated_bytes` receives the bytes of a partial last
+  /// line that were cut. Throws InputError when the header differs from csv_columns() or a
+  /// complete line has the wrong number of fields.
+  explicit CsvSink(const std::string& path, std::size_t* truncated_bytes = nullptr);
+  ~CsvSink();
+  CsvSink(const CsvSink&) = delete;
+  CsvSink& operator=(const CsvSink&) = delete;
+
+  /// The run keys present (read it before any thread appends).
+  const std::set<std::string>& done() const { return done_; }
+  /// Whether a row with this run key is present; thread-safe.
+  bool has(const std::string& key);
+  /// Appends one row with a single write(2); thread-safe.
+  void append(const std::vector<std::string>& fields);
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+  std::mutex mutex_;
+  std::set<std::string> done_;
+};
+
+}  // namespace hfgrid::sweep

@@ -1,0 +1,116 @@
+// hfgrid sweep end to end: bad configs exit 2 before anything runs; a sweep killed with SIGKILL
+// midway (and a row cut mid-write) and restarted gives the CSV of an uninterrupted run, row
+// order and the timing column aside; plots are written.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <thread>
+
+#include "cli_runner.h"
+
+namespace hfgrid::test {
+namespace {
+
+std::string write_config(const std::string& name, const std::string& text) {
+  const auto p = temp_dir() / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+std::size_t count_lines(const std::filesystem::path& p) {
+  const std::string s = slurp(p);
+  return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
+}
+
+/// The rows without the header and the wall_s column, sorted: what must agree across runs.
+std::vector<std::string> comparable_rows(const std::filesystem::path& p) {
+  std::istringstream in(slurp(p));
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header.substr(header.rfind(',') + 1), "wall_s");
+  std::vector<std::string> rows;
+  while (std::getline(in, line)) rows.push_back(line.substr(0, line.rfind(',')));  // wall_s is last
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
+TEST(CliSweep, BadConfigExitsTwoAndRunsNothing) {
+  const auto cfg = write_config(
+      "bad.json", R"({"sweep": {"n": [8, 16], "map": [{"family": "maze", "corridor_widht": 2}]}})");
+  const auto out = temp_dir() / "bad.csv";
+  const CliResult r = run_cli("sweep " + cfg + " --out " + out.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("sweep.map[0].corridor_widht"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const auto cfg2 = write_config("bad2.json", R"({"sweep": {"n": [8], "adc_bits": []}})");
+  const CliResult r2 = run_cli("sweep " + cfg2 + " --out " + out.string());
+  EXPECT_EQ(r2.code, 2);
+  EXPECT_NE(r2.err.find("sweep.adc_bits"), std::string::npos) << r2.err;
+  EXPECT_EQ(run_cli("sweep " + (temp_dir() / "missing.json").string()).code, 2);
+}
+
+TEST(CliSweep, ResumeAfterSigkillEqualsAnUninterruptedRun) {
+  // 12 runs of a few tenths of a second each (the MOSFET model and Neumann random maps).
+  const auto cfg = write_config("resume.json", R"({"description": "resume test",
+    "sweep": {"n": [24, 32, 40], "boundary": ["dirichlet", "neumann"], "model": ["mosfet"],
+              "map": [{"family": "random", "density": 0.15, "seed": 4}], "adc_bits": [8, 11]}})");
+  const auto full = temp_dir() / "full.csv", part = temp_dir() / "part.csv";
+  std::filesystem::remove(full);
+  std::filesystem::remove(part);
+  const CliResult ref = run_cli("sweep " + cfg + " --out " + full.string() + " --jobs 2");
+  ASSERT_EQ(ref.code, 0) << ref.err;
+  ASSERT_EQ(count_lines(full), 13u);
+
+  // Start the same sweep on one worker and kill it once some rows are written.
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, 1);
+    ::dup2(devnull, 2);
+    ::execl(HFGRID_BIN, HFGRID_BIN, "sweep", cfg.c_str(), "--out", part.c_str(), "--jobs", "1",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  while (count_lines(part) < 4 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the sweep finished before it could be killed";
+  const std::size_t lines_at_kill = count_lines(part);
+  ASSERT_GE(lines_at_kill, 4u);
+  ASSERT_LT(lines_at_kill, 13u) << "the kill came too late to test resume";
+  // And a row cut in the middle of its write, as a kill inside write(2) would leave it.
+  std::ofstream(part, std::ios::app) << "0123456789abcdef,feedface,32,neumann,,random";
+
+  const CliResult resumed = run_cli("sweep " + cfg + " --out " + part.string() + " --jobs 2");
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("cut a partially written last line"), std::string::npos) << resumed.err;
+  EXPECT_NE(resumed.err.find("runs already done"), std::string::npos) << resumed.err;
+  EXPECT_NE(resumed.err.find(std::to_string(13 - lines_at_kill) + " runs done now"), std::string::npos)
+      << resumed.err;
+  EXPECT_EQ(comparable_rows(part), comparable_rows(full));
+
+  // A third start finds everything done and runs nothing; plots come from the CSV.
+  const auto plots = temp_dir() / "plots";
+  const CliResult again = run_cli("sweep " + cfg + " --out " + part.string() + " --plots " + plots.string());
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_NE(again.err.find("0 runs done now, 12 already present"), std::string::npos) << again.err;
+  EXPECT_EQ(comparable_rows(part), comparable_rows(full));
+  for (const char* png : {"sweep_settling.png", "sweep_validity_bits.png", "sweep_validity_mismatch.png",
+                          "sweep_min_drop.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(plots / png)) << png;
+    EXPECT_GT(std::filesystem::file_size(plots / png), 1000u) << png;
+  }
+  const std::string ex = slurp(plots / "sweep_exponents.csv");
+  EXPECT_NE(ex.find("dirichlet"), std::string::npos) << ex;
+}
+
+}  // namespace
+}  // namespace hfgrid::test

@@ -1,0 +1,295 @@
+// Sweep configs: expansion, every kind of bad config, map scaling and goal placement against
+// closed-form and brute-force references, the CSV's resume primitives, exponent fits.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "hfgrid/core/error.h"
+#include "hfgrid/core/map_generator.h"
+#include "hfgrid/sweep/sweep_config.h"
+#include "hfgrid/sweep/sweep_csv.h"
+#include "hfgrid/sweep/sweep_plots.h"
+
+namespace hfgrid::sweep {
+namespace {
+
+SweepConfig parse(const std::string& text) { return parse_sweep_config(text, "cfg.json", "."); }
+
+/// Expects an InputError whose message contains every fragment.
+void expect_error(const std::string& text, const std::vector<std::string>& fragments) {
+  try {
+    parse(text);
+    ADD_FAILURE() << "no error for " << text;
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    for (const auto& f : fragments)
+      EXPECT_NE(msg.find(f), std::string::npos) << "'" << f << "' not in: " << msg;
+    EXPECT_EQ(msg.rfind("cfg.json", 0), 0u) << msg;  // names the file first
+  }
+}
+
+TEST(SweepConfig, ExpandsTheCartesianProductWithoutDuplicates) {
+  const auto cfg =
+      parse(R"({"sweep": {"n": [8, 16], "boundary": ["dirichlet", {"type": "mixed", "k": [0.25, 0.5]}],
+    "map": [{"family": "random", "density": 0.1, "seed": [1, 2]}, "empty"], "adc_bits": [8, 10],
+    "a_vt_volt_um": [0, 0.003], "mismatch_seed": [1, 2, 3]}})");
+  // a_vt = 0 makes the mismatch seed irrelevant: 1 + 3 mismatch points, not 2 x 3.
+  EXPECT_EQ(cfg.runs.size(), 2u * 3u * 3u * 2u * 4u);
+  std::set<std::string> keys;
+  for (const auto& r : cfg.runs) keys.insert(run_key(r, cfg.settings));
+  EXPECT_EQ(keys.size(), cfg.runs.size());
+  // Presets resolved: 2um by default.
+  EXPECT_DOUBLE_EQ(cfg.runs[0].v_gate_volt, 5.0);
+  EXPECT_DOUBLE_EQ(cfg.runs[0].c_node_farad, 50e-15);
+}
+
+TEST(SweepConfig, RunKeyDependsOnEveryParameter) {
+  const auto a = parse(R"({"sweep": {"n": [8]}})").runs.at(0);
+  const SweepSettings s;
+  auto b = a;
+  b.adc_bits = 11;
+  EXPECT_NE(run_key(a, s), run_key(b, s));
+  b = a;
+  b.map.seed = 3;  // empty map: the seed is not a parameter
+  EXPECT_EQ(run_key(a, s), run_key(b, s));
+  SweepSettings s2;
+  s2.noise_seed = 2;
+  EXPECT_NE(run_key(a, s), run_key(a, s2));
+  EXPECT_EQ(group_key(a, s), group_key(
+                                 [&] {
+                                   auto c = a;
+                                   c.n = 64;
+                                   return c;
+                                 }(),
+                                 s));
+}
+
+TEST(SweepConfig, BadConfigsNameTheKeyAndPath) {
+  expect_error(R"({"sweep": {"n": [8]}, "setings": {}})", {"setings", "unknown key"});
+  expect_error(R"({"sweep": {"n": [8], "bits": [8]}})", {"sweep.bits", "unknown key"});
+  expect_error(R"({"sweep": {"n": [8], "map": [{"family": "random", "densty": 0.1}]}})",
+               {"sweep.map[0].densty"});
+  expect_error(R"({"sweep": {"n": [8]}, "settings": {"t_max": 1}})", {"settings.t_max"});
+  expect_error(R"({"sweep": {"n": [8], "adc_bits": []}})", {"sweep.adc_bits", "empty"});
+  expect_error(R"({"sweep": {"n": []}})", {"sweep.n", "empty"});
+  expect_error(R"({"sweep": {"n": [8, "16"]}})", {"sweep.n[1]", "integer"});
+  expect_error(R"({"sweep": {"n": 8}})", {"sweep.n", "list"});
+  expect_error(R"({"sweep": {"n": [2]}})", {"sweep.n[0]", "out of range [3, 1024]"});
+  expect_error(R"({"sweep": {"n": [2048]}})", {"sweep.n[0]", "out of range"});
+  expect_error(R"({"sweep": {"n": [8], "adc_bits": [16]}})", {"sweep.adc_bits[0]", "[6, 14]"});
+  expect_error(R"({"sweep": {"n": [8], "adc_bits": [10.5]}})", {"sweep.adc_bits[0]", "integer"});
+  expect_error(R"({"sweep": {"n": [16, 8], "map": [{"family": "maze", "corridor_width": 4}]}})",
+               {"sweep.map[0]", "too wide for n = 8"});
+  expect_error(R"({"sweep": {"n": [8], "map": [{"family": "random", "density": 1.0}]}})",
+               {"sweep.map[0].density"});
+  expect_error(R"({"sweep": {"n": [8], "map": [{"family": "random", "density": 0.9999999999, "seed": 1}]}})",
+               {"sweep.map[0]", "no free cell"});
+  expect_error(R"({"sweep": {"n": [8], "map": [{"family": "forest"}]}})", {"sweep.map[0].family", "forest"});
+  expect_error(R"({"sweep": {"n": [8], "map": [{"family": "street", "file": "nowhere.map"}]}})",
+               {"sweep.map[0].file", "no such map file"});
+  expect_error(R"({"sweep": {"n": [8], "process": ["3nm"]}})", {"sweep.process[0]"});
+  expect_error(R"({"sweep": {"n": [8], "boundary": ["mixed"]}})", {"sweep.boundary[0]", "k"});
+  expect_error(R"({"sweep": {"n": [8], "boundary": [{"type": "mixed", "k": 1.5}]}})",
+               {"sweep.boundary[0].k"});
+  expect_error(R"({"sweep": {"n": [8], "v_gate_volt": [0.5]}})", {"sweep", "v_gate"});  // below VTO
+  expect_error(R"({"sweep": {"n": [8], "c_node_farad": [-1e-15]}})", {"sweep.c_node_farad[0]"});
+  expect_error(R"({"sweep": {"n": [8], "leakage": ["yes"]}})", {"sweep.leakage[0]", "true or false"});
+  expect_error(R"({"sweep": {"n": [8], "mismatch_seed": [-1]}})", {"sweep.mismatch_seed[0]"});
+  expect_error(R"({"settings": {}})", {"sweep", "missing"});
+  expect_error("{\"sweep\": {\n\"n\": [8,]\n}}", {"cfg.json:2:", "not valid JSON"});
+  expect_error(
+      R"({"sweep": {"n": [16, 32, 64, 128, 256, 512, 1024, 3, 4, 5], "adc_bits": [6, 7, 8, 9, 10, 11, 12],
+    "mismatch_seed": [1,2,3,4,5,6,7,8,9,10], "a_vt_volt_um": [0.001, 0.002, 0.003, 0.004, 0.005, 0.006, 0.007, 0.008, 0.009, 0.01],
+    "leakage": [true, false], "model": ["linear", "mosfet"], "process": ["2um", "65nm"],
+    "c_node_farad": ["preset", 1e-15]}})",
+      {"sweep", "limit"});
+}
+
+TEST(SweepConfig, StreetMapResolvedAgainstTheConfigFolder) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("hfgrid_sweep_cfg_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "maps");
+  {
+    std::ofstream m(dir / "maps" / "tiny.map");
+    m << "type octile\nheight 4\nwidth 4\nmap\n....\n.@@.\n.@@.\n....\n";
+    std::ofstream c(dir / "c.json");
+    c << R"({"sweep": {"n": [8], "map": [{"family": "street", "file": "maps/tiny.map"}]}})";
+  }
+  const auto cfg = load_sweep_config((dir / "c.json").string());
+  ASSERT_EQ(cfg.runs.size(), 1u);
+  EXPECT_EQ(cfg.runs[0].map.file_label, "tiny.map");
+  const Grid g = build_map(cfg.runs[0].map, 8);
+  // Scaled 2x: the 2 x 2 block becomes the 4 x 4 block in the middle.
+  for (Index y = 0; y < 8; ++y)
+    for (Index x = 0; x < 8; ++x)
+      EXPECT_EQ(g[x + 8 * y] != CellKind::Free, x >= 2 && x < 6 && y >= 2 && y < 6) << x << "," << y;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SweepConfig, ScaleMapByIntegerFactorsAgainstClosedForm) {
+  const Grid src = generate_random({12, 12}, 0.4, 7);
+  // Down by 2: each target cell is a 2 x 2 block, blocked when >= 2 of its 4 cells are.
+  const Grid down = scale_map(src, 6);
+  for (Index y = 0; y < 6; ++y)
+    for (Index x = 0; x < 6; ++x) {
+      int b = 0;
+      for (Index dy = 0; dy < 2; ++dy)
+        for (Index dx = 0; dx < 2; ++dx) b += src[(2 * x + dx) + 12 * (2 * y + dy)] != CellKind::Free;
+      EXPECT_EQ(down[x + 6 * y] != CellKind::Free, b >= 2);
+    }
+  // Up by 3: each target cell lies inside one source cell.
+  const Grid up = scale_map(src, 36);
+  for (Index y = 0; y < 36; ++y)
+    for (Index x = 0; x < 36; ++x) EXPECT_EQ(up[x + 36 * y], src[x / 3 + 12 * (y / 3)]);
+  // Same size: unchanged.
+  EXPECT_EQ(scale_map(src, 12).cells(), src.cells());
+}
+
+TEST(SweepConfig, ClosedMazeHasItsSourceAtTheCorridorsFarEnd) {
+  for (Index n : {13, 14, 17, 20}) {
+    MapSpec m;
+    m.family = MapFamily::Maze;
+    m.corridor_width = 2;
+    m.closed = true;
+    const Grid g = build_map(m, n);
+    ASSERT_EQ(g.count(CellKind::Source), 1) << n;
+    for (Index i = 0; i < n; ++i)
+      for (Index c : {i, i * n, (n - 1) + i * n, i + n * (n - 1)}) EXPECT_TRUE(is_blocked(g[c])) << n;
+    // Brute-force BFS distances from (1, 1): the Source touches the farthest free cell.
+    std::vector<Index> dist(static_cast<std::size_t>(g.size()), -1);
+    std::vector<Index> q = {1 + n};
+    dist[static_cast<std::size_t>(1 + n)] = 0;
+    Index far = 0, src = -1;
+    for (std::size_t h = 0; h < q.size(); ++h)
+      for (int a = 0; a < 2; ++a)
+        for (int d : {-1, 1}) {
+          const Index nb = g.shape().neighbor(q[h], a, d);
+          if (nb < 0) continue;
+          if (g[nb] == CellKind::Source) src = q[h];
+          if (g[nb] != CellKind::Free || dist[static_cast<std::size_t>(nb)] >= 0) continue;
+          dist[static_cast<std::size_t>(nb)] = dist[static_cast<std::size_t>(q[h])] + 1;
+          far = std::max(far, dist[static_cast<std::size_t>(nb)]);
+          q.push_back(nb);
+        }
+    ASSERT_GE(src, 0) << n;
+    EXPECT_GE(dist[static_cast<std::size_t>(src)], far - 2) << n;  // within the last room's width
+  }
+}
+
+TEST(SweepConfig, GoalInTheLargestComponentNearestTheCentre) {
+  // A wall splits a 9 x 9 map into a 3-column strip (left) and a 5-column part (right).
+  Grid g(GridShape({9, 9}));
+  for (Index y = 0; y < 9; ++y) g[3 + 9 * y] = CellKind::DirichletObstacle;
+  const Index c = choose_goal(g, GoalPlacement::Center);
+  // Brute force: the right part holds x = 4..8; nearest to (4, 4) is (4, 4) itself.
+  EXPECT_EQ(c, 4 + 9 * 4);
+  g[4 + 9 * 4] = CellKind::DirichletObstacle;
+  const Index c2 = choose_goal(g, GoalPlacement::Center);
+  EXPECT_EQ(c2, 4 + 9 * 3);                             // (4,3), (5,4), (4,5) tie: the lowest index wins
+  EXPECT_EQ(choose_goal(g, GoalPlacement::Corner), 4);  // (4, 0): the right part's cell nearest (0, 0)
+  EXPECT_EQ(choose_goal(g, GoalPlacement::None), -1);
+}
+
+TEST(SweepCsv, QuotingRoundTrips) {
+  const std::vector<std::string> f = {"a", "b,c", "say \"hi\"", "", "x"};
+  std::string line = csv_line(f);
+  ASSERT_EQ(line.back(), '\n');
+  line.pop_back();
+  EXPECT_EQ(csv_split(line), f);
+}
+
+TEST(SweepCsv, ResumeTruncatesAPartialLastLineAndKnowsTheKeys) {
+  const auto path =
+      std::filesystem::temp_directory_path() / ("hfgrid_sweep_csv_" + std::to_string(::getpid()) + ".csv");
+  std::filesystem::remove(path);
+  std::vector<std::string> row(csv_columns().size(), "1");
+  {
+    CsvSink s(path.string());
+    row[0] = "k1";
+    s.append(row);
+    row[0] = "k2";
+    s.append(row);
+  }
+  {
+    std::ofstream a(path, std::ios::app);
+    a << "k3,1,1,1";  // killed mid-write
+  }
+  std::size_t cut = 0;
+  {
+    CsvSink s(path.string(), &cut);
+    EXPECT_EQ(cut, 8u);
+    EXPECT_EQ(s.done(), (std::set<std::string>{"k1", "k2"}));
+    row[0] = "k3";
+    s.append(row);
+  }
+  const CsvTable t = read_csv(path.string());
+  ASSERT_EQ(t.rows.size(), 3u);
+  EXPECT_EQ(t.rows[2][0], "k3");
+  // A file that is not a sweep CSV is not touched.
+  {
+    std::ofstream o(path);
+    o << "x,y\n1,2\n";
+  }
+  EXPECT_THROW(CsvSink(path.string()), InputError);
+  std::filesystem::remove(path);
+}
+
+TEST(SweepPlots, ExponentFitOfAPowerLaw) {
+  CsvTable t;
+  t.header = csv_columns();
+  for (Index n : {16, 32, 64, 128}) {
+    std::vector<std::string> r(t.header.size(), "");
+    auto set = [&](const std::string& c, const std::string& v) { r[t.column(c)] = v; };
+    set("group_key", "g");
+    set("n", std::to_string(n));
+    set("status", "ok");
+    set("settled", "1");
+    // t = 3e-9 N^2 log N: the local slope 2 + 1 / ln N, fitted over 16..128.
+    const double nn = static_cast<double>(n);
+    char buf[2][40];
+    std::snprintf(buf[0], sizeof buf[0], "%.17g", 3e-9 * nn * nn * std::log(nn));
+    std::snprintf(buf[1], sizeof buf[1], "%.17g", 1e-9 * nn * nn);
+    set("settling_time_s", buf[0]);
+    set("settle_theory_s", buf[1]);
+    t.rows.push_back(r);
+  }
+  const auto fits = fit_exponents(t);
+  ASSERT_EQ(fits.size(), 1u);
+  // Closed form: least-squares slope of log(N^2 log N) on log N at N = 16, 32, 64, 128.
+  double mx = 0, my = 0;
+  for (double n : {16.0, 32.0, 64.0, 128.0}) mx += std::log(n) / 4, my += std::log(n * n * std::log(n)) / 4;
+  double sxy = 0, sxx = 0;
+  for (double n : {16.0, 32.0, 64.0, 128.0}) {
+    sxy += (std::log(n) - mx) * (std::log(n * n * std::log(n)) - my);
+    sxx += (std::log(n) - mx) * (std::log(n) - mx);
+  }
+  EXPECT_NEAR(fits[0].exponent, sxy / sxx, 1e-4);
+  EXPECT_NEAR(fits[0].theory_exponent, 2.0, 1e-4);
+  EXPECT_EQ(fits[0].points, 4);
+}
+
+TEST(SweepPlots, SizeLimitIsTheLastNBeforeValidityDrops) {
+  CsvTable t;
+  t.header = csv_columns();
+  const std::vector<std::pair<Index, double>> pts = {{16, 100.0}, {32, 99.5}, {64, 98.0}, {128, 100.0}};
+  for (const auto& [n, v] : pts) {
+    std::vector<std::string> r(t.header.size(), "");
+    r[t.column("n")] = std::to_string(n);
+    r[t.column("status")] = "ok";
+    r[t.column("validity_percent")] = std::to_string(v);
+    t.rows.push_back(r);
+  }
+  const auto l = size_limits(t);
+  ASSERT_EQ(l.size(), 1u);
+  EXPECT_EQ(l[0].n_limit, 32);  // 128 is back above 99%, but validity did not stay there
+  EXPECT_EQ(l[0].n_first_fail, 64);
+  EXPECT_EQ(l[0].n_max_tested, 128);
+  EXPECT_DOUBLE_EQ(l[0].validity_at_limit, 99.5);
+}
+
+}  // namespace
+}  // namespace hfgrid::sweep
