@@ -36,3 +36,8 @@ target_sources(hfgrid_host PRIVATE
   src/react_sim.cpp
   src/react_render.cpp
   src/react_scenarios.cpp)
+
+# the chip driver (issue 7): talks to the chip through rtl::BusInterface only
+target_sources(hfgrid_host PRIVATE src/chip_driver.cpp src/chip_settle.cpp src/chip_map.cpp src/chip_field_source.cpp
+  src/chip_scenarios.cpp)
+target_link_libraries(hfgrid_host PUBLIC hfgrid::rtl_interface PRIVATE Eigen3::Eigen)

@@ -12,17 +12,17 @@ namespace hfgrid::cli {
 
 /// Exit codes of every subcommand.
 enum ExitCode : int {
-  kOk = 0,          ///< success
-  kFailed = 1,      ///< the computation failed (e.g. did not converge)
-  kBadInput = 2,    ///< bad usage or bad input
+  kOk = 0,        ///< success
+  kFailed = 1,    ///< the computation failed (e.g. did not converge)
+  kBadInput = 2,  ///< bad usage or bad input
 };
 
 /// The options that say how a map file becomes a grid.
 struct MapOptions {
   std::string path;
-  std::string periodic;     ///< "--periodic AXES", e.g. "0,1"
-  bool invert = false;      ///< images: light = blocked
-  double threshold = 0.5;   ///< images: grey level (0..1) below which a pixel is blocked
+  std::string periodic;    ///< "--periodic AXES", e.g. "0,1"
+  bool invert = false;     ///< images: light = blocked
+  double threshold = 0.5;  ///< images: grey level (0..1) below which a pixel is blocked
 };
 
 void add_map_options(CLI::App& cmd, MapOptions& opts, bool required = true);
@@ -39,5 +39,6 @@ void add_emulate_command(CLI::App& app, std::function<int()>& run);
 void add_plan_command(CLI::App& app, std::function<int()>& run);
 void add_arm_command(CLI::App& app, std::function<int()>& run);
 void add_react_command(CLI::App& app, std::function<int()>& run);
+void add_sweep_command(CLI::App& app, std::function<int()>& run);
 
 }  // namespace hfgrid::cli

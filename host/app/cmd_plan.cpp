@@ -4,10 +4,13 @@
 #include <cmath>
 #include <fstream>
 
+#include "chip_session.h"
 #include "cli_common.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/map_io.h"
 #include "hfgrid/core/png_image.h"
+#include "hfgrid/host/chip_map.h"
+#include "hfgrid/host/chip_scenarios.h"
 #include "hfgrid/host/planner.h"
 #include "hfgrid/host/scenario_runner.h"
 
@@ -26,6 +29,10 @@ struct PlanOptions {
   bool json = false;
   bool validity = false;
   bool verify = false;
+  std::string backend = "digital";  ///< digital | chip (the emulated chip through the host driver)
+  ChipOptions chip;
+  std::string chip_path = "streamline";
+  Index scale = 1;
 };
 
 // --verify: every segment of a 2-D path against every blocked cell (and the ghost ring) near it
@@ -202,6 +209,192 @@ int run_scen(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
   return failed ? kFailed : kOk;
 }
 
+// --backend chip: the field comes from the emulated chip (chip_field_source.h), the map and the
+// endpoints downscaled by --scale first; --chip-path descent follows the chip's descent unit.
+nlohmann::json chip_run_json(const ChipScenarioRun& run, const ChipScenarioReport& rep, BoundaryMix mix) {
+  nlohmann::json results = nlohmann::json::array();
+  for (const auto& r : run.results)
+    results.push_back({{"start", r.scenario.start},
+                       {"goal", r.scenario.goal},
+                       {"line", r.scenario.line},
+                       {"scaled_start", r.start},
+                       {"scaled_goal", r.goal},
+                       {"reached", r.reached},
+                       {"field_guided", r.field_guided},
+                       {"saturated", r.saturated},
+                       {"top_plateau_cells", r.top_plateau_cells},
+                       {"reason", r.reason},
+                       {"escapes", r.escapes},
+                       {"length", r.length_cells}});
+  nlohmann::json reasons = nlohmann::json::object();
+  for (const auto& [why, n] : run.failure_reasons) reasons[why] = n;
+  nlohmann::json skipped = nlohmann::json::object();
+  for (const auto& [why, n] : rep.not_scalable_reasons) skipped[why] = n;
+  return {{"scenarios", rep.scenarios},
+          {"not_scalable", rep.not_scalable},
+          {"not_scalable_reasons", skipped},
+          {"queries", run.planned},
+          {"reached", run.reached},
+          {"field_guided", run.field_guided},
+          {"failures", run.planned - run.field_guided},
+          {"saturated", run.saturated},
+          {"failure_reasons", reasons},
+          {"escapes", run.escapes},
+          {"bc", boundary_mix_name(mix)},
+          {"k", run.k},
+          {"settles", rep.settles},
+          {"mean_settle_cycles",
+           rep.settles ? static_cast<double>(rep.settle_cycles) / static_cast<double>(rep.settles) : 0.0},
+          {"max_settle_cycles", rep.max_settle_cycles},
+          {"results", std::move(results)}};
+}
+
+int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
+  if (!o.field.empty()) throw InputError("--field: not with --backend chip (the chip computes the field)");
+  if (cmd.count("--settle-cycles") && o.chip.settle_cycles == 0)
+    throw InputError("--settle-cycles: must be at least 1 (0 would never settle)");
+  const ChipPathMode mode = parse_chip_path_mode(o.chip_path);
+  if (mode == ChipPathMode::Descent && mix == BoundaryMix::Mixed)
+    throw InputError(
+        "--chip-path descent: needs --bc dirichlet or neumann (the descent unit descends one settle)");
+  if (mode == ChipPathMode::Descent && (o.validity || o.verify))
+    throw InputError("--validity/--verify: go with --chip-path streamline");
+  if (!o.png.empty() && mode == ChipPathMode::Descent)
+    throw InputError("--png: goes with --chip-path streamline");
+  const auto t0 = std::chrono::steady_clock::now();
+  const Grid fine = load_grid(o.map);
+  if (!o.scen.empty()) {
+    if (!o.goals.empty() || !o.start.empty() || !o.starts.empty())
+      throw InputError("--goal/--start/--starts: not with --scen");
+    const auto all = read_scenarios(o.scen);
+    std::vector<Scenario> chosen;
+    for (std::size_t i : sample_scenarios(all.size(), cmd.count("--sample") ? o.sample : all.size(), o.seed))
+      chosen.push_back(all[i]);
+    // check sizes before opening the chip
+    const Grid coarse = downscale_blocked_any(fine, o.scale);
+    check_fits_array(coarse, o.chip.array, o.chip.array, "--map " + o.map.path);
+    ChipSession s(o.chip);
+    const ChipScenarioReport rep =
+        run_chip_scenarios(s.source(), fine, chosen, o.scen, o.scale, mix, o.ks, mode);
+    nlohmann::json out = nlohmann::json::array();
+    bool failed = false;
+    for (const auto& run : rep.runs) {
+      failed |= run.field_guided < run.planned;
+      note("plan --backend chip --scen " + o.scen + " (" + std::string(boundary_mix_name(mix)) +
+           ", k = " + std::to_string(run.k) + ", " + chip_path_mode_name(mode) + "): " +
+           std::to_string(run.field_guided) + "/" + std::to_string(run.planned) + " reached by the field (" +
+           std::to_string(run.reached) + " reached), " + std::to_string(rep.not_scalable) + " of " +
+           std::to_string(rep.scenarios) + " not scalable, escapes " + std::to_string(run.escapes));
+      out.push_back(chip_run_json(run, rep, mix));
+      out.back()["chip_path"] = chip_path_mode_name(mode);
+      out.back()["adc_bits"] = s.driver().info().adc_bits;
+      out.back()["model"] = o.chip.model;
+      out.back()["cycles"] = s.chip_cycles();
+      out.back()["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    if (o.json) print_json(out.size() == 1 ? out[0] : out);
+    return failed ? kFailed : kOk;
+  }
+  if (o.ks.size() != 1) throw InputError("--k: one weight only, except with --scen");
+  if (o.goals.empty()) throw InputError("--goal: at least one goal is required");
+  const Grid map = downscale_blocked_any(fine, o.scale);
+  check_fits_array(map, o.chip.array, o.chip.array, "--map " + o.map.path);
+  Planner pl;
+  pl.set_grid(map);
+  std::vector<Coord> goals;
+  for (const auto& g : o.goals) goals.push_back(downscale_coord(parse_coord(g, "--goal"), o.scale));
+  for (const auto& w : pl.set_goals(goals)) note("warning: " + w);
+  pl.set_boundary(mix, o.ks.front());
+  std::vector<Coord> starts = o.start.empty() ? read_starts(o.starts, pl.grid().dims())
+                                              : std::vector<Coord>{parse_coord(o.start, "--start")};
+  for (auto& st : starts) {
+    if (static_cast<int>(st.size()) != pl.grid().dims())
+      throw InputError("--start " + format_coord(st) + ": has " + std::to_string(st.size()) +
+                       " coordinates, the grid has " + std::to_string(pl.grid().dims()) + " axes");
+    if (!fine.shape().contains(st))
+      throw InputError("--start " + format_coord(st) + ": outside the grid " + fine.shape().to_string());
+    st = downscale_coord(st, o.scale);
+    if (is_blocked(pl.grid().at(st)))
+      throw InputError("--start: scaled start " + format_coord(st) + " is in an obstacle of the " +
+                       (o.scale > 1 ? "downscaled " : "") + "map");
+  }
+  ChipSession s(o.chip);
+  const unsigned bits = s.driver().info().adc_bits;
+  std::vector<PlanResult> results;
+  std::vector<char> saturated;
+  double field_s = 0.0;
+  const auto tf = std::chrono::steady_clock::now();
+  if (mode == ChipPathMode::Streamline) {
+    pl.set_field(s.source().field(pl.grid(), mix, o.ks.front()));
+    field_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
+    const auto& rd = s.source().readouts();
+    for (const auto& st : starts) {
+      results.push_back(pl.plan(st));
+      const Index c = pl.grid().shape().index(st);
+      const Index limit = s.source().params().plateau_search_cells;
+      saturated.push_back(start_plateau_cells(pl.grid(), rd, mix, o.ks.front(), c, bits, limit) > limit);
+    }
+  } else {
+    const ChipReadout rd = s.source().settle_and_read(
+        pl.grid(), mix == BoundaryMix::Neumann ? CellKind::NeumannObstacle : CellKind::DirichletObstacle);
+    field_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
+    for (const auto& st : starts) {
+      const auto q0 = std::chrono::steady_clock::now();
+      const ChipDescentPath p = s.source().follow_descent(pl.grid(), rd, st);
+      PlanResult r;
+      r.reachable = pl.reachable(pl.grid().shape().index(st));
+      r.reached = p.reached;
+      r.reason = p.reason;
+      r.escapes = p.escapes;
+      r.path = p.as_streamline(pl.grid().shape());
+      r.query_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - q0).count();
+      results.push_back(std::move(r));
+      saturated.push_back(p.saturated);
+    }
+  }
+  bool failed = false;
+  nlohmann::json arr = nlohmann::json::array();
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    const auto& r = results[i];
+    const bool guided = r.reached && !saturated[i];
+    failed |= r.reachable && !guided;
+    note("start " + format_coord(starts[i]) + ": " +
+         (saturated[i] ? "1 - phi below one LSB at the start; " : "") + r.reason +
+         (r.reached ? ", length " + std::to_string(r.path.length_cells) : "") +
+         (r.escapes ? ", escapes " + std::to_string(r.escapes) : ""));
+    arr.push_back(query_json(r, field_s));
+    arr.back()["field_guided"] = guided;
+    arr.back()["saturated"] = static_cast<bool>(saturated[i]);
+  }
+  nlohmann::json out = o.start.empty() ? arr : arr[0];
+  if (!o.start.empty()) {
+    out["backend"] = "chip";
+    out["chip_path"] = chip_path_mode_name(mode);
+    out["adc_bits"] = bits;
+    out["scaled_start"] = starts.front();
+    out["cycles"] = s.chip_cycles();
+    nlohmann::json st = nlohmann::json::array();
+    for (const auto& rd : s.source().readouts()) st.push_back(rd.settle_cycles);
+    out["settle_cycles"] = st;
+  }
+  if (o.validity && mode == ChipPathMode::Streamline) {
+    const ValidityReport v = pl.validity();
+    note("validity: " + std::to_string(v.percent) + "% of " + std::to_string(v.reachable_cells) +
+         " reachable free cells");
+    if (!o.start.empty()) {
+      out["validity_percent"] = v.percent;
+      out["validity_reachable_cells"] = v.reachable_cells;
+    }
+  }
+  if (!o.png.empty()) {
+    std::vector<Polyline> paths;
+    for (const auto& r : results) paths.push_back(polyline(r.path));
+    write_plan_png(o.png, pl, paths, {});
+  }
+  if (o.json) print_json(out);
+  return failed ? kFailed : kOk;
+}
+
 int run_plan(const PlanOptions& o, const CLI::App& cmd) {
   const BoundaryMix mix = parse_boundary_mix(o.bc);
   if (cmd.count("--k") && mix != BoundaryMix::Mixed) throw InputError("--k: applies to --bc mixed only");
@@ -210,6 +403,13 @@ int run_plan(const PlanOptions& o, const CLI::App& cmd) {
   const int modes = !o.start.empty() + !o.starts.empty() + !o.scen.empty();
   if (modes != 1) throw InputError("plan: give exactly one of --start, --starts, --scen");
   if (cmd.count("--sample") && o.scen.empty()) throw InputError("--sample: goes with --scen");
+  if (o.scale < 1) throw InputError("--scale: must be at least 1, got " + std::to_string(o.scale));
+  if (o.backend == "chip") return run_plan_chip(o, cmd, mix);
+  if (o.backend != "digital") throw InputError("--backend: '" + o.backend + "' is not one of digital|chip");
+  for (const char* opt : {"--array", "--adc-bits", "--mode", "--clock-hz", "--model", "--process",
+                          "--mismatch-seed", "--ideal-clamps", "--gate-code", "--settle-cycles",
+                          "--settle-margin", "--chip-path", "--scale", "--plateau-search"})
+    if (cmd.count(opt)) throw InputError(std::string(opt) + ": goes with --backend chip");
   if (!o.scen.empty()) return run_scen(o, cmd, mix);
   if (o.ks.size() != 1) throw InputError("--k: one weight only, except with --scen");
   if (o.goals.empty()) throw InputError("--goal: at least one goal is required");
@@ -301,6 +501,20 @@ void add_plan_command(CLI::App& app, std::function<int()>& run) {
                 "Also compute the validity score (% of reachable cells whose path arrives)");
   cmd->add_option("--png", o->png, "Write a picture of the field (log10(1 - phi)) with the path(s)");
   cmd->add_flag("--json", o->json, "Print the result as JSON on stdout");
+  cmd->add_option("--backend", o->backend,
+                  "Where the field comes from: digital (wide-exponent solve) or chip (the emulated chip "
+                  "through the host driver)")
+      ->capture_default_str();
+  cmd->add_option("--chip-path", o->chip_path,
+                  "With --backend chip: streamline (host planner on the chip's field) or descent (the chip's "
+                  "descent unit)")
+      ->capture_default_str();
+  cmd->add_option(
+         "--scale", o->scale,
+         "With --backend chip: downscale the map and endpoints by F (a coarse cell is blocked if any of "
+         "its F x F cells is)")
+      ->capture_default_str();
+  add_chip_options(*cmd, o->chip, false);
   cmd->callback([o, cmd, &run] { run = [o, cmd] { return run_plan(*o, *cmd); }; });
 }
 

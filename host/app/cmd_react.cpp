@@ -26,8 +26,9 @@ struct ReactOptions {
 int run_react(const ReactOptions& o) {
   if (o.backend == "chip")
     throw InputError(
-        "--backend chip: the chip backend needs the chip co-simulation (issue 7), which is not "
-        "built yet; use --backend digital");
+        "--backend chip: reactive planning on the chip (fields re-settled as the known map changes) is "
+        "not implemented yet; the chip plans static maps (hfgrid plan --backend chip); use --backend "
+        "digital");
   if (o.backend != "digital") throw InputError("--backend: '" + o.backend + "' is not one of digital|chip");
   ReactParams p = o.params;
   p.update = parse_react_update(o.update);

@@ -4,10 +4,15 @@
 #include "cli_common.h"
 #include "hfgrid/core/error.h"
 
+namespace hfgrid::cli {
+void add_cosim_command(CLI::App& app, std::function<int()>& run);  // cmd_cosim.cpp (issue 7)
+}
+
 int main(int argc, char** argv) {
   using namespace hfgrid;
-  CLI::App app{"hfgrid: harmonic-function path planning on grid configuration spaces and the analog\n"
-               "resistive-grid chip that computes it (Connolly & Grupen 1993; Tarassenko & Blake 1990)."};
+  CLI::App app{
+      "hfgrid: harmonic-function path planning on grid configuration spaces and the analog\n"
+      "resistive-grid chip that computes it (Connolly & Grupen 1993; Tarassenko & Blake 1990)."};
   app.set_version_flag("--version", std::string("hfgrid ") + HFGRID_VERSION);
   app.require_subcommand(1);
   std::function<int()> run;
@@ -17,6 +22,8 @@ int main(int argc, char** argv) {
   cli::add_plan_command(app, run);
   cli::add_arm_command(app, run);
   cli::add_react_command(app, run);
+  cli::add_cosim_command(app, run);
+  cli::add_sweep_command(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -8,7 +8,7 @@ hfgrid_target_warnings(hfgrid_core_tests)
 target_link_libraries(hfgrid_core_tests PRIVATE hfgrid::core SuiteSparse::CHOLMOD GTest::gtest_main)
 gtest_discover_tests(hfgrid_core_tests DISCOVERY_TIMEOUT 60)
 
-foreach(part io multigrid planner emulator arm react)
+foreach(part io multigrid planner emulator arm react sweep chip)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}_tests.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${part}_tests.cmake)
   endif()

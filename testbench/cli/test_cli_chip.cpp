@@ -1,0 +1,138 @@
+// End-to-end tests of the chip commands: `hfgrid cosim` and `hfgrid plan --backend chip`. Every
+// chip run is its own process (one EmulatedChip per process).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "cli_runner.h"
+
+namespace hfgrid::test {
+namespace {
+
+// A 24x16 MovingAI map: a wall at x = 11 over the full height but for a gap at y = 12.
+std::string small_map() {
+  const auto p = temp_dir() / "small.map";
+  std::ofstream out(p);
+  out << "type octile\nheight 16\nwidth 24\nmap\n";
+  for (int y = 0; y < 16; ++y) {
+    std::string row(24, '.');
+    if (y != 12) row[11] = '@';
+    out << row << "\n";
+  }
+  return p.string();
+}
+
+// A 14x12 map for the 16x16 chip: a wall at x = 6 but for a gap at y = 9.
+std::string tiny_map() {
+  const auto p = temp_dir() / "tiny.map";
+  std::ofstream out(p);
+  out << "type octile\nheight 12\nwidth 14\nmap\n";
+  for (int y = 0; y < 12; ++y) {
+    std::string row(14, '.');
+    if (y != 9) row[6] = '@';
+    out << row << "\n";
+  }
+  return p.string();
+}
+
+TEST(CliChip, CosimJsonHasTheKeysAndMatchesTheDigitalReference) {
+  const auto r = run_cli("cosim --map " + small_map() + " --goal 20,8 --bc mixed --k 0.5 --array 16 --json");
+  ASSERT_EQ(r.code, 2) << "the 24x16 map does not fit a 16x16 array and the driver does not tile:\n" << r.err;
+  EXPECT_NE(r.err.find("does not tile"), std::string::npos) << r.err;
+  const auto ok = run_cli("cosim --map " + tiny_map() +
+                          " --goal 12,4 --bc mixed --k 0.5 --array 16 --adc-bits 10 --ideal-clamps --json");
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  const auto j = nlohmann::json::parse(ok.out);
+  for (const char* key : {"cycles", "sim_time_s", "settle_cycles", "max_lsb_error_vs_reference", "wall_s"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_TRUE(j["cycles"].is_number_integer());
+  EXPECT_TRUE(j["settle_cycles"].is_number_integer());
+  EXPECT_GT(j["cycles"].get<long>(), j["settle_cycles"].get<long>());
+  EXPECT_NEAR(j["sim_time_s"].get<double>(), j["cycles"].get<double>() / 100e6, 1e-6);
+  // linear model, ideal clamps: the chip is the digital solution quantised, within an LSB
+  EXPECT_LE(j["max_lsb_error_vs_reference"].get<double>(), 1.0) << ok.out;
+  ASSERT_EQ(j["settles"].size(), 2u);
+  // the driver's settle is never shorter than the emulator's own time to half an LSB
+  for (const auto& s : j["settles"])
+    EXPECT_GE(s["settle_s"].get<double>(), s["emulator_half_lsb_s"].get<double>());
+}
+
+TEST(CliChip, CosimBadInputExits2) {
+  const std::string m = small_map();
+  for (const std::string args :
+       {"--goal 20,8 --array 32", "--goal 20,8 --adc-bits 9", "--goal 30,8", "--goal 20,8 --settle-cycles 0",
+        "--goal 20,8 --mode sometimes", "--goal 20,8 --model bjt", "--goal 20,8 --process 7nm",
+        "--goal 20,8 --bc given", "--goal 20,8 --k 0.5", "--goal 20,8 --clock-hz -5"}) {
+    const auto r = run_cli("cosim --map " + m + " " + args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find("error"), std::string::npos) << args << "\n" << r.err;
+  }
+  const auto big = run_cli("cosim --map " + source_path("../shared/data/maps/movingai/Berlin_1_256.map") +
+                           " --goal 10,10");
+  EXPECT_EQ(big.code, 2) << big.err;
+  EXPECT_NE(big.err.find("--scale"), std::string::npos) << big.err;
+}
+
+TEST(CliChip, PlanThroughTheChipReachesTheGoal) {
+  const auto r = run_cli("plan --map " + tiny_map() +
+                         " --start 2,2 --goal 12,2 --bc neumann --backend chip --array 16 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["reached"].get<bool>());
+  EXPECT_TRUE(j["field_guided"].get<bool>());
+  EXPECT_EQ(j["backend"], "chip");
+  // the wall is at x = 6 with its gap at y = 9: the path must pass through the gap
+  bool through_gap = false;
+  for (const auto& p : j["path"])
+    through_gap |= std::abs(p[0].get<double>() - 6.0) < 0.5 && std::abs(p[1].get<double>() - 9.0) < 0.5;
+  EXPECT_TRUE(through_gap);
+}
+
+TEST(CliChip, PlanWithTheDescentUnit) {
+  const auto r =
+      run_cli("plan --map " + tiny_map() +
+              " --start 2,2 --goal 12,2 --bc neumann --backend chip --chip-path descent --array 16 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["reached"].get<bool>()) << j["reason"];
+  EXPECT_EQ(j["chip_path"], "descent");
+  const auto& path = j["path"];
+  ASSERT_GE(path.size(), 2u);
+  // descent-unit paths step between face neighbours
+  for (std::size_t i = 1; i < path.size(); ++i)
+    EXPECT_EQ(std::abs(path[i][0].get<double>() - path[i - 1][0].get<double>()) +
+                  std::abs(path[i][1].get<double>() - path[i - 1][1].get<double>()),
+              1.0);
+  EXPECT_EQ(path.back()[0].get<double>(), 12.0);
+  EXPECT_EQ(path.back()[1].get<double>(), 2.0);
+  // it passes the wall through its gap
+  bool through_gap = false;
+  for (const auto& p : path) through_gap |= p[0].get<double>() == 6.0 && p[1].get<double>() == 9.0;
+  EXPECT_TRUE(through_gap);
+}
+
+TEST(CliChip, PlanChipOptionsNeedTheChipBackend) {
+  const auto r = run_cli("plan --map " + small_map() + " --start 2,2 --goal 20,2 --array 16");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--backend chip"), std::string::npos) << r.err;
+  const auto d = run_cli("plan --map " + small_map() +
+                         " --start 2,2 --goal 20,2 --bc mixed --backend chip --chip-path descent");
+  EXPECT_EQ(d.code, 2) << d.err;
+  const auto f = run_cli("plan --map " + small_map() + " --start 2,2 --goal 20,2 --backend analog");
+  EXPECT_EQ(f.code, 2) << f.err;
+}
+
+TEST(CliChip, CosimWritesAVcd) {
+  const auto vcd = temp_dir() / "run.vcd";
+  const auto r = run_cli("cosim --map " + tiny_map() +
+                         " --goal 12,4 --array 16 --adc-bits 8 --trace 11,4 --vcd " + vcd.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string text = slurp(vcd);
+  EXPECT_NE(text.find("$enddefinitions"), std::string::npos);
+  EXPECT_NE(text.find("paddr"), std::string::npos);     // the APB bus
+  EXPECT_NE(text.find("v_x11_y4"), std::string::npos);  // the traced analog node
+}
+
+}  // namespace
+}  // namespace hfgrid::test
