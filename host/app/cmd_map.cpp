@@ -1,4 +1,7 @@
-// hfgrid map: generate a map for users and tests.
+// hfgrid map: generate a map for users and tests, or edit a copy of one (clear or block boxes).
+#include <string>
+#include <vector>
+
 #include "cli_common.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/map_generator.h"
@@ -13,24 +16,115 @@ struct MapGenOptions {
   Index maze_width = 0;
   bool empty = false;
   std::string size;
+  std::string from;
+  std::vector<std::string> clear_boxes, block_boxes;
   std::uint64_t seed = 1;
   std::string out;
   bool json = false;
 };
 
+// A box "LO:HI,LO:HI[,...]" of cell indices, inclusive, one range per axis of `shape`.
+struct Box {
+  std::vector<Index> lo, hi;
+};
+
+Box parse_box(const std::string& text, const GridShape& shape, const std::string& what) {
+  Box b;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', pos), text.size());
+    const std::string item = text.substr(pos, comma - pos);
+    const std::size_t colon = item.find(':');
+    const auto axis = static_cast<int>(b.lo.size());
+    if (colon == std::string::npos)
+      throw InputError(what + " '" + text + "': axis " + std::to_string(axis) + " needs LO:HI, got '" + item +
+                       "'");
+    Index lo = 0, hi = 0;
+    try {
+      std::size_t used_lo = 0, used_hi = 0;
+      lo = std::stoll(item.substr(0, colon), &used_lo);
+      hi = std::stoll(item.substr(colon + 1), &used_hi);
+      if (used_lo != colon || used_hi != item.size() - colon - 1) throw std::invalid_argument("trailing");
+    } catch (const std::logic_error&) {
+      throw InputError(what + " '" + text + "': axis " + std::to_string(axis) + " is not LO:HI in integers");
+    }
+    if (axis >= shape.dims())
+      throw InputError(what + " '" + text + "': more ranges than the map's " + std::to_string(shape.dims()) +
+                       " axes");
+    if (lo > hi || lo < 0 || hi >= shape.extent(axis))
+      throw InputError(what + " '" + text + "': axis " + std::to_string(axis) + " range " + item +
+                       " is empty or outside 0.." + std::to_string(shape.extent(axis) - 1));
+    b.lo.push_back(lo);
+    b.hi.push_back(hi);
+    pos = comma + 1;
+  }
+  if (static_cast<int>(b.lo.size()) != shape.dims())
+    throw InputError(what + " '" + text + "': " + std::to_string(b.lo.size()) + " ranges for a map with " +
+                     std::to_string(shape.dims()) + " axes");
+  return b;
+}
+
+// Sets every cell of the box that is not a goal or source to `kind`; returns the cells changed.
+Index fill_box(Grid& g, const Box& b, CellKind kind) {
+  Index changed = 0;
+  for (Index c = 0; c < g.size(); ++c) {
+    const Coord q = g.shape().coord(c);
+    bool inside = true;
+    for (int a = 0; a < g.dims() && inside; ++a)
+      inside = q[static_cast<std::size_t>(a)] >= b.lo[static_cast<std::size_t>(a)] &&
+               q[static_cast<std::size_t>(a)] <= b.hi[static_cast<std::size_t>(a)];
+    if (!inside || g[c] == kind || g[c] == CellKind::Goal || g[c] == CellKind::Source) continue;
+    if (kind == CellKind::Free ? !is_blocked(g[c]) : is_blocked(g[c])) continue;
+    g[c] = kind;
+    ++changed;
+  }
+  return changed;
+}
+
 int run_map(const MapGenOptions& o, const CLI::App& cmd) {
-  const int modes = int(cmd.count("--random")) + int(cmd.count("--maze")) + int(cmd.count("--empty"));
-  if (modes != 1) throw InputError("hfgrid map: give exactly one of --random DENSITY, --maze WIDTH, --empty");
-  const auto extents = parse_extents(o.size, "--size");
+  const int modes = int(cmd.count("--random")) + int(cmd.count("--maze")) + int(cmd.count("--empty")) +
+                    int(cmd.count("--from"));
+  if (modes != 1)
+    throw InputError("hfgrid map: give exactly one of --random DENSITY, --maze WIDTH, --empty, --from FILE");
+  if (!o.from.empty() && cmd.count("--size"))
+    throw InputError("hfgrid map: --size does not go with --from (the map has its own size)");
+  if (o.from.empty() && !cmd.count("--size")) throw InputError("hfgrid map: --size W,H[,D...] is required");
+  if (o.from.empty() && (!o.clear_boxes.empty() || !o.block_boxes.empty()))
+    throw InputError("hfgrid map: --clear-box and --block-box edit a map given with --from");
   Grid g;
-  if (cmd.count("--random")) g = generate_random(extents, o.density, o.seed);
-  else if (cmd.count("--maze")) g = generate_maze(extents, o.maze_width, o.seed);
-  else g = generate_empty(extents);
+  if (!o.from.empty()) {
+    MapOptions mo;
+    mo.path = o.from;
+    g = load_grid(mo);
+  } else {
+    const auto extents = parse_extents(o.size, "--size");
+    if (cmd.count("--random"))
+      g = generate_random(extents, o.density, o.seed);
+    else if (cmd.count("--maze"))
+      g = generate_maze(extents, o.maze_width, o.seed);
+    else
+      g = generate_empty(extents);
+  }
+  // parse every box before changing anything: a bad one leaves no half-edited output
+  std::vector<Box> clears, blocks;
+  for (const auto& t : o.clear_boxes) clears.push_back(parse_box(t, g.shape(), "--clear-box"));
+  for (const auto& t : o.block_boxes) blocks.push_back(parse_box(t, g.shape(), "--block-box"));
+  Index cleared = 0, blocked = 0;
+  for (const auto& b : clears) cleared += fill_box(g, b, CellKind::Free);
+  for (const auto& b : blocks) blocked += fill_box(g, b, CellKind::DirichletObstacle);
   save_map(o.out, g);
   note("wrote " + o.out + " (" + g.shape().to_string() + ", " + std::to_string(g.count(CellKind::Free)) +
-       " free cells)");
+       " free cells" +
+       (o.from.empty()
+            ? ""
+            : ", " + std::to_string(cleared) + " cleared, " + std::to_string(blocked) + " blocked") +
+       ")");
   if (o.json)
-    print_json({{"out", o.out}, {"cells", g.size()}, {"free_cells", g.count(CellKind::Free)}});
+    print_json({{"out", o.out},
+                {"cells", g.size()},
+                {"free_cells", g.count(CellKind::Free)},
+                {"cleared", cleared},
+                {"blocked", blocked}});
   return kOk;
 }
 
@@ -38,11 +132,19 @@ int run_map(const MapGenOptions& o, const CLI::App& cmd) {
 
 void add_map_command(CLI::App& app, std::function<int()>& run) {
   auto o = std::make_shared<MapGenOptions>();
-  auto* cmd = app.add_subcommand("map", "Generate a map: random obstacles, a serpentine maze, or an empty grid");
+  auto* cmd = app.add_subcommand(
+      "map", "Generate a map (random obstacles, a serpentine maze, an empty grid) or edit a copy of one");
   cmd->add_option("--random", o->density, "Each cell blocked with this probability (0..1)");
   cmd->add_option("--maze", o->maze_width, "A serpentine maze with corridors this many cells wide");
   cmd->add_flag("--empty", o->empty, "An empty grid");
-  cmd->add_option("--size", o->size, "Extents W,H[,D...]")->required();
+  cmd->add_option("--from", o->from, "Edit a copy of this map (any format hfgrid reads)");
+  cmd->add_option("--size", o->size, "Extents W,H[,D...] (not with --from)");
+  cmd->add_option(
+      "--clear-box", o->clear_boxes,
+      "With --from: make the obstacle cells of box LO:HI,LO:HI[,...] (inclusive) free; repeatable");
+  cmd->add_option("--block-box", o->block_boxes,
+                  "With --from: make the free cells of box LO:HI,... Dirichlet obstacles (after the clears); "
+                  "repeatable");
   cmd->add_option("--seed", o->seed, "Random seed")->capture_default_str();
   cmd->add_option("--out", o->out, "Output file: .npy, .map, .pgm or .png")->required();
   cmd->add_flag("--json", o->json, "Print a JSON summary on stdout");

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <deque>
 #include <exception>
+#include <future>
 #include <limits>
 #include <thread>
 
@@ -93,8 +94,20 @@ WideFieldPair solve_wide_pair(const Grid& grid, Index band_cells) {
   gd.set_obstacle_kind(CellKind::DirichletObstacle);
   Grid gn = grid;
   gn.set_obstacle_kind(CellKind::NeumannObstacle);
+  // the Neumann system is assembled on a second thread while this one assembles, orders and
+  // analyses the Dirichlet system
+  auto neumann_system = std::async(std::launch::async, [&gn] { return assemble_laplace(gn); });
   const LaplaceSystem sd = assemble_laplace(gd);
-  const LaplaceSystem sn = assemble_laplace(gn);
+  const std::vector<int> band = elimination_bands(gd, sd, band_cells);  // the same for both fields
+  WideCholesky chol_d;
+  std::exception_ptr analyze_failure;
+  try {
+    chol_d.analyze(sd.a, band);
+  } catch (...) {
+    analyze_failure = std::current_exception();
+  }
+  const LaplaceSystem sn = neumann_system.get();
+  if (analyze_failure) std::rethrow_exception(analyze_failure);
   WideFieldPair out;
   // The Neumann system on the Dirichlet system's unknowns and pattern: its unknowns are those
   // of the Dirichlet system less the no-flow components (their cells touch no clamp), which
@@ -124,10 +137,6 @@ WideFieldPair solve_wide_pair(const Grid& grid, Index band_cells) {
         it.valueRef() = it.row() == j ? 1.0 : 0.0;
     }
   }
-  // the two fields' bands are the same: goal distances through free cells
-  const std::vector<int> band = elimination_bands(gd, sd, band_cells);
-  WideCholesky chol_d;
-  chol_d.analyze(sd.a, band);
   WideCholesky chol_n = chol_d.copy_symbolic();
   std::vector<Wide> xn;
   std::exception_ptr failure;

@@ -35,7 +35,8 @@ TEST(Cli, VersionAndHelpOnEverySubcommand) {
 TEST(Cli, SolveWritesTheFieldThatCholmodGives) {
   const auto dir = temp_dir();
   const auto npy = (dir / "phi.npy").string();
-  const auto r = run_cli("solve --map " + kBerlin + " --goal 128,127 --method mg --tol 1e-12 --json --out " + npy);
+  const auto r =
+      run_cli("solve --map " + kBerlin + " --goal 128,127 --method mg --tol 1e-12 --json --out " + npy);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["method"], "mg");
@@ -113,8 +114,60 @@ TEST(Cli, MapGeneratorWritesWhatSolveReads) {
   EXPECT_EQ(g.shape().extents(), (std::vector<Index>{40, 30}));
   r = run_cli("solve --map " + npy + " --goal 0,0 --method mg --json");
   // (0,0) may be a wall in the generator's layout; either it solves or it names the goal.
-  if (g.at(Coord{0, 0}) == CellKind::Free) EXPECT_EQ(r.code, 0) << r.err;
-  else EXPECT_EQ(r.code, 2);
+  if (g.at(Coord{0, 0}) == CellKind::Free)
+    EXPECT_EQ(r.code, 0) << r.err;
+  else
+    EXPECT_EQ(r.code, 2);
+}
+
+TEST(Cli, MapEditClearsAndBlocksBoxesOfACopy) {
+  const auto dir = temp_dir();
+  const auto in = (dir / "in.npy").string(), out = (dir / "out.npy").string();
+  ASSERT_EQ(run_cli("map --random 0.4 --size 20,12 --seed 5 --out " + in).code, 0);
+  const auto r =
+      run_cli("map --from " + in + " --clear-box 2:5,1:3 --block-box 10:12,0:0 --json --out " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Grid a = read_npy_grid(in), b = read_npy_grid(out);
+  ASSERT_EQ(b.shape().extents(), a.shape().extents());
+  Index cleared = 0, blocked = 0;
+  for (Index y = 0; y < 12; ++y)
+    for (Index x = 0; x < 20; ++x) {
+      const Coord c{x, y};
+      const bool in_clear = x >= 2 && x <= 5 && y >= 1 && y <= 3, in_block = x >= 10 && x <= 12 && y == 0;
+      if (in_clear) {
+        EXPECT_EQ(b.at(c), CellKind::Free) << x << "," << y;
+        cleared += a.at(c) != CellKind::Free;
+      } else if (in_block) {
+        EXPECT_TRUE(is_blocked(b.at(c))) << x << "," << y;
+        blocked += a.at(c) == CellKind::Free;
+      } else {
+        EXPECT_EQ(b.at(c), a.at(c)) << x << "," << y;
+      }
+    }
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["cleared"].get<Index>(), cleared);
+  EXPECT_EQ(j["blocked"].get<Index>(), blocked);
+  // bad boxes: named, nothing written
+  for (const std::string bad :
+       {"--clear-box 2:5", "--clear-box 5:2,1:3", "--clear-box 0:20,0:3", "--clear-box a:b,1:2"}) {
+    const auto e = run_cli("map --from " + in + " " + bad + " --out " + (dir / "bad.npy").string());
+    EXPECT_EQ(e.code, 2) << bad;
+    EXPECT_NE(e.err.find("--clear-box"), std::string::npos) << e.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "bad.npy")) << bad;
+  }
+  EXPECT_EQ(run_cli("map --from " + in + " --size 4,4 --out " + out).code, 2);
+  EXPECT_EQ(run_cli("map --empty --size 4,4 --clear-box 0:1,0:1 --out " + out).code, 2);
+}
+
+TEST(Cli, ReactiveArmDemoKnownMapIsTheTrueMapWithJoint1Cells0To39Cleared) {
+  // docs/reactive.md: the shipped known map is made by this command from the shipped true map
+  const auto out = (temp_dir() / "known.npy").string();
+  const auto r = run_cli("map --from " + source_path("docs/data/react_arm_true.npy") +
+                         " --clear-box 0:39,0:63 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Grid made = read_npy_grid(out), shipped = read_npy_grid(source_path("docs/data/react_arm_known.npy"));
+  ASSERT_EQ(made.shape().extents(), shipped.shape().extents());
+  for (Index c = 0; c < made.size(); ++c) ASSERT_EQ(made[c], shipped[c]) << "cell " << c;
 }
 
 }  // namespace
