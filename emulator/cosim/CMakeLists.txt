@@ -13,6 +13,11 @@ hfgrid_systemc_target(hfgrid_cosim)
 target_include_directories(hfgrid_cosim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(hfgrid_cosim PUBLIC hfgrid::emulator hfgrid::rtl hfgrid::core)
+# libsystemc.so's main() references sc_main; src/emulated_chip.cpp defines a weak one for programs
+# that drive SystemC through EmulatedChip. Make every consumer pull it from this static library,
+# also a program that uses only the analog engine (else the link fails whenever libsystemc.so
+# stays on the link line, e.g. in the sanitizer build); a program's own sc_main still wins.
+target_link_options(hfgrid_cosim INTERFACE "LINKER:--undefined=sc_main")
 
 install(TARGETS hfgrid_cosim EXPORT hfgridTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

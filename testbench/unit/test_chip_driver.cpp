@@ -93,6 +93,13 @@ TEST(ChipDriver, CellsReadBackAsProgrammed) {
 }
 
 TEST(ChipDriver, SlaveErrorsAreDecodedAndTheChipAnswersAfterwards) {
+#if defined(__SANITIZE_ADDRESS__)
+  // SystemC 2.3's QuickThreads coroutines switch stacks without telling ASan, so an exception
+  // thrown on the main thread after sc_start() trips a false stack-buffer-overflow report in
+  // __asan_handle_no_return (google/sanitizers#189; Debian's libsystemc has no fiber hooks).
+  // The test runs in the ordinary build; the sanitizer build cannot judge it.
+  GTEST_SKIP() << "exceptions after sc_start() are not judged by ASan (google/sanitizers#189)";
+#endif
   Bench& b = bench();
   b.drv.clear();  // no goal: CTRL.SETTLE is rejected with NO_GOAL
   try {
