@@ -6,6 +6,7 @@
 #include <stdlib.h>
 
 #include "hfgrid/core/grid.h"
+#include "hfgrid/core/parallel_for.h"
 
 namespace hfgrid::emulator::detail {
 
@@ -27,16 +28,6 @@ inline int auto_threads(Index nodes) {
   return max_threads;
 }
 
-/// f(k) for k in [0, count): an OpenMP loop when `parallel` and threads > 1, a plain loop
-/// otherwise (a parallel region with an if(false) clause still costs a libgomp call).
-template <class F>
-void for_range(Index count, int threads, bool parallel, F&& f) {
-  if (parallel && threads > 1) {
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (Index k = 0; k < count; ++k) f(k);
-  } else {
-    for (Index k = 0; k < count; ++k) f(k);
-  }
-}
+using ::hfgrid::for_range;  // hfgrid/core/parallel_for.h
 
 }  // namespace hfgrid::emulator::detail

@@ -2,6 +2,8 @@
 // CG, matrix-free on the structured grid. See multigrid_solver.h for the method and its sources.
 #include "hfgrid/core/multigrid_solver.h"
 
+#include "hfgrid/core/parallel_for.h"
+
 #include <omp.h>
 #include <sys/mman.h>
 
@@ -170,17 +172,7 @@ void init_geometry(Level& lv, int n, const std::array<Index, kMaxDims>& e,
   }
 }
 
-// ---- parallel loops ----
-
-template <class F>
-void for_range(Index count, int threads, bool parallel, F&& f) {
-  if (parallel && threads > 1) {
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (Index k = 0; k < count; ++k) f(k);
-  } else {
-    for (Index k = 0; k < count; ++k) f(k);
-  }
-}
+// ---- parallel loops (for_range: hfgrid/core/parallel_for.h) ----
 
 /// Sums K values over k in [0, count): f(k, acc) adds to acc[0..K).
 template <int K, class F>
