@@ -35,7 +35,8 @@ target_sources(hfgrid_host PRIVATE
   src/react_admittance.cpp
   src/react_sim.cpp
   src/react_render.cpp
-  src/react_scenarios.cpp)
+  src/react_scenarios.cpp
+  src/react_chip.cpp)
 
 # the chip driver (issue 7): talks to the chip through rtl::BusInterface only
 target_sources(hfgrid_host PRIVATE src/chip_driver.cpp src/chip_settle.cpp src/chip_map.cpp src/chip_field_source.cpp

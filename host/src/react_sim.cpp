@@ -55,7 +55,7 @@ bool grid_connected(const Grid& grid, Index from, Index to) {
 namespace {
 
 /// The model's relaxing double field u = 1 - phi (laplace_system.h) and the direction it gives.
-class ModelField {
+class ModelField final : public ReactField {
  public:
   ModelField(const Grid& model, const ReactParams& params) : params_(params) {
     base_ = PlanningField::compute(model, BoundaryMix::Dirichlet, 1.0);
@@ -75,7 +75,7 @@ class ModelField {
   }
 
   /// The model gained obstacles: re-assemble, carry u over cell by cell (warm start).
-  void remodel(const Grid& model) {
+  void remodel(const Grid& model) override {
     const std::vector<double> cell_u = scatter_field(model, system_, u_);
     system_ = assemble_laplace(model);
     u_.resize(system_.unknowns());
@@ -86,7 +86,7 @@ class ModelField {
   }
 
   /// One control step's worth of relaxation.
-  void relax(const Grid& model) {
+  void relax(const Grid& model, std::span<const double> /*p*/) override {
     if (!relax_ || converged_ || system_.unknowns() == 0) return;
     const SolveReport rep = relax_->solve(system_, u_);
     converged_ = static_cast<bool>(rep);
@@ -98,7 +98,8 @@ class ModelField {
   /// model, re-solved (planning_field.h) at most once per model change and only when asked for.
   /// With ReactUpdate::None the wide field of the known map is the only field. Returns false when
   /// no field gives a direction (a critical point).
-  bool direction(const Grid& model, std::span<const double> p, std::span<double> dir, bool& fallback) {
+  bool direction(const Grid& model, std::span<const double> p, std::span<double> dir,
+                 bool& fallback) override {
     fallback = false;
     if (params_.update == ReactUpdate::None) return base_.direction(p, dir) == DirectionStatus::Ok;
     if (live_.interpolate(p).u.to_double() >= kFloor && live_.direction(p, dir) == DirectionStatus::Ok)
@@ -115,7 +116,7 @@ class ModelField {
   /// fields of a 48 x 48 map agree only to ~1e-14 absolute (measured), so 1e-10 keeps 4 digits.
   static constexpr double kFloor = 1e-10;
 
-  std::vector<double> cell_values(const Grid& model) const { return scatter_field(model, system_, u_); }
+  std::vector<double> cell_values(const Grid& model) override { return scatter_field(model, system_, u_); }
 
  private:
   void rebuild_live(const Grid& model) {
@@ -126,7 +127,7 @@ class ModelField {
     live_ = PlanningField::from_values(model, std::move(w), false);
   }
 
-  const ReactParams& params_;
+  ReactParams params_;
   PlanningField base_, live_;
   LaplaceSystem system_;
   Eigen::VectorXd u_;
@@ -164,6 +165,12 @@ void check_inputs(const Grid& truth, const Grid& known, const Coord& start, cons
 
 }  // namespace
 
+std::unique_ptr<ReactField> make_digital_react_field(const Grid& model, const ReactParams& params) {
+  ReactParams p = params;
+  p.field = nullptr;
+  return std::make_unique<ModelField>(model, p);
+}
+
 ReactResult simulate_react(const Grid& truth, const Grid& known, const Coord& start, const Coord& goal,
                            const ReactParams& params, const std::string& truth_name,
                            const std::string& known_name) {
@@ -178,7 +185,10 @@ ReactResult simulate_react(const Grid& truth, const Grid& known, const Coord& st
     if (is_blocked(c) || c == CellKind::Goal)
       c = is_blocked(c) ? CellKind::DirichletObstacle : CellKind::Free;
   model[goal_cell] = CellKind::Goal;
-  ModelField field(model, params);
+  const std::unique_ptr<ReactField> field_ptr =
+      params.field ? params.field(model, params) : make_digital_react_field(model, params);
+  if (!field_ptr) throw Error("react: the field factory returned no field");
+  ReactField& field = *field_ptr;
 
   ReactResult res;
   std::vector<double> p(start.begin(), start.end());
@@ -202,7 +212,7 @@ ReactResult simulate_react(const Grid& truth, const Grid& known, const Coord& st
     ReactFrame f;
     f.step = step;
     f.model = model;
-    f.u = field.cell_values(model);
+    f.u = field.frame_values(model);
     for (const auto& q : res.path) f.trail.push_back({q[0], n > 1 ? q[1] : 0.0});
     res.frames.push_back(std::move(f));
   };
@@ -226,7 +236,7 @@ ReactResult simulate_react(const Grid& truth, const Grid& known, const Coord& st
       break;
     }
     res.steps = step;
-    field.relax(model);
+    field.relax(model, p);
     bool fallback = false;
     if (!field.direction(model, p, g, fallback)) {
       // No direction from either field (a critical point): the steepest model neighbour.
@@ -372,7 +382,7 @@ ReactResult simulate_react(const Grid& truth, const Grid& known, const Coord& st
       stall = 0;
     }
     if (changed) {
-      if (params.update != ReactUpdate::None) field.remodel(model);
+      if (params.update != ReactUpdate::None || params.field) field.remodel(model);
       if (!grid_connected(model, cell_of(p), goal_cell)) {
         res.status = ReactStatus::Enclosed;
         break;
@@ -395,6 +405,8 @@ ReactResult simulate_react(const Grid& truth, const Grid& known, const Coord& st
   if (cell_of(p) == goal_cell) res.status = ReactStatus::Reached;
   res.reached = res.status == ReactStatus::Reached;
   if (frame_every > 0) snapshot(res.steps);
+  res.final_model = model;
+  res.final_field = res.frames.empty() ? field.frame_values(model) : res.frames.back().u;
   switch (res.status) {
     case ReactStatus::Reached:
       res.reason = "reached the goal in " + std::to_string(res.steps) + " steps";

@@ -28,3 +28,10 @@ target_link_libraries(hfgrid_cli_chip_tests PRIVATE GTest::gtest_main nlohmann_j
 target_compile_definitions(hfgrid_cli_chip_tests PRIVATE HFGRID_BIN="$<TARGET_FILE:hfgrid_cli>" HFGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(hfgrid_cli_chip_tests hfgrid_cli)
 gtest_discover_tests(hfgrid_cli_chip_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS chip)
+# hfgrid react --backend chip (test_cli_react_chip.cpp; paths and fields checked against the maps and CHOLMOD).
+add_executable(hfgrid_cli_react_chip_tests test_cli_react_chip.cpp)
+hfgrid_target_warnings(hfgrid_cli_react_chip_tests)
+target_link_libraries(hfgrid_cli_react_chip_tests PRIVATE hfgrid::core GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(hfgrid_cli_react_chip_tests PRIVATE HFGRID_BIN="$<TARGET_FILE:hfgrid_cli>" HFGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(hfgrid_cli_react_chip_tests hfgrid_cli)
+gtest_discover_tests(hfgrid_cli_react_chip_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS chip TIMEOUT 300)

@@ -2,6 +2,8 @@
 // solve of the assembled system (Eigen's CHOLMOD wrapper called here, not hfgrid's solver).
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include <Eigen/CholmodSupport>
 #include <nlohmann/json.hpp>
 
@@ -168,6 +170,35 @@ TEST(Cli, ReactiveArmDemoKnownMapIsTheTrueMapWithJoint1Cells0To39Cleared) {
   const Grid made = read_npy_grid(out), shipped = read_npy_grid(source_path("docs/data/react_arm_known.npy"));
   ASSERT_EQ(made.shape().extents(), shipped.shape().extents());
   for (Index c = 0; c < made.size(); ++c) ASSERT_EQ(made[c], shipped[c]) << "cell " << c;
+}
+
+TEST(Cli, ReactRandomFamilySummary) {
+  // docs/reactive.md: the seeded family through the CLI, digital backend (the rates of the unit tests)
+  const auto r = run_cli("react --random 0:20 --max-steps 4000 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["backend"], "digital");
+  EXPECT_EQ(j["runs"], 20);
+  EXPECT_EQ(j["reached"], 20);
+  EXPECT_EQ(j["entered_obstacle"], 0);
+  ASSERT_EQ(j["episodes"].size(), 20u);
+  long steps = 0;
+  for (std::size_t i = 0; i < 20; ++i) {
+    const auto& e = j["episodes"][i];
+    EXPECT_EQ(e["seed"], i);
+    EXPECT_TRUE(e["reached"].get<bool>());
+    // start and goal at least 16 cells apart (Manhattan): at least that many half-cell steps / 2
+    const long manhattan = std::abs(e["start"][0].get<long>() - e["goal"][0].get<long>()) +
+                           std::abs(e["start"][1].get<long>() - e["goal"][1].get<long>());
+    EXPECT_GE(manhattan, 16);
+    EXPECT_GE(e["path_length"].get<double>(), static_cast<double>(manhattan) - 1.0);
+    steps += e["steps"].get<long>();
+  }
+  EXPECT_EQ(j["steps"].get<long>(), steps);
+  // a budget too small to reach anything: every episode fails, exit 1
+  const auto tiny = run_cli("react --random 0:3 --max-steps 2 --json");
+  EXPECT_EQ(tiny.code, 1) << tiny.err;
+  EXPECT_EQ(nlohmann::json::parse(tiny.out)["reached"], 0);
 }
 
 }  // namespace

@@ -25,6 +25,9 @@
 #pragma once
 
 #include <array>
+#include <functional>
+#include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -45,6 +48,35 @@ enum class ReactController {
   GradientDescent,  ///< q_dot = g only; moves into contacts are simply refused (the baseline)
 };
 
+struct ReactParams;
+
+/// The field the controller follows. The default (ReactParams::field empty) is the model's
+/// relaxing double field described above; `hfgrid react --backend chip` plugs in the emulated
+/// chip's read-out field (react_chip.h). The simulator calls, per control step: relax() once,
+/// then direction() and possibly cell_values(); remodel() after cells were sensed.
+class ReactField {
+ public:
+  virtual ~ReactField() = default;
+  /// The model gained obstacles (the sensed cells are already in `model`).
+  virtual void remodel(const Grid& model) = 0;
+  /// One control step's worth of relaxation; `p` is the effector's position (continuous cells).
+  virtual void relax(const Grid& model, std::span<const double> p) = 0;
+  /// Unit descent direction at p; `fallback` says it came from a secondary field (the wide field
+  /// of the model where the primary one resolves none). False: no field gives a direction.
+  virtual bool direction(const Grid& model, std::span<const double> p, std::span<double> dir,
+                         bool& fallback) = 0;
+  /// u = 1 - phi per cell of the model, as the field knows it now (tie-breaks, frames).
+  virtual std::vector<double> cell_values(const Grid& model) = 0;
+  /// The values drawn in a frame; by default cell_values() (a chip reads its whole map here).
+  virtual std::vector<double> frame_values(const Grid& model) { return cell_values(model); }
+};
+/// Makes the field of the initial model (known map, goal placed, obstacles Dirichlet).
+using ReactFieldFactory =
+    std::function<std::unique_ptr<ReactField>(const Grid& model, const ReactParams& params)>;
+
+/// The default field: the model's double field relaxed by `params.update` (see the header comment).
+std::unique_ptr<ReactField> make_digital_react_field(const Grid& model, const ReactParams& params);
+
 struct ReactParams {
   ReactUpdate update = ReactUpdate::Jacobi;
   ReactController controller = ReactController::Admittance;
@@ -55,6 +87,7 @@ struct ReactParams {
   long stall_limit = 200;       ///< consecutive steps without displacement that end a run (stalled)
   long frame_every = 0;         ///< snapshot every this many steps (0: no frames)
   std::size_t max_frames = 64;  ///< snapshots kept (older ones are thinned out evenly)
+  ReactFieldFactory field;      ///< empty: make_digital_react_field (`update` applies to it only)
 };
 
 enum class ReactStatus {
@@ -88,6 +121,8 @@ struct ReactResult {
   bool entered_obstacle = false;          ///< set if the effector ever stood in a true obstacle
   double wall_s = 0.0;
   std::vector<ReactFrame> frames;
+  Grid final_model;                 ///< known map + sensed obstacles at the end (goal placed)
+  std::vector<double> final_field;  ///< the field's cell values at the end (frame_values)
 };
 
 /// Runs one reactive episode. `truth` and `known` must have the same shape (extents and
