@@ -167,9 +167,13 @@ int run_react(const ReactOptions& o, const CLI::App& cmd) {
           "--ideal-clamps", "--gate-code", "--settle-cycles", "--settle-margin", "--plateau-search",
           "--chip-bc", "--chip-step-cycles", "--chip-window"})
       if (cmd.count(opt)) throw InputError(std::string(opt) + ": goes with --backend chip");
-  if (chip && (cmd.count("--update") || cmd.count("--iters-per-step")))
-    throw InputError(std::string(cmd.count("--update") ? "--update" : "--iters-per-step") +
-                     ": the chip's field re-settles in analog time; set --chip-step-cycles instead");
+  if (chip && cmd.count("--iters-per-step"))
+    throw InputError(
+        "--iters-per-step: the chip's field re-settles in analog time; set --chip-step-cycles instead");
+  if (chip && cmd.count("--update") && o.update != "none")
+    throw InputError("--update " + o.update +
+                     ": the chip's field re-settles in analog time (--chip-step-cycles); with --backend chip "
+                     "only --update none applies (sensed cells are not sent to the chip, Fig. 7)");
   if (chip && cmd.count("--settle-cycles") && o.chip.settle_cycles == 0)
     throw InputError("--settle-cycles: must be >= 1");
   ReactParams p = o.params;

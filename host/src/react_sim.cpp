@@ -382,7 +382,7 @@ ReactResult simulate_react(const Grid& truth, const Grid& known, const Coord& st
       stall = 0;
     }
     if (changed) {
-      if (params.update != ReactUpdate::None || params.field) field.remodel(model);
+      if (params.update != ReactUpdate::None) field.remodel(model);
       if (!grid_connected(model, cell_of(p), goal_cell)) {
         res.status = ReactStatus::Enclosed;
         break;

@@ -90,6 +90,21 @@ TEST(CliReactChip, Fig7ReachesTheGoalOnTheChipDirichlet) { run_fig(kFig7, "diric
 TEST(CliReactChip, Fig8EscapesOverTheTopOnTheChipNeumann) { run_fig(kFig8, "neumann"); }
 TEST(CliReactChip, Fig8EscapesOverTheTopOnTheChipDirichlet) { run_fig(kFig8, "dirichlet"); }
 
+// Fig. 7 as the paper runs it: the field is never recomputed (--update none: sensed cells are not
+// sent to the chip), the admittance term alone feels around the new obstacles.
+TEST(CliReactChip, Fig7WithTheFieldNeverReprogrammed) {
+  const Grid truth = read_movingai_map(source_path("docs/data/react_fig7_true.map"));
+  const auto r = run_cli(fig_args(kFig7) + " --update none");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["reached"].get<bool>()) << j["reason"];
+  expect_path_in_free_space(j, truth, parse_xy(kFig7.goal));
+  EXPECT_GT(j["contacts"].get<long>(), 0) << "the new obstacles are felt";
+  EXPECT_EQ(j["chip"]["remodels"], 0);
+  EXPECT_EQ(j["chip"]["settles"], 1);
+  EXPECT_EQ(j["chip"]["full_reads"], 1);
+}
+
 // The array re-settles from the old field's voltages after each re-programming: at the end its
 // read-out is the settled field of the final model (known + sensed obstacles, the goal), i.e.
 // CHOLMOD's phi on that model quantised by the 12-bit ADC, within one LSB (linear channels, ideal

@@ -87,7 +87,8 @@ struct ReactParams {
   long stall_limit = 200;       ///< consecutive steps without displacement that end a run (stalled)
   long frame_every = 0;         ///< snapshot every this many steps (0: no frames)
   std::size_t max_frames = 64;  ///< snapshots kept (older ones are thinned out evenly)
-  ReactFieldFactory field;      ///< empty: make_digital_react_field (`update` applies to it only)
+  ReactFieldFactory field;      ///< empty: make_digital_react_field. With a field of its own only
+                                ///< `update == None` matters: remodel() is then never called
 };
 
 enum class ReactStatus {
