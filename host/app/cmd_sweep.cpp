@@ -24,6 +24,7 @@ struct SweepOptions {
 int run_sweep_cmd(const SweepOptions& o) {
   using namespace sweep;
   if (o.jobs < 0) throw InputError("--jobs: must be >= 1 (0: one per core)");
+  if (o.plots_only && o.plots.empty()) throw InputError("--plots-only: give the folder with --plots DIR");
   // The whole config is validated before anything runs.
   const SweepConfig cfg = load_sweep_config(o.config);
   const std::string out = o.out.empty() ? std::filesystem::path(o.config).stem().string() + ".csv" : o.out;
@@ -50,7 +51,7 @@ int run_sweep_cmd(const SweepOptions& o) {
   }
   if (!o.plots.empty()) {
     const CsvTable table = read_csv(out);
-    const auto pngs = write_plots(table, o.plots);
+    const auto pngs = write_plots(table, o.plots, cfg.plots, o.config);
     for (const auto& p : pngs) note("sweep: wrote " + p);
     const auto fits = fit_exponents(table);
     for (const auto& f : fits) {

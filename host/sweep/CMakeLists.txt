@@ -10,7 +10,8 @@ target_sources(hfgrid_sweep PRIVATE
   src/sweep_run.cpp
   src/sweep_csv.cpp
   src/sweep_driver.cpp
-  src/sweep_plots.cpp)
+  src/sweep_plots.cpp
+  src/plot_spec.cpp)
 target_include_directories(hfgrid_sweep PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(hfgrid_sweep

@@ -112,5 +112,49 @@ TEST(CliSweep, ResumeAfterSigkillEqualsAnUninterruptedRun) {
   EXPECT_NE(ex.find("dirichlet"), std::string::npos) << ex;
 }
 
+TEST(CliSweep, PlotsOnlyRedrawsTheConfigsPlotsFromAnExistingCsv) {
+  // 4 runs of a few milliseconds: N = 8, 12 x 8, 10 bits.
+  const std::string grid = R"("sweep": {"n": [8, 12], "adc_bits": [8, 10]})";
+  const auto cfg = write_config("plots.json", "{" + grid + R"(, "plots": [
+      {"kind": "settling_vs_n", "file": "settle10.png", "where": {"adc_bits": 10}, "title": "ten bits"},
+      {"kind": "validity_vs_bits", "file": "bits.png", "where": {"n": 12}, "series": ["n"]}]})");
+  const auto csv = temp_dir() / "plots.csv", dir = temp_dir() / "plots-only";
+  std::filesystem::remove(csv);
+  std::filesystem::remove_all(dir);
+  // --plots-only needs --plots, and a missing CSV is an error, not a run.
+  EXPECT_EQ(run_cli("sweep " + cfg + " --out " + csv.string() + " --plots-only").code, 2);
+  const CliResult none =
+      run_cli("sweep " + cfg + " --out " + csv.string() + " --plots-only --plots " + dir.string());
+  EXPECT_EQ(none.code, 2) << none.err;
+  EXPECT_FALSE(std::filesystem::exists(csv));
+  ASSERT_EQ(run_cli("sweep " + cfg + " --out " + csv.string()).code, 0);
+  const std::string before = slurp(csv);
+  const CliResult r =
+      run_cli("sweep " + cfg + " --out " + csv.string() + " --plots-only --plots " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(slurp(csv), before);  // nothing ran, nothing appended
+  EXPECT_EQ(r.err.find("runs done now"), std::string::npos) << r.err;
+  for (const char* png : {"settle10.png", "bits.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / png)) << png;
+    EXPECT_GT(std::filesystem::file_size(dir / png), 1000u) << png;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "sweep_settling.png"));  // the section replaces the defaults
+  // settle10: the two 10-bit runs, one series, N = 8 and 12; bits: N = 12 at 8 and 10 bits.
+  const std::string settle = slurp(dir / "settle10.dat"), bits = slurp(dir / "bits.dat");
+  EXPECT_NE(slurp(dir / "settle10.gp").find("set title 'ten bits'"), std::string::npos);
+  EXPECT_NE(settle.find("\n8 "), std::string::npos) << settle;
+  EXPECT_NE(settle.find("\n12 "), std::string::npos) << settle;
+  EXPECT_NE(bits.find("# N=12\n8 "), std::string::npos) << bits;
+  EXPECT_NE(bits.find("\n10 "), std::string::npos) << bits;
+
+  // A bad spec is refused (exit 2, the file and key named) before the CSV is read or written.
+  const auto bad = write_config("plots-bad.json", "{" + grid + R"(, "plots": [
+      {"kind": "validity_vs_n", "file": "x.png"}]})");
+  const CliResult b = run_cli("sweep " + bad + " --out " + csv.string() + " --plots " + dir.string());
+  EXPECT_EQ(b.code, 2) << b.err;
+  EXPECT_NE(b.err.find("plots-bad.json: plots[0].kind: unknown plot kind"), std::string::npos) << b.err;
+  EXPECT_EQ(slurp(csv), before);
+}
+
 }  // namespace
 }  // namespace hfgrid::test

@@ -2,6 +2,7 @@
 #include "hfgrid/sweep/sweep_config.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +16,8 @@
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/map_generator.h"
 #include "hfgrid/core/map_io.h"
+#include "hfgrid/sweep/sweep_csv.h"
+#include "hfgrid/sweep/sweep_run.h"
 
 namespace hfgrid::sweep {
 
@@ -286,6 +289,132 @@ std::string fmt(double x) {
   return buf;
 }
 
+/// The `"plots"` section: syntax only (the selection is checked against the runs afterwards).
+std::vector<PlotSpec> parse_plots(const Ctx& c, const json& list) {
+  if (!list.is_array()) c.fail("plots", "expected a list of plot objects, got " + type_name(list));
+  if (list.empty()) c.fail("plots", "empty list: leave the key out for the default plots");
+  std::string kind_list;
+  for (const auto& [name, kind] : plot_kinds()) kind_list += (kind_list.empty() ? "" : ", ") + name;
+  std::string col_list;
+  for (const auto& col : plot_parameter_columns()) col_list += (col_list.empty() ? "" : ", ") + col;
+  const auto& csv_cols = csv_columns();
+  auto check_column = [&](const std::string& col, const std::string& p) {
+    const auto& pc = plot_parameter_columns();
+    if (std::find(pc.begin(), pc.end(), col) != pc.end()) return;
+    if (std::find(csv_cols.begin(), csv_cols.end(), col) != csv_cols.end())
+      c.fail(p, "'" + col + "' is a result column; plots select and group rows by the run's parameters (" +
+                    col_list + ")");
+    c.fail(p, "unknown column '" + col + "' (parameter columns: " + col_list + ")");
+  };
+  std::vector<PlotSpec> out;
+  std::set<std::string> files;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string p = idx("plots", i);
+    const json& v = list[i];
+    if (!v.is_object())
+      c.fail(p, "expected a plot object such as {\"kind\": \"settling_vs_n\", \"file\": \"a.png\"}, got " +
+                    type_name(v));
+    check_keys(c, v, p, {"kind", "file", "title", "where", "series"});
+    PlotSpec s;
+    s.key = p;
+    if (!v.contains("kind")) c.fail(p, "missing key \"kind\" (" + kind_list + ")");
+    const std::string kind = get_string(c, v["kind"], p + ".kind");
+    bool found = false;
+    for (const auto& [name, k] : plot_kinds())
+      if (name == kind) s.kind = k, found = true;
+    if (!found) c.fail(p + ".kind", "unknown plot kind \"" + kind + "\" (expected " + kind_list + ")");
+    if (!v.contains("file")) c.fail(p, "missing key \"file\" (the PNG's name in the --plots folder)");
+    s.file = get_string(c, v["file"], p + ".file");
+    const bool plain = !s.file.empty() && std::all_of(s.file.begin(), s.file.end(), [](char ch) {
+      return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.';
+    });
+    if (!plain || s.file.size() <= 4 || s.file.compare(s.file.size() - 4, 4, ".png") != 0 || s.file[0] == '.')
+      c.fail(p + ".file",
+             "\"" + s.file + "\" is not a plain PNG file name (letters, digits, _ - ., ending in .png)");
+    if (!files.insert(s.file).second)
+      c.fail(p + ".file", "\"" + s.file + "\" is written by an earlier plot too");
+    if (v.contains("title")) s.title = get_string(c, v["title"], p + ".title");
+    if (v.contains("where")) {
+      const json& w = v["where"];
+      if (!w.is_object())
+        c.fail(p + ".where", "expected an object {\"column\": value or [values]}, got " + type_name(w));
+      for (auto it = w.begin(); it != w.end(); ++it) {
+        const std::string pw = p + ".where." + it.key();
+        check_column(it.key(), pw);
+        WhereClause cl;
+        cl.column = it.key();
+        const auto vals = scalar_or_list(c, it.value(), pw);
+        for (std::size_t j = 0; j < vals.size(); ++j) {
+          const std::string pv = it.value().is_array() ? idx(pw, j) : pw;
+          WhereValue wv;
+          if (vals[j].is_number()) {
+            wv.numeric = true;
+            wv.number = get_number(c, vals[j], pv);
+          } else if (vals[j].is_string()) {
+            wv.text = vals[j].get<std::string>();
+          } else if (vals[j].is_boolean()) {
+            wv.text = vals[j].get<bool>() ? "1" : "0";  // the CSV writes leakage as 1/0
+          } else {
+            c.fail(pv, "expected a number, a string or a boolean, got " + type_name(vals[j]));
+          }
+          cl.values.push_back(wv);
+        }
+        s.where.push_back(std::move(cl));
+      }
+    }
+    if (v.contains("series")) {
+      const json& sl = require_list(c, v["series"], p + ".series");
+      for (std::size_t j = 0; j < sl.size(); ++j) {
+        const std::string col = get_string(c, sl[j], idx(p + ".series", j));
+        check_column(col, idx(p + ".series", j));
+        s.series.push_back(col);
+      }
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+/// Every `where` value must match some run and every plot's selection must be non-empty: a typo
+/// in a filter is reported before the sweep runs, not as an empty figure after it.
+void check_plot_selections(const Ctx& c, const SweepConfig& cfg) {
+  const auto& cols = csv_columns();
+  auto col_index = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin());
+  };
+  std::vector<std::vector<std::string>> rows;
+  rows.reserve(cfg.runs.size());
+  for (const auto& r : cfg.runs) rows.push_back(csv_row(r, cfg.settings, RunResult{}));
+  for (const PlotSpec& s : cfg.plots) {
+    for (const WhereClause& cl : s.where) {
+      const std::size_t ci = col_index(cl.column);
+      for (std::size_t j = 0; j < cl.values.size(); ++j) {
+        bool any = false;
+        for (const auto& row : rows) any = any || cl.values[j].matches(row[ci]);
+        if (any) continue;
+        std::set<std::string> present;
+        for (const auto& row : rows) present.insert(row[ci].empty() ? "(empty)" : row[ci]);
+        std::string list;
+        for (const auto& x : present) list += (list.empty() ? "" : ", ") + x;
+        c.fail(s.key + ".where." + cl.column + (cl.values.size() > 1 ? "[" + std::to_string(j) + "]" : ""),
+               cl.values[j].to_string() + " matches no run of this sweep (values here: " + list + ")");
+      }
+    }
+    bool any = false;
+    for (const auto& row : rows) {
+      bool all = true;
+      for (const WhereClause& cl : s.where) {
+        const std::size_t ci = col_index(cl.column);
+        all = all && std::any_of(cl.values.begin(), cl.values.end(),
+                                 [&](const WhereValue& wv) { return wv.matches(row[ci]); });
+      }
+      any = any || all;
+    }
+    if (!any)
+      c.fail(s.key + ".where", "selects no run of this sweep (each value matches runs, not all together)");
+  }
+}
+
 }  // namespace
 
 const char* map_family_name(MapFamily f) {
@@ -505,7 +634,7 @@ SweepConfig parse_sweep_config(const std::string& text, const std::string& path,
     throw InputError(where(path, line, std::string("not valid JSON: ") + e.what()));
   }
   if (!root.is_object()) c.fail("(top level)", "expected a JSON object, got " + type_name(root));
-  check_keys(c, root, "", {"description", "sweep", "settings"});
+  check_keys(c, root, "", {"description", "sweep", "settings", "plots"});
   SweepConfig cfg;
   cfg.path = path;
   if (root.contains("description")) cfg.description = get_string(c, root["description"], "description");
@@ -676,6 +805,8 @@ SweepConfig parse_sweep_config(const std::string& text, const std::string& path,
                           }
                           cfg.runs.push_back(std::move(r));
                         }
+  cfg.plots = root.contains("plots") ? parse_plots(c, root["plots"]) : default_plot_specs();
+  check_plot_selections(c, cfg);
   return cfg;
 }
 

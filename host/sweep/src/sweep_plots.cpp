@@ -242,98 +242,158 @@ std::vector<SizeLimit> size_limits(const CsvTable& t, double threshold) {
   return out;
 }
 
-std::vector<std::string> write_plots(const CsvTable& t, const std::string& dir, bool run) {
-  std::filesystem::create_directories(dir);
+CsvTable select_rows(const CsvTable& t, const PlotSpec& spec) {
+  std::vector<std::size_t> cols;
+  for (const WhereClause& cl : spec.where) cols.push_back(t.column(cl.column));
+  CsvTable out;
+  out.header = t.header;
+  out.path = t.path;
+  for (const auto& r : t.rows) {
+    bool all = true;
+    for (std::size_t i = 0; i < spec.where.size() && all; ++i)
+      all = std::any_of(spec.where[i].values.begin(), spec.where[i].values.end(),
+                        [&](const WhereValue& v) { return v.matches(r[cols[i]]); });
+    if (all) out.rows.push_back(r);
+  }
+  return out;
+}
+
+namespace {
+
+/// The series label of a row: the spec's `series` columns, or the varying parameters (auto).
+std::string plot_series_label(const CsvTable& t, const std::vector<std::string>& row, const PlotSpec& spec,
+                              const std::vector<std::string>& skip) {
+  if (spec.series.empty()) return series_label(t, row, skip, true);
+  std::string label;
+  for (const auto& col : spec.series) {
+    std::string prefix;
+    for (const auto& [c, pre] : label_columns())
+      if (c == col) prefix = pre;
+    const std::string v = row[t.column(col)];
+    if (!v.empty()) label += (label.empty() ? "" : " ") + prefix + v;
+  }
+  return label.empty() ? "all runs" : label;
+}
+
+Plot make_plot(const CsvTable& t, const PlotSpec& spec) {
   const std::size_t cn = t.column("n"), cs = t.column("settling_time_s"), cth = t.column("settle_theory_s"),
                     cset = t.column("settled"), cb = t.column("adc_bits"), cv = t.column("validity_percent"),
-                    ca = t.column("a_vt_volt_um"), cd = t.column("min_drop_volt"), cl = t.column("lsb_volt");
-
-  Plot settle{
-      "sweep_settling",
-      "N (array side, cells)",
-      "settling time to 1/2 LSB (s)",
-      "Settling time vs N (points: measured, settled runs; dashed: empty-grid theory tau1 ln(c V_high/eps))",
-      true,
-      true,
-      {},
-      {},
-      {},
-      true};
-  Plot vbits{"sweep_validity_bits",
-             "ADC bits B",
-             "validity (% of reachable cells whose descent reaches the goal)",
-             "Validity vs ADC resolution",
-             false,
-             false,
-             {},
-             {},
-             {},
-             false};
-  Plot vmis{"sweep_validity_mismatch",
-            "A_VT (V um)",
-            "validity (%)",
-            "Validity vs Pelgrom mismatch A_VT",
-            false,
-            false,
-            {},
-            {},
-            {},
-            false};
-  Plot drop{"sweep_min_drop",
-            "N (array side, cells)",
-            "smallest neighbouring drop along descent (V)",
-            "Smallest neighbouring voltage difference along descent vs N (solid: minimum; dashed: 10th "
-            "percentile; dotted: 1 LSB)",
-            true,
-            true,
-            {},
-            {},
-            {},
-            true};
+                    ca = t.column("a_vt_volt_um"), cd = t.column("min_drop_volt"), cl = t.column("lsb_volt"),
+                    cp10 = t.column("drop_p10_volt"), cproc = t.column("process");
+  Plot p;
+  p.name = spec.stem();
+  switch (spec.kind) {
+    case PlotKind::SettlingVsN:
+      p.xlabel = "N (array side, cells)";
+      p.ylabel = "settling time to 1/2 LSB (s)";
+      p.title =
+          "Settling time vs N (points: measured, settled runs; dashed: empty-grid theory tau1 ln(c "
+          "V_high/eps))";
+      p.logx = p.logy = p.geometric = true;
+      break;
+    case PlotKind::ValidityVsBits:
+      p.xlabel = "ADC bits B";
+      p.ylabel = "validity (% of reachable cells whose descent reaches the goal)";
+      p.title = "Validity vs ADC resolution";
+      break;
+    case PlotKind::ValidityVsMismatch:
+      p.xlabel = "A_VT (V um)";
+      p.ylabel = "validity (%)";
+      p.title = "Validity vs Pelgrom mismatch A_VT";
+      break;
+    case PlotKind::MinDiffVsN:
+      p.xlabel = "N (array side, cells)";
+      p.ylabel = "smallest neighbouring drop along descent (V)";
+      p.title =
+          "Smallest neighbouring voltage difference along descent vs N (solid: minimum; dashed: 10th "
+          "percentile; dotted: 1 LSB)";
+      p.logx = p.logy = p.geometric = true;
+      break;
+  }
+  if (!spec.title.empty()) p.title = spec.title;
   std::set<std::pair<double, std::string>> lsbs;
   for (const auto& r : t.rows) {
     if (!row_ok(t, r)) continue;
     const double n = to_d(r[cn]);
-    if (r[cset] == "1" && to_d(r[cs]) > 0) {
-      const std::string l = series_label(t, r, {"n"}, true);
-      auto& s = settle.series[l];
-      s.title = l;
-      s.points[n].push_back(to_d(r[cs]));
-      const std::string tl = "theory " + series_label(t, r,
-                                                      {"n", "boundary", "k", "map", "goal", "model",
-                                                       "a_vt_volt_um", "mismatch_seed", "leakage"},
-                                                      true);
-      auto& d = settle.dashed[tl];
-      d.title = tl;
-      d.points[n] = {to_d(r[cth])};
-    }
-    const double v = to_d(r[cv]);
-    if (std::isfinite(v)) {
-      const std::string lb = series_label(t, r, {"adc_bits"}, true);
-      vbits.series[lb].title = lb;
-      vbits.series[lb].points[to_d(r[cb])].push_back(v);
-      const std::string lm = series_label(t, r, {"a_vt_volt_um", "mismatch_seed"}, true);
-      vmis.series[lm].title = lm;
-      vmis.series[lm].points[to_d(r[ca])].push_back(v);
-    }
-    const double dv = to_d(r[cd]);
-    if (dv > 0) {
-      const std::string l = series_label(t, r, {"n", "adc_bits"}, true);
-      drop.series[l].title = l;
-      drop.series[l].points[n].push_back(dv);
-      lsbs.insert({to_d(r[cl]), r[t.column("process")] + " B=" + r[cb]});
-    }
-    const double p10 = to_d(r[t.column("drop_p10_volt")]);
-    if (p10 > 0) {
-      const std::string l = series_label(t, r, {"n", "adc_bits"}, true) + " (10th percentile)";
-      drop.dashed[l].title = l;
-      drop.dashed[l].points[n].push_back(p10);
+    switch (spec.kind) {
+      case PlotKind::SettlingVsN: {
+        if (r[cset] != "1" || !(to_d(r[cs]) > 0)) break;
+        const std::string l = plot_series_label(t, r, spec, {"n"});
+        auto& s = p.series[l];
+        s.title = l;
+        s.points[n].push_back(to_d(r[cs]));
+        const std::string tl = "theory " + series_label(t, r,
+                                                        {"n", "boundary", "k", "map", "goal", "model",
+                                                         "a_vt_volt_um", "mismatch_seed", "leakage"},
+                                                        true);
+        auto& d = p.dashed[tl];
+        d.title = tl;
+        d.points[n] = {to_d(r[cth])};
+        break;
+      }
+      case PlotKind::ValidityVsBits:
+      case PlotKind::ValidityVsMismatch: {
+        const double v = to_d(r[cv]);
+        if (!std::isfinite(v)) break;
+        const bool bits = spec.kind == PlotKind::ValidityVsBits;
+        const std::string l =
+            plot_series_label(t, r, spec,
+                              bits ? std::vector<std::string>{"adc_bits"}
+                                   : std::vector<std::string>{"a_vt_volt_um", "mismatch_seed"});
+        p.series[l].title = l;
+        p.series[l].points[to_d(r[bits ? cb : ca])].push_back(v);
+        break;
+      }
+      case PlotKind::MinDiffVsN: {
+        const std::string l = plot_series_label(t, r, spec, {"n", "adc_bits"});
+        const double dv = to_d(r[cd]);
+        if (dv > 0) {
+          p.series[l].title = l;
+          p.series[l].points[n].push_back(dv);
+          lsbs.insert({to_d(r[cl]), r[cproc] + " B=" + r[cb]});
+        }
+        const double p10 = to_d(r[cp10]);
+        if (p10 > 0) {
+          const std::string lp = l + " (10th percentile)";
+          p.dashed[lp].title = lp;
+          p.dashed[lp].points[n].push_back(p10);
+        }
+        break;
+      }
     }
   }
-  for (const auto& [y, name] : lsbs) drop.hlines.push_back({"1 LSB " + name, y});
+  for (const auto& [y, name] : lsbs) p.hlines.push_back({"1 LSB " + name, y});
+  return p;
+}
 
+}  // namespace
+
+std::vector<std::string> write_plots(const CsvTable& t, const std::string& dir, bool run) {
+  return write_plots(t, dir, default_plot_specs(), "", run);
+}
+
+std::vector<std::string> write_plots(const CsvTable& t, const std::string& dir,
+                                     const std::vector<PlotSpec>& specs, const std::string& config_path,
+                                     bool run) {
+  std::filesystem::create_directories(dir);
+  // Every selection first: a plot that selects nothing fails before any file is written.
+  std::vector<CsvTable> selected;
+  for (const PlotSpec& spec : specs) {
+    for (const WhereClause& cl : spec.where)
+      if (std::find(t.header.begin(), t.header.end(), cl.column) == t.header.end())
+        throw InputError(
+            where(config_path, 0,
+                  spec.key + ".where." + cl.column + ": the CSV " + t.path + " has no such column"));
+    selected.push_back(select_rows(t, spec));
+    if (selected.back().rows.empty())
+      throw InputError(where(config_path, 0,
+                             spec.key + (spec.where.empty() ? "" : ".where") + ": selects none of the " +
+                                 std::to_string(t.rows.size()) + " rows of " + t.path +
+                                 " (are its runs done? run the sweep without --plots-only)"));
+  }
   std::vector<std::string> pngs;
-  for (const Plot* p : {&settle, &vbits, &vmis, &drop}) pngs.push_back(write_plot(*p, dir, run));
+  for (std::size_t i = 0; i < specs.size(); ++i)
+    pngs.push_back(write_plot(make_plot(selected[i], specs[i]), dir, run));
 
   const auto fits = fit_exponents(t);
   std::ofstream ex((std::filesystem::path(dir) / "sweep_exponents.csv").string());

@@ -15,6 +15,7 @@
 #include "hfgrid/core/field.h"
 #include "hfgrid/core/grid.h"
 #include "hfgrid/emulator/process.h"
+#include "hfgrid/sweep/plot_spec.h"
 
 namespace hfgrid::sweep {
 
@@ -82,6 +83,9 @@ struct SweepConfig {
   std::string description;  ///< free text from the config
   SweepSettings settings;
   std::vector<RunSpec> runs;  ///< the expanded cartesian product, duplicates removed, in order
+  /// The `"plots"` section, validated against `runs` (every `where` value matches a run, every
+  /// selection is non-empty); default_plot_specs() when the config has none.
+  std::vector<PlotSpec> plots;
 };
 
 /// Reads, expands and validates a config file. Throws InputError ("FILE: json.path: what").

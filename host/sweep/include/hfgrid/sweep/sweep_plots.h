@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "hfgrid/core/grid.h"
+#include "hfgrid/sweep/plot_spec.h"
 #include "hfgrid/sweep/sweep_csv.h"
 
 namespace hfgrid::sweep {
@@ -42,9 +43,19 @@ std::vector<SizeLimit> size_limits(const CsvTable& table, double threshold_perce
 std::string series_label(const CsvTable& table, const std::vector<std::string>& row,
                          const std::vector<std::string>& skip, bool drop_seeds);
 
-/// Writes DIR/sweep_{settling,validity_bits,validity_mismatch,min_drop}.{dat,gp},
-/// DIR/sweep_exponents.csv and DIR/sweep_size_limits.csv, and runs gnuplot on each script when `run_gnuplot`
-/// (PNGs beside them). Returns the PNG paths. Throws hfgrid::Error when gnuplot fails or is missing.
+/// The rows of `table` that `spec.where` selects (every clause matches one of its values), same
+/// header. Throws InputError when a clause names a column the table lacks.
+CsvTable select_rows(const CsvTable& table, const PlotSpec& spec);
+
+/// For each spec: DIR/STEM.dat and DIR/STEM.gp from the rows it selects, and the PNG DIR/spec.file
+/// by running gnuplot on the script when `run_gnuplot`; then DIR/sweep_exponents.csv and
+/// DIR/sweep_size_limits.csv over the whole table. Returns the PNG paths. A spec that selects no
+/// row (or names a column the CSV lacks) is an InputError "CONFIG: plots[i].where: ..." raised
+/// before any file is written. Throws hfgrid::Error when gnuplot fails or is missing.
+std::vector<std::string> write_plots(const CsvTable& table, const std::string& dir,
+                                     const std::vector<PlotSpec>& specs, const std::string& config_path,
+                                     bool run_gnuplot = true);
+/// The same with default_plot_specs().
 std::vector<std::string> write_plots(const CsvTable& table, const std::string& dir, bool run_gnuplot = true);
 
 }  // namespace hfgrid::sweep
