@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "hfgrid/emulator/process.h"
 #include "hfgrid/host/chip_driver.h"
 #include "hfgrid/host/chip_field_source.h"
 
@@ -34,6 +35,9 @@ struct ChipOptions {
   Index plateau_search_cells = 64;  ///< ChipFieldParams::plateau_search_cells
   std::string vcd;
   std::vector<Index> traced_nodes;
+  /// kT/C noise at the sample-and-hold, seeded (CosimConfig::noise_seed); none when empty.
+  std::optional<std::uint64_t> noise_seed;
+  emulator::EmulatorParams::LinearSolver solver = emulator::EmulatorParams::LinearSolver::Auto;
 };
 
 /// Adds --array, --adc-bits, --mode, --clock-hz, --model, --process, --mismatch-seed,

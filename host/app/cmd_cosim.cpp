@@ -35,6 +35,7 @@ emulator::EmulatorParams analog_params(const ChipOptions& o) {
   p.model = emulator::parse_channel_model(o.model, "--model");
   p.mismatch_seed = o.mismatch_seed;
   p.ideal_clamps = o.ideal_clamps;
+  p.linear_solver = o.solver;
   emulator::validate(p);
   return p;
 }
@@ -120,6 +121,7 @@ ChipSession::ChipSession(const ChipOptions& o) {
   cfg.analog = analog_params(o);
   cfg.vcd_path = o.vcd;
   cfg.traced_nodes = o.traced_nodes;
+  cfg.noise_seed = o.noise_seed;
   spec_ = chip_spec(cfg.analog, o.gate_code, o.clock_hz);
   chip_ = std::make_unique<cosim::EmulatedChip>(cfg);
   irq_ = std::make_unique<CosimIrq>(*chip_);

@@ -10,6 +10,7 @@
 #include "hfgrid/sweep/sweep_config.h"
 #include "hfgrid/sweep/sweep_driver.h"
 #include "hfgrid/sweep/sweep_plots.h"
+#include "sweep_cosim.h"
 
 namespace hfgrid::cli {
 
@@ -17,9 +18,31 @@ namespace {
 
 struct SweepOptions {
   std::string config, out, plots;
+  std::string cosim_run;  ///< hidden: run this one adc = cosim run here and print its result
   int jobs = 0;
   bool plots_only = false, dry_run = false;
 };
+
+// The child's side of an adc = cosim run (sweep_cosim.h): one chip in this process, the result
+// as one line on stdout. A chip failure is printed (stderr) and exits 1; the parent makes it the
+// row's "error: ..." status.
+int run_one_on_chip(const sweep::SweepConfig& cfg, const std::string& key) {
+  for (const auto& r : cfg.runs) {
+    if (sweep::run_key(r, cfg.settings) != key) continue;
+    if (r.adc != sweep::AdcPath::Cosim) throw InputError("--cosim-run " + key + ": not an adc = cosim run");
+    sweep::RunResult res;
+    try {
+      res = run_sweep_on_chip(r, cfg.settings);
+    } catch (const std::exception& e) {
+      note(std::string("cosim run failed: ") + e.what());
+      return kFailed;
+    }
+    std::fputs(cosim_result_line(res).c_str(), stdout);
+    std::fflush(stdout);
+    return kOk;
+  }
+  throw InputError("--cosim-run " + key + ": no run of " + cfg.path + " has this key");
+}
 
 int run_sweep_cmd(const SweepOptions& o) {
   using namespace sweep;
@@ -27,6 +50,7 @@ int run_sweep_cmd(const SweepOptions& o) {
   if (o.plots_only && o.plots.empty()) throw InputError("--plots-only: give the folder with --plots DIR");
   // The whole config is validated before anything runs.
   const SweepConfig cfg = load_sweep_config(o.config);
+  if (!o.cosim_run.empty()) return run_one_on_chip(cfg, o.cosim_run);
   const std::string out = o.out.empty() ? std::filesystem::path(o.config).stem().string() + ".csv" : o.out;
   note("sweep: " + o.config + ": " + std::to_string(cfg.runs.size()) + " runs" +
        (cfg.description.empty() ? "" : " (" + cfg.description + ")"));
@@ -43,6 +67,13 @@ int run_sweep_cmd(const SweepOptions& o) {
     d.out = out;
     d.jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     d.tty = ::isatty(STDERR_FILENO) != 0;
+    // adc = cosim runs: one child process each (one EmulatedChip per process), its OpenMP team
+    // sized like a worker's.
+    const int omp_threads =
+        std::max(1, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) / d.jobs);
+    d.cosim_run = [config = o.config, omp_threads](const RunSpec& r, const SweepSettings& st) {
+      return run_cosim_child(config, r, st, omp_threads);
+    };
     const DriverSummary s = run_sweep(cfg, d);
     note("sweep: " + out + ": " + std::to_string(s.ran) + " runs done now, " + std::to_string(s.skipped) +
          " already present, " + std::to_string(s.not_settled) + " not settled by t_max_s, " +
@@ -83,6 +114,8 @@ void add_sweep_command(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--jobs", o->jobs, "Runs in parallel (default 0: one per core)")->capture_default_str();
   cmd->add_flag("--plots-only", o->plots_only, "Do not run: only plot the existing --out CSV");
   cmd->add_flag("--dry-run", o->dry_run, "Validate and list the runs (run key and parameters), run nothing");
+  // The child process of an adc = cosim run (sweep_cosim.h); not for users, hence no group.
+  cmd->add_option("--cosim-run", o->cosim_run, "Run the adc = cosim run with this key here")->group("");
   cmd->callback([o, &run] { run = [o] { return run_sweep_cmd(*o); }; });
 }
 

@@ -8,9 +8,16 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
 #include <thread>
 
 #include "cli_runner.h"
+#include "hfgrid/emulator/emulator.h"
+#include "hfgrid/sweep/sweep_config.h"
+#include "hfgrid/sweep/sweep_csv.h"
+#include "hfgrid/sweep/sweep_run.h"
 
 namespace hfgrid::test {
 namespace {
@@ -154,6 +161,89 @@ TEST(CliSweep, PlotsOnlyRedrawsTheConfigsPlotsFromAnExistingCsv) {
   EXPECT_EQ(b.code, 2) << b.err;
   EXPECT_NE(b.err.find("plots-bad.json: plots[0].kind: unknown plot kind"), std::string::npos) << b.err;
   EXPECT_EQ(slurp(csv), before);
+}
+
+// ADC in the loop: the same runs through the ideal quantiser and through the co-simulated chip
+// (program, settle for the driver's bound, SAR burst readout, each run in its own process).
+// Both read-outs lie within delta = LSB/2 (settling tolerance: the ideal run reads at its
+// half-LSB crossing, the chip after the driver's settle bound to half an LSB) + 5 sigma_kTC
+// (the S/H's and Emulator::sample()'s noise, sigma = sqrt(kT/C); 5 sigma is exceeded with
+// probability 5.7e-7 per cell) of the DC field, so both validities are at least the
+// guaranteed validity G of that field (sweep_run.h) and differ by at most 100 - G.
+TEST(CliSweep, CosimValidityWithinTheNoiseBoundOfTheIdealQuantiser) {
+  const auto cfg_path =
+      write_config("cosim.json", R"({"sweep": {"n": [16], "boundary": ["dirichlet", "neumann"],
+      "map": [{"family": "empty"}, {"family": "random", "density": 0.2, "seed": 1}],
+      "process": ["2um", "65nm"], "adc_bits": [8, 10, 12], "adc": ["ideal", "cosim"]}})");
+  const auto csv = temp_dir() / "cosim.csv";
+  std::filesystem::remove(csv);
+  const CliResult r = run_cli("sweep " + cfg_path + " --out " + csv.string() + " --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const sweep::CsvTable t = sweep::read_csv(csv.string());
+  ASSERT_EQ(t.rows.size(), 48u);
+  const sweep::SweepConfig cfg = sweep::load_sweep_config(cfg_path);
+  std::map<std::string, const std::vector<std::string>*> by_key;
+  for (const auto& row : t.rows) by_key[row[t.column("run_key")]] = &row;
+  int compared = 0;
+  for (const sweep::RunSpec& run : cfg.runs) {
+    if (run.adc != sweep::AdcPath::Ideal) continue;
+    sweep::RunSpec chip = run;
+    chip.adc = sweep::AdcPath::Cosim;
+    const auto* a = by_key.at(sweep::run_key(run, cfg.settings));
+    const auto* b = by_key.at(sweep::run_key(chip, cfg.settings));
+    ASSERT_EQ((*a)[t.column("status")], "ok");
+    ASSERT_EQ((*b)[t.column("status")], "ok") << (*b)[t.column("status")];
+    EXPECT_EQ((*a)[t.column("reachable_cells")], (*b)[t.column("reachable_cells")]);
+    EXPECT_EQ((*a)[t.column("min_drop_volt")], (*b)[t.column("min_drop_volt")]);  // the same network
+    const emulator::EmulatorParams p = sweep::emulator_params(run, cfg.settings);
+    const Grid g = sweep::run_grid(
+        run, run.boundary == BoundaryMix::Neumann ? CellKind::NeumannObstacle : CellKind::DirichletObstacle);
+    emulator::Emulator dc(g, p);
+    const double lsb = p.process.v_high_volt / std::ldexp(1.0, run.adc_bits);
+    const double sigma = std::sqrt(1.380649e-23 * p.process.temperature_kelvin / p.process.c_node_farad);
+    const double guaranteed =
+        sweep::guaranteed_validity_percent(g, dc.dc_voltages(), lsb, lsb / 2 + 5 * sigma);
+    const double va = std::stod((*a)[t.column("validity_percent")]),
+                 vb = std::stod((*b)[t.column("validity_percent")]);
+    const std::string what = run.process + " " + boundary_mix_name(run.boundary).data() + " " +
+                             run.map.label() + " B=" + std::to_string(run.adc_bits);
+    EXPECT_GE(va, guaranteed - 1e-9) << what;
+    EXPECT_GE(vb, guaranteed - 1e-9) << what;
+    EXPECT_LE(std::abs(va - vb), 100.0 - guaranteed + 1e-9) << what;
+    std::printf("| %s | %.1f | %.1f | %.1f |\n", what.c_str(), va, vb, guaranteed);
+    ++compared;
+  }
+  EXPECT_EQ(compared, 24);
+}
+
+TEST(CliSweep, FailingCosimChildIsAnErrorRow) {
+  const auto cfg = write_config("cosim-fail.json",
+                                R"({"sweep": {"n": [16], "adc_bits": [8, 10], "adc": ["ideal", "cosim"]}})");
+  const auto csv = temp_dir() / "cosim-fail.csv";
+  std::filesystem::remove(csv);
+  // /bin/false as the child: exits 1 and prints nothing.
+  const CliResult r = run_command("HFGRID_SWEEP_CHILD=/bin/false " + std::string(HFGRID_BIN) + " sweep " +
+                                  cfg + " --out " + csv.string() + " --jobs 2");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("2 errors"), std::string::npos) << r.err;
+  const sweep::CsvTable t = sweep::read_csv(csv.string());
+  ASSERT_EQ(t.rows.size(), 4u);
+  int errors = 0;
+  for (const auto& row : t.rows) {
+    const std::string& st = row[t.column("status")];
+    if (row[t.column("adc")] == "ideal") {
+      EXPECT_EQ(st, "ok");
+      continue;
+    }
+    ++errors;
+    EXPECT_EQ(st.rfind("error: cosim child (hfgrid sweep " + cfg + " --cosim-run " +
+                           row[t.column("run_key")] + ") exited with status 1",
+                       0),
+              0u)
+        << st;
+    EXPECT_EQ(row[t.column("validity_percent")], "");
+  }
+  EXPECT_EQ(errors, 2);
 }
 
 }  // namespace

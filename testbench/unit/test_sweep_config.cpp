@@ -2,6 +2,7 @@
 // closed-form and brute-force references, the CSV's resume primitives, exponent fits.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -194,6 +195,39 @@ TEST(SweepConfig, GoalInTheLargestComponentNearestTheCentre) {
   EXPECT_EQ(choose_goal(g, GoalPlacement::None), -1);
 }
 
+TEST(SweepConfig, CosimRunsNeedAChipThatIsBuilt) {
+  // The built rtl arrays (16, 64) and ADC widths (8, 10, 12), the preset's gate voltage, node
+  // capacitance and A_VT, no leakage model.
+  expect_error(R"({"sweep": {"n": [16, 32], "adc": ["ideal", "cosim"]}})", {"sweep.adc", "n = 32"});
+  expect_error(R"({"sweep": {"n": [16], "adc_bits": [14], "adc": ["cosim"]}})", {"sweep.adc", "not 14"});
+  expect_error(R"({"sweep": {"n": [16], "v_gate_volt": [4.0], "adc": ["cosim"]}})",
+               {"sweep.adc", "gate voltage"});
+  expect_error(R"({"sweep": {"n": [16], "c_node_farad": [1e-13], "adc": ["cosim"]}})",
+               {"sweep.adc", "capacitance"});
+  expect_error(R"({"sweep": {"n": [16], "a_vt_volt_um": [0.001], "adc": ["cosim"]}})",
+               {"sweep.adc", "not 0.001"});
+  expect_error(R"({"sweep": {"n": [16], "leakage": [true], "adc": ["cosim"]}})", {"sweep.adc", "leakage"});
+  expect_error(R"({"sweep": {"n": [16], "adc": ["sar"]}})", {"sweep.adc[0]", "unknown ADC path \"sar\""});
+  const auto cfg = parse(R"({"sweep": {"n": [16, 64], "adc_bits": [8, 12], "a_vt_volt_um": [0, "preset"],
+                                       "process": ["2um", "65nm"], "adc": ["ideal", "cosim"]}})");
+  EXPECT_EQ(cfg.runs.size(), 2u * 2u * 2u * 2u * 2u);
+}
+
+TEST(SweepConfig, IdealRunKeysDoNotDependOnTheAdcKey) {
+  // Ideal runs keep the keys of the version before the adc key (their CSVs resume); cosim runs differ.
+  const auto before = parse(R"({"sweep": {"n": [16], "adc_bits": [8, 10]}})");
+  const auto both = parse(R"({"sweep": {"n": [16], "adc_bits": [8, 10], "adc": ["ideal", "cosim"]}})");
+  ASSERT_EQ(both.runs.size(), 4u);
+  std::set<std::string> ideal, cosim;
+  for (const auto& r : both.runs) (r.adc == AdcPath::Ideal ? ideal : cosim).insert(run_key(r, both.settings));
+  std::set<std::string> old;
+  for (const auto& r : before.runs) old.insert(run_key(r, before.settings));
+  EXPECT_EQ(ideal, old);
+  EXPECT_EQ(cosim.size(), 2u);
+  for (const auto& k : cosim) EXPECT_EQ(old.count(k), 0u);
+  EXPECT_EQ(canonical_text(before.runs[0], before.settings).find("adc"), std::string::npos);
+}
+
 TEST(SweepCsv, QuotingRoundTrips) {
   const std::vector<std::string> f = {"a", "b,c", "say \"hi\"", "", "x"};
   std::string line = csv_line(f);
@@ -235,6 +269,39 @@ TEST(SweepCsv, ResumeTruncatesAPartialLastLineAndKnowsTheKeys) {
     o << "x,y\n1,2\n";
   }
   EXPECT_THROW(CsvSink(path.string()), InputError);
+  std::filesystem::remove(path);
+}
+
+TEST(SweepCsv, ACsvWithoutTheAdcColumnIsMigratedOnResume) {
+  const auto path =
+      std::filesystem::temp_directory_path() / ("hfgrid_sweep_legacy_" + std::to_string(::getpid()) + ".csv");
+  std::vector<std::string> legacy = csv_columns();
+  const auto at = static_cast<std::size_t>(std::find(legacy.begin(), legacy.end(), "adc") - legacy.begin());
+  legacy.erase(legacy.begin() + static_cast<std::ptrdiff_t>(at));
+  std::vector<std::string> row(legacy.size());
+  for (std::size_t i = 0; i < row.size(); ++i) row[i] = "v" + std::to_string(i);
+  row[0] = "k1";
+  {
+    std::ofstream o(path);
+    o << csv_line(legacy) << csv_line(row);
+  }
+  {
+    CsvSink s(path.string());
+    EXPECT_TRUE(s.migrated());
+    EXPECT_EQ(s.done(), (std::set<std::string>{"k1"}));
+  }
+  const CsvTable t = read_csv(path.string());
+  EXPECT_EQ(t.header, csv_columns());
+  ASSERT_EQ(t.rows.size(), 1u);
+  // By hand: the old fields in order, "ideal" inserted at the adc column.
+  std::vector<std::string> expect = row;
+  expect.insert(expect.begin() + static_cast<std::ptrdiff_t>(at), "ideal");
+  EXPECT_EQ(t.rows[0], expect);
+  EXPECT_EQ(t.rows[0][t.column("adc_bits")], "v" + std::to_string(at - 1));
+  {
+    CsvSink s(path.string());  // now of this version: nothing to do
+    EXPECT_FALSE(s.migrated());
+  }
   std::filesystem::remove(path);
 }
 

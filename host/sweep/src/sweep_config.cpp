@@ -415,6 +415,24 @@ void check_plot_selections(const Ctx& c, const SweepConfig& cfg) {
   }
 }
 
+/// A cosim run must be a chip that exists: the built rtl arrays and ADC widths (rtl/, docs/cosim.md),
+/// the preset's gate voltage (GATE_DAC code 255), node capacitance and A_VT (the chip's mismatch
+/// is the preset's, seeded), no leakage model.
+void check_cosim_run(const Ctx& c, const RunSpec& r, const emulator::ProcessParams& pp) {
+  const std::string why = "the co-simulated chip (\"adc\": \"cosim\") ";
+  if (r.n != 16 && r.n != 64)
+    c.fail("sweep.adc", why + "is built for n = 16 and 64 only, not n = " + std::to_string(r.n) +
+                            " (put the other sizes in a config with \"adc\": [\"ideal\"])");
+  if (r.adc_bits != 8 && r.adc_bits != 10 && r.adc_bits != 12)
+    c.fail("sweep.adc", why + "has 8, 10 or 12-bit ADCs, not " + std::to_string(r.adc_bits));
+  if (r.v_gate_volt != pp.v_gate_volt || r.c_node_farad != pp.c_node_farad)
+    c.fail("sweep.adc", why + "runs at the preset's gate voltage and node capacitance (use \"preset\")");
+  if (r.a_vt_volt_um != 0.0 && r.a_vt_volt_um != pp.a_vt_volt_um)
+    c.fail("sweep.adc", why + "has the preset's mismatch or none: a_vt_volt_um 0 or \"preset\", not " +
+                            fmt(r.a_vt_volt_um));
+  if (r.leakage) c.fail("sweep.adc", why + "has no leakage model (\"leakage\": [false])");
+}
+
 }  // namespace
 
 const char* map_family_name(MapFamily f) {
@@ -426,6 +444,8 @@ const char* map_family_name(MapFamily f) {
   }
   return "?";
 }
+
+const char* adc_path_name(AdcPath a) { return a == AdcPath::Cosim ? "cosim" : "ideal"; }
 
 const char* goal_placement_name(GoalPlacement g) {
   switch (g) {
@@ -488,6 +508,8 @@ std::string canonical_text(const RunSpec& r, const SweepSettings& s, bool with_n
   t += ";process=" + r.process + ";model=" + emulator::channel_model_name(r.model);
   t += ";v_gate=" + fmt(r.v_gate_volt) + ";c_node=" + fmt(r.c_node_farad);
   t += ";bits=" + std::to_string(r.adc_bits);
+  // Ideal runs keep the key they had before the adc key existed (their CSVs resume).
+  if (r.adc == AdcPath::Cosim) t += ";adc=cosim";
   t += ";a_vt=" + fmt(r.a_vt_volt_um);
   if (r.a_vt_volt_um > 0.0) t += ";mismatch_seed=" + std::to_string(r.mismatch_seed);
   t += ";leakage=" + std::string(r.leakage ? "1" : "0");
@@ -670,7 +692,7 @@ SweepConfig parse_sweep_config(const std::string& text, const std::string& path,
   if (!sw.is_object()) c.fail("sweep", "expected an object, got " + type_name(sw));
   check_keys(c, sw, "sweep",
              {"n", "boundary", "map", "goal", "process", "model", "v_gate_volt", "c_node_farad", "adc_bits",
-              "a_vt_volt_um", "mismatch_seed", "leakage"});
+              "a_vt_volt_um", "mismatch_seed", "leakage", "adc"});
   if (!sw.contains("n")) c.fail("sweep.n", "missing: the array sizes N (N x N cells), e.g. [16, 32, 64]");
 
   const auto ns = parse_list<Index>(c, sw, "n", {}, [&](const json& v, const std::string& p) {
@@ -733,6 +755,13 @@ SweepConfig parse_sweep_config(const std::string& text, const std::string& path,
       c, sw, "mismatch_seed", {1}, [&](const json& v, const std::string& p) { return get_seed(c, v, p); });
   const auto leaks = parse_list<bool>(c, sw, "leakage", {false},
                                       [&](const json& v, const std::string& p) { return get_bool(c, v, p); });
+  const auto adcs =
+      parse_list<AdcPath>(c, sw, "adc", {AdcPath::Ideal}, [&](const json& v, const std::string& p) {
+        const std::string s = get_string(c, v, p);
+        if (s == "ideal") return AdcPath::Ideal;
+        if (s == "cosim") return AdcPath::Cosim;
+        c.fail(p, "unknown ADC path \"" + s + "\" (expected ideal or cosim)");
+      });
 
   // The size of the product before expanding it (guards against a huge typo).
   const double count = static_cast<double>(ns.size()) * static_cast<double>(bcs.size()) *
@@ -740,7 +769,8 @@ SweepConfig parse_sweep_config(const std::string& text, const std::string& path,
                        static_cast<double>(procs.size()) * static_cast<double>(models.size()) *
                        static_cast<double>(v_gates.size()) * static_cast<double>(c_nodes.size()) *
                        static_cast<double>(bits.size()) * static_cast<double>(a_vts.size()) *
-                       static_cast<double>(mseeds.size()) * static_cast<double>(leaks.size());
+                       static_cast<double>(mseeds.size()) * static_cast<double>(leaks.size()) *
+                       static_cast<double>(adcs.size());
   if (count > static_cast<double>(kMaxRuns))
     c.fail("sweep", "the parameter grid has " + fmt(count) + " runs, more than the limit of " +
                         std::to_string(kMaxRuns));
@@ -778,33 +808,36 @@ SweepConfig parse_sweep_config(const std::string& text, const std::string& path,
                   for (int b : bits)
                     for (const OptD& avt : a_vts)
                       for (std::uint64_t ms : mseeds)
-                        for (bool leak : leaks) {
-                          const emulator::ProcessParams pp = emulator::process_preset(proc);
-                          RunSpec r;
-                          r.n = n;
-                          r.boundary = bc.mix;
-                          r.k = bc.k;
-                          r.map = m;
-                          r.goal = g;
-                          r.process = proc;
-                          r.model = model;
-                          r.v_gate_volt = vg ? *vg : pp.v_gate_volt;
-                          r.c_node_farad = cn ? *cn : pp.c_node_farad;
-                          r.adc_bits = b;
-                          r.a_vt_volt_um = avt ? *avt : pp.a_vt_volt_um;
-                          r.mismatch_seed = r.a_vt_volt_um > 0.0 ? ms : 0;
-                          r.leakage = leak;
-                          if (!seen.insert(canonical_text(r, st)).second) continue;  // a duplicate point
-                          emulator::EmulatorParams ep = emulator_params(r, st);
-                          ep.process.v_gate_volt = r.v_gate_volt;  // validate the run's gate voltage too
-                          try {
-                            emulator::validate(ep);
-                          } catch (const InputError& e) {
-                            c.fail("sweep", "process " + proc + " with v_gate_volt " + fmt(r.v_gate_volt) +
-                                                ", c_node_farad " + fmt(r.c_node_farad) + ": " + e.what());
+                        for (bool leak : leaks)
+                          for (AdcPath adc : adcs) {
+                            const emulator::ProcessParams pp = emulator::process_preset(proc);
+                            RunSpec r;
+                            r.n = n;
+                            r.boundary = bc.mix;
+                            r.k = bc.k;
+                            r.map = m;
+                            r.goal = g;
+                            r.process = proc;
+                            r.model = model;
+                            r.v_gate_volt = vg ? *vg : pp.v_gate_volt;
+                            r.c_node_farad = cn ? *cn : pp.c_node_farad;
+                            r.adc_bits = b;
+                            r.a_vt_volt_um = avt ? *avt : pp.a_vt_volt_um;
+                            r.mismatch_seed = r.a_vt_volt_um > 0.0 ? ms : 0;
+                            r.leakage = leak;
+                            r.adc = adc;
+                            if (!seen.insert(canonical_text(r, st)).second) continue;  // a duplicate point
+                            emulator::EmulatorParams ep = emulator_params(r, st);
+                            ep.process.v_gate_volt = r.v_gate_volt;  // validate the run's gate voltage too
+                            try {
+                              emulator::validate(ep);
+                            } catch (const InputError& e) {
+                              c.fail("sweep", "process " + proc + " with v_gate_volt " + fmt(r.v_gate_volt) +
+                                                  ", c_node_farad " + fmt(r.c_node_farad) + ": " + e.what());
+                            }
+                            if (adc == AdcPath::Cosim) check_cosim_run(c, r, pp);
+                            cfg.runs.push_back(std::move(r));
                           }
-                          cfg.runs.push_back(std::move(r));
-                        }
   cfg.plots = root.contains("plots") ? parse_plots(c, root["plots"]) : default_plot_specs();
   check_plot_selections(c, cfg);
   return cfg;

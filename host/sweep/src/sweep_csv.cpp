@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -27,6 +28,27 @@ std::string num(double x) {
 
 std::string integer(Index x) { return std::to_string(x); }
 
+/// A CSV written before the `adc` column existed (the same columns without it): inserts the
+/// column, "ideal" in every row (the only path then), in place. False for any other header.
+bool migrate_legacy(std::string& content) {
+  std::vector<std::string> legacy = csv_columns();
+  const auto at = std::find(legacy.begin(), legacy.end(), "adc");
+  const auto col = static_cast<std::size_t>(at - legacy.begin());
+  legacy.erase(at);
+  const std::string legacy_header = csv_line(legacy);
+  if (content.compare(0, legacy_header.size(), legacy_header) != 0) return false;
+  std::istringstream lines(content.substr(legacy_header.size()));
+  std::string out = csv_line(csv_columns()), line;
+  while (std::getline(lines, line)) {
+    auto f = csv_split(line);
+    if (f.size() != legacy.size()) return false;  // reported by the caller as a foreign header
+    f.insert(f.begin() + static_cast<std::ptrdiff_t>(col), "ideal");
+    out += csv_line(f);
+  }
+  content = std::move(out);
+  return true;
+}
+
 }  // namespace
 
 const std::vector<std::string>& csv_columns() {
@@ -44,6 +66,7 @@ const std::vector<std::string>& csv_columns() {
                                                 "c_node_farad",
                                                 "r_on_ohm",
                                                 "adc_bits",
+                                                "adc",
                                                 "lsb_volt",
                                                 "a_vt_volt_um",
                                                 "mismatch_seed",
@@ -85,6 +108,7 @@ std::vector<std::string> csv_row(const RunSpec& run, const SweepSettings& st, co
           num(run.c_node_farad),
           num(r.r_on_ohm),
           std::to_string(run.adc_bits),
+          adc_path_name(run.adc),
           num(r.lsb_volt),
           num(run.a_vt_volt_um),
           run.a_vt_volt_um > 0.0 ? std::to_string(run.mismatch_seed) : "",
@@ -211,6 +235,19 @@ CsvSink::CsvSink(const std::string& path, std::size_t* truncated_bytes) : path_(
       content.resize(keep);
     }
     size = keep;
+    if (!content.empty() && content.compare(0, header.size(), header) != 0 && migrate_legacy(content)) {
+      // Rewritten whole into a temporary file and renamed over the old one: a kill leaves either.
+      const std::string tmp = path + ".migrating";
+      {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        out << content;
+        if (!out.flush()) throw InputError(where(tmp, 0, "cannot write the migrated CSV"));
+      }
+      std::filesystem::rename(tmp, path, ec);
+      if (ec) throw InputError(where(path, 0, "cannot replace it with the migrated CSV: " + ec.message()));
+      migrated_ = true;
+      size = content.size();
+    }
     if (!content.empty()) {
       if (content.compare(0, header.size(), header) != 0)
         throw InputError(

@@ -40,14 +40,19 @@ DriverSummary run_sweep(const SweepConfig& cfg, const DriverOptions& opt) {
   if (sum.truncated_bytes > 0)
     log("sweep: " + opt.out + ": cut a partially written last line (" + std::to_string(sum.truncated_bytes) +
         " bytes)\n");
+  if (sink.migrated())
+    log("sweep: " + opt.out + ": written before the adc column existed: added it (\"ideal\" in every row)\n");
 
   // Runs that differ only in adc_bits share one array (execute_runs). A group runs whole, even
   // when some of its rows are already present, so that a resumed CSV equals an uninterrupted one.
+  // A cosim run is a group of its own (a chip has one ADC width; one process per run).
   std::vector<std::vector<const RunSpec*>> groups;
   {
     std::map<std::string, std::size_t> index;
     for (const RunSpec& r : cfg.runs) {
-      const auto [it, fresh] = index.emplace(bits_group_key(r, cfg.settings), groups.size());
+      const std::string key =
+          r.adc == AdcPath::Cosim ? run_key(r, cfg.settings) : bits_group_key(r, cfg.settings);
+      const auto [it, fresh] = index.emplace(key, groups.size());
       if (fresh) groups.emplace_back();
       groups[it->second].push_back(&r);
     }
@@ -107,8 +112,8 @@ DriverSummary run_sweep(const SweepConfig& cfg, const DriverOptions& opt) {
       std::snprintf(buf, sizeof buf, "%.1f s", res.wall_s);
       log("sweep: " + std::to_string(done) + "/" + std::to_string(todo_runs) + " n=" + std::to_string(r.n) +
           " " + boundary_mix_name(r.boundary).data() + " " + r.map.label() + " " + r.process +
-          " B=" + std::to_string(r.adc_bits) + ": " + res.status + " (" + buf + "), elapsed " +
-          format_duration(el) + ", ETA " + format_duration(eta) + "\n");
+          " B=" + std::to_string(r.adc_bits) + (r.adc == AdcPath::Cosim ? " cosim" : "") + ": " + res.status +
+          " (" + buf + "), elapsed " + format_duration(el) + ", ETA " + format_duration(eta) + "\n");
     }
   };
 
@@ -121,7 +126,23 @@ DriverSummary run_sweep(const SweepConfig& cfg, const DriverOptions& opt) {
       const auto& g = *todo_groups[gi];
       std::vector<RunSpec> specs;
       for (const RunSpec* r : g) specs.push_back(*r);
-      const std::vector<RunResult> results = execute_runs(specs, cfg.settings);
+      std::vector<RunResult> results;
+      if (specs.front().adc == AdcPath::Cosim) {
+        RunResult r;
+        if (opt.cosim_run) {
+          try {
+            r = opt.cosim_run(specs.front(), cfg.settings);
+          } catch (const std::exception& e) {
+            r = RunResult{};
+            r.status = std::string("error: ") + e.what();
+          }
+        } else {
+          r.status = "error: no co-simulation runner (adc = cosim runs need the hfgrid command)";
+        }
+        results.push_back(r);
+      } else {
+        results = execute_runs(specs, cfg.settings);
+      }
       std::size_t missing = 0;
       for (const RunSpec* r : g) missing += !sink.has(run_key(*r, cfg.settings));
       for (std::size_t i = 0; i < g.size(); ++i) {

@@ -18,12 +18,20 @@ namespace {
 
 /// The parameter columns a series label may name, with their short forms.
 const std::vector<std::pair<std::string, std::string>>& label_columns() {
-  static const std::vector<std::pair<std::string, std::string>> cols = {
-      {"n", "N="},         {"boundary", ""},         {"k", "k="},
-      {"map", ""},         {"goal", "goal="},        {"process", ""},
-      {"model", ""},       {"v_gate_volt", "Vg="},   {"c_node_farad", "C="},
-      {"adc_bits", "B="},  {"a_vt_volt_um", "AVT="}, {"mismatch_seed", "mseed="},
-      {"leakage", "leak="}};
+  static const std::vector<std::pair<std::string, std::string>> cols = {{"n", "N="},
+                                                                        {"boundary", ""},
+                                                                        {"k", "k="},
+                                                                        {"map", ""},
+                                                                        {"goal", "goal="},
+                                                                        {"process", ""},
+                                                                        {"model", ""},
+                                                                        {"v_gate_volt", "Vg="},
+                                                                        {"c_node_farad", "C="},
+                                                                        {"adc_bits", "B="},
+                                                                        {"adc", "adc="},
+                                                                        {"a_vt_volt_um", "AVT="},
+                                                                        {"mismatch_seed", "mseed="},
+                                                                        {"leakage", "leak="}};
   return cols;
 }
 
@@ -135,6 +143,8 @@ std::string series_label(const CsvTable& t, const std::vector<std::string>& row,
   for (const auto& [col, prefix] : label_columns()) {
     if (std::find(skip.begin(), skip.end(), col) != skip.end()) continue;
     if (drop_seeds && col == "mismatch_seed") continue;
+    // (a CSV of an earlier version may lack a column, e.g. adc: it is constant there)
+    if (std::find(t.header.begin(), t.header.end(), col) == t.header.end()) continue;
     const std::size_t ci = t.column(col);
     std::set<std::string> values;
     for (const auto& r : t.rows) values.insert(drop_seeds && col == "map" ? strip_seed(r[ci]) : r[ci]);
@@ -323,7 +333,7 @@ Plot make_plot(const CsvTable& t, const PlotSpec& spec) {
         s.title = l;
         s.points[n].push_back(to_d(r[cs]));
         const std::string tl = "theory " + series_label(t, r,
-                                                        {"n", "boundary", "k", "map", "goal", "model",
+                                                        {"n", "boundary", "k", "map", "goal", "model", "adc",
                                                          "a_vt_volt_um", "mismatch_seed", "leakage"},
                                                         true);
         auto& d = p.dashed[tl];

@@ -134,6 +134,32 @@ std::vector<double> descent_drops(const Grid& g, const std::vector<double>& v,
   return drops;
 }
 
+double guaranteed_validity_percent(const Grid& g, const std::vector<double>& v, double lsb, double delta) {
+  const std::vector<char> reach = reachable_from_goals(g);
+  std::vector<Index> order;
+  for (Index c = 0; c < g.size(); ++c)
+    if (reach[uz(c)]) order.push_back(c);
+  if (order.empty()) return -1.0;
+  // Ascending DC voltage: every neighbour a descent may choose lies strictly below (see the header).
+  std::stable_sort(order.begin(), order.end(), [&](Index a, Index b) { return v[uz(a)] < v[uz(b)]; });
+  std::vector<char> safe(uz(g.size()), 0);
+  for (Index c = 0; c < g.size(); ++c)
+    if (g[c] == CellKind::Goal) safe[uz(c)] = 1;
+  const double margin = lsb + 2.0 * delta;
+  Index count = 0;
+  for (Index c : order) {
+    double best = std::numeric_limits<double>::infinity();
+    for (Index nb : neighbours(g, c))
+      if (nb >= 0) best = std::min(best, v[uz(nb)]);
+    bool ok = v[uz(c)] - best > margin && v[uz(c)] > lsb + delta;
+    for (Index nb : neighbours(g, c))
+      if (ok && nb >= 0 && v[uz(nb)] <= best + margin) ok = safe[uz(nb)] != 0;
+    safe[uz(c)] = ok;
+    count += ok;
+  }
+  return 100.0 * static_cast<double>(count) / static_cast<double>(order.size());
+}
+
 double min_descent_drop(const Grid& g, const std::vector<double>& v, const std::vector<char>& reach) {
   const std::vector<double> d = descent_drops(g, v, reach);
   return d.empty() ? std::numeric_limits<double>::infinity() : *std::min_element(d.begin(), d.end());
@@ -151,6 +177,63 @@ std::string bits_group_key(const RunSpec& run, const SweepSettings& settings) {
   RunSpec r = run;
   r.adc_bits = 0;
   return hash_hex(canonical_text(r, settings));
+}
+
+std::vector<FieldPart> field_parts(const RunSpec& run) {
+  if (run.boundary == BoundaryMix::Mixed)
+    return {{CellKind::DirichletObstacle, run.k}, {CellKind::NeumannObstacle, 1.0 - run.k}};
+  return {
+      {run.boundary == BoundaryMix::Neumann ? CellKind::NeumannObstacle : CellKind::DirichletObstacle, 1.0}};
+}
+
+RunResult nominal_result(const RunSpec& run, const SweepSettings& settings) {
+  using namespace emulator;
+  const EmulatorParams p = emulator_params(run, settings);
+  const double v_high = p.process.v_high_volt;
+  // The channel is sized for the preset's R_on at the preset's gate voltage (channel_w_um); at
+  // the run's gate voltage its conductance is KP (W/L) V_ov(V_gate) (level-1 linear region at
+  // Vds = 0, Shichman & Hodges 1968; docs/analog-model.md, "Channel models").
+  const double w_um = channel_w_um(p.process, p.body_effect);
+  const double vov = mid_overdrive_volt(p.process, p.body_effect, run.v_gate_volt);
+  RunResult r;
+  r.r_on_ohm = p.process.l_um / (p.process.kp_amp_per_volt2 * w_um * vov);
+  r.lsb_volt = v_high / std::ldexp(1.0, run.adc_bits);
+  r.settle_tol_volt = r.lsb_volt / 2.0;
+  r.tau1_theory_s = tau1_theory_s(run.n, r.r_on_ohm, run.c_node_farad);
+  r.settle_theory_s = settle_theory_s(run.n, r.r_on_ohm, run.c_node_farad, v_high, r.settle_tol_volt);
+  r.settled = true;
+  return r;
+}
+
+void measure_readout(const RunSpec& run, const Grid& topo, const std::vector<double>& codes,
+                     const std::vector<double>& v_dc, RunResult& r) {
+  const std::vector<char> reach = reachable_from_goals(topo);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> drops =
+      run.goal != GoalPlacement::None ? descent_drops(topo, v_dc, reach) : std::vector<double>{};
+  const double min_drop = drops.empty() ? nan : *std::min_element(drops.begin(), drops.end());
+  double p10 = nan;
+  if (!drops.empty()) {
+    const auto k = static_cast<std::ptrdiff_t>(drops.size() / 10);
+    std::nth_element(drops.begin(), drops.begin() + k, drops.end());
+    p10 = drops[static_cast<std::size_t>(k)];
+  }
+  if (!r.settled) r.status = "not_settled";
+  r.free_cells = topo.count(CellKind::Free);
+  r.min_drop_volt = min_drop;
+  r.min_drop_lsb = min_drop / r.lsb_volt;
+  r.drop_p10_volt = p10;
+  if (run.goal != GoalPlacement::None) {
+    const DescentValidity dv = descent_validity(topo, codes);
+    r.reachable_cells = dv.reachable;
+    r.valid_cells = dv.valid;
+    r.stuck_cells = dv.stuck;
+    r.validity_percent = dv.percent;
+  }
+}
+
+std::uint64_t readout_noise_seed(const RunSpec& run, const SweepSettings& settings) {
+  return settings.noise_seed * 0x9e3779b97f4a7c15ULL ^ fnv1a64(canonical_text(run, settings));
 }
 
 RunResult execute_run(const RunSpec& run, const SweepSettings& settings) {
@@ -173,35 +256,12 @@ std::vector<RunResult> execute_runs(const std::vector<RunSpec>& runs, const Swee
     for (const RunSpec& r : runs)
       if (bits_group_key(r, settings) != bits_group_key(run, settings))
         throw InputError("execute_runs: the runs differ in more than adc_bits");
+    if (run.adc != AdcPath::Ideal) throw InputError("execute_runs: adc = cosim runs run in a child process");
     const EmulatorParams p = emulator_params(run, settings);
     const double v_high = p.process.v_high_volt;
-    // The channel is sized for the preset's R_on at the preset's gate voltage (channel_w_um); at
-    // the run's gate voltage its conductance is KP (W/L) V_ov(V_gate) (level-1 linear region at
-    // Vds = 0, Shichman & Hodges 1968; docs/analog-model.md, "Channel models").
-    const double w_um = channel_w_um(p.process, p.body_effect);
-    const double vov = mid_overdrive_volt(p.process, p.body_effect, run.v_gate_volt);
-    const double r_on = p.process.l_um / (p.process.kp_amp_per_volt2 * w_um * vov);
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      RunResult& r = res[i];
-      r.lsb_volt = v_high / std::ldexp(1.0, runs[i].adc_bits);
-      r.settle_tol_volt = r.lsb_volt / 2.0;
-      r.r_on_ohm = r_on;
-      r.tau1_theory_s = tau1_theory_s(run.n, r_on, run.c_node_farad);
-      r.settle_theory_s = settle_theory_s(run.n, r_on, run.c_node_farad, v_high, r.settle_tol_volt);
-      r.settled = true;
-    }
+    for (std::size_t i = 0; i < runs.size(); ++i) res[i] = nominal_result(runs[i], settings);
 
-    struct Part {
-      CellKind obstacle;
-      double weight;
-    };
-    std::vector<Part> parts;
-    if (run.boundary == BoundaryMix::Mixed)
-      parts = {{CellKind::DirichletObstacle, run.k}, {CellKind::NeumannObstacle, 1.0 - run.k}};
-    else
-      parts = {
-          {run.boundary == BoundaryMix::Neumann ? CellKind::NeumannObstacle : CellKind::DirichletObstacle,
-           1.0}};
+    const std::vector<FieldPart> parts = field_parts(run);
 
     const Grid topo = run_grid(run, CellKind::DirichletObstacle);
     const std::size_t cells = uz(topo.size());
@@ -232,8 +292,7 @@ std::vector<RunResult> execute_runs(const std::vector<RunSpec>& runs, const Swee
         r.settling_time_s += t_s;
         r.steps += emu->stats().steps;
         // The kT/C seed is the run's own (its canonical text), so every run draws its own noise.
-        const std::uint64_t noise_seed =
-            settings.noise_seed * 0x9e3779b97f4a7c15ULL ^ fnv1a64(canonical_text(runs[i], settings));
+        const std::uint64_t noise_seed = readout_noise_seed(runs[i], settings);
         const std::vector<double> read = settings.kt_c_noise ? emu->sample(noise_seed + pi) : emu->voltages();
         // eq. (9) of Connolly & Grupen 1993 on the read-out codes: phi = k phi_D + (1 - k) phi_N.
         const std::vector<double> q = quantise(read, v_high, runs[i].adc_bits);
@@ -243,32 +302,7 @@ std::vector<RunResult> execute_runs(const std::vector<RunSpec>& runs, const Swee
       const std::vector<double>& dc = emu->dc_voltages();
       for (std::size_t c = 0; c < cells; ++c) v_dc[c] += parts[pi].weight * dc[c];
     }
-    const std::vector<char> reach = reachable_from_goals(topo);
-    const double nan = std::numeric_limits<double>::quiet_NaN();
-    std::vector<double> drops =
-        run.goal != GoalPlacement::None ? descent_drops(topo, v_dc, reach) : std::vector<double>{};
-    const double min_drop = drops.empty() ? nan : *std::min_element(drops.begin(), drops.end());
-    double p10 = nan;
-    if (!drops.empty()) {
-      const auto k = static_cast<std::ptrdiff_t>(drops.size() / 10);
-      std::nth_element(drops.begin(), drops.begin() + k, drops.end());
-      p10 = drops[static_cast<std::size_t>(k)];
-    }
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      RunResult& r = res[i];
-      if (!r.settled) r.status = "not_settled";
-      r.free_cells = topo.count(CellKind::Free);
-      r.min_drop_volt = min_drop;
-      r.min_drop_lsb = min_drop / r.lsb_volt;
-      r.drop_p10_volt = p10;
-      if (run.goal != GoalPlacement::None) {
-        const DescentValidity dv = descent_validity(topo, codes[i]);
-        r.reachable_cells = dv.reachable;
-        r.valid_cells = dv.valid;
-        r.stuck_cells = dv.stuck;
-        r.validity_percent = dv.percent;
-      }
-    }
+    for (std::size_t i = 0; i < runs.size(); ++i) measure_readout(runs[i], topo, codes[i], v_dc, res[i]);
   } catch (const std::exception& e) {
     for (RunResult& r : res) {
       r.status = std::string("error: ") + e.what();

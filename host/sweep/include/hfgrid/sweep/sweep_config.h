@@ -34,6 +34,14 @@ enum class GoalPlacement {
 };
 const char* goal_placement_name(GoalPlacement g);
 
+/// How a run's field reaches the descent check.
+enum class AdcPath {
+  Ideal,  ///< Emulator::sample() through the ideal B-bit quantiser (sweep_run.h), in this process
+  Cosim,  ///< the co-simulated chip (rtl + analog core): program, settle, SAR burst readout, in a
+          ///< child process (one EmulatedChip per process); needs n in {16, 64}, B in {8, 10, 12}
+};
+const char* adc_path_name(AdcPath a);
+
 /// One map of the family list (already expanded: one density, one seed, one width).
 struct MapSpec {
   MapFamily family = MapFamily::Empty;
@@ -61,9 +69,10 @@ struct RunSpec {
   GoalPlacement goal = GoalPlacement::Center;
   std::string process = "2um";
   emulator::ChannelModel model = emulator::ChannelModel::Linear;
-  double v_gate_volt = 0.0;         ///< gate voltage of the on channels
-  double c_node_farad = 0.0;        ///< node capacitance
-  int adc_bits = 10;                ///< B, 6..14
+  double v_gate_volt = 0.0;   ///< gate voltage of the on channels
+  double c_node_farad = 0.0;  ///< node capacitance
+  int adc_bits = 10;          ///< B, 6..14
+  AdcPath adc = AdcPath::Ideal;
   double a_vt_volt_um = 0.0;        ///< Pelgrom A_VT; 0 = no mismatch
   std::uint64_t mismatch_seed = 0;  ///< used when a_vt_volt_um > 0
   bool leakage = false;

@@ -3,7 +3,8 @@
 //
 // Resume: opening an existing file checks its header, truncates a partially written last line
 // (no trailing newline: the process died mid-write), and returns the run keys (column run_key)
-// already present; the driver skips those runs. Columns: docs/sweeps.md.
+// already present; the driver skips those runs. A CSV of the version before the `adc` column is
+// migrated (the column inserted as "ideal"; its run keys are unchanged). Columns: docs/sweeps.md.
 #pragma once
 
 #include <mutex>
@@ -45,6 +46,9 @@ class CsvSink {
   CsvSink(const CsvSink&) = delete;
   CsvSink& operator=(const CsvSink&) = delete;
 
+  /// Whether the file was written before the `adc` column existed and was migrated (the column
+  /// inserted, "ideal" in every row) when opened.
+  bool migrated() const { return migrated_; }
   /// The run keys present (read it before any thread appends).
   const std::set<std::string>& done() const { return done_; }
   /// Whether a row with this run key is present; thread-safe.
@@ -57,6 +61,7 @@ class CsvSink {
   int fd_ = -1;
   std::mutex mutex_;
   std::set<std::string> done_;
+  bool migrated_ = false;
 };
 
 }  // namespace hfgrid::sweep

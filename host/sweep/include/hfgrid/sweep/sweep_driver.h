@@ -6,6 +6,7 @@
 #include <string>
 
 #include "hfgrid/sweep/sweep_config.h"
+#include "hfgrid/sweep/sweep_run.h"
 
 namespace hfgrid::sweep {
 
@@ -15,6 +16,10 @@ struct DriverOptions {
   bool tty = false;  ///< draw a progress bar with \r (stderr is a terminal) instead of lines
   /// Receives progress text (a line, or a bar redraw starting with '\r'); default: stderr.
   std::function<void(const std::string&)> log;
+  /// Runs one adc = cosim run (the CLI: in a child process; a failure is a result with status
+  /// "error: ..."). Called from the worker threads; each cosim run is its own job. Unset: such
+  /// runs get status "error: ...".
+  std::function<RunResult(const RunSpec&, const SweepSettings&)> cosim_run;
 };
 
 struct DriverSummary {

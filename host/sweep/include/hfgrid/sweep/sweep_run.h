@@ -46,6 +46,26 @@ RunResult execute_run(const RunSpec& run, const SweepSettings& settings);
 /// draws are the 1st, 2nd, ... sample of the array. Results in the order of `runs`.
 /// `wall_s` of each result is the group's wall time up to the end of that run's stage.
 std::vector<RunResult> execute_runs(const std::vector<RunSpec>& runs, const SweepSettings& settings);
+/// The settles of a run's field: one for Dirichlet or Neumann; for mixed, Dirichlet (weight k)
+/// then Neumann (weight 1 - k), their read-out codes summed with these weights (eq. (9) of
+/// Connolly & Grupen 1993).
+struct FieldPart {
+  CellKind obstacle;
+  double weight;
+};
+std::vector<FieldPart> field_parts(const RunSpec& run);
+
+/// The columns a run knows before it settles: R_on at the run's gate voltage, the LSB and the
+/// settling tolerance, the empty-grid theory; settled = true, status ok.
+RunResult nominal_result(const RunSpec& run, const SweepSettings& settings);
+/// The read-out's measurements into `r`: validity of the descent on `codes` (per cell of `topo`,
+/// the run's grid), the smallest drops of the DC field `v_dc`, free cells; status not_settled
+/// when !r.settled. Shared by the ideal path and the co-simulated chip (adc = cosim).
+void measure_readout(const RunSpec& run, const Grid& topo, const std::vector<double>& codes,
+                     const std::vector<double>& v_dc, RunResult& r);
+/// The seed of the run's kT/C draws (settings.noise_seed mixed with the run's canonical text).
+std::uint64_t readout_noise_seed(const RunSpec& run, const SweepSettings& settings);
+
 /// The key that groups runs for execute_runs: the hash of the canonical text with adc_bits left out.
 std::string bits_group_key(const RunSpec& run, const SweepSettings& settings);
 
@@ -75,6 +95,19 @@ struct DescentValidity {
 };
 /// The chip's descent walk on per-cell codes (see the file comment), memoised along each walk.
 DescentValidity descent_validity(const Grid& grid, const std::vector<double>& codes);
+
+/// The validity every read-out must reach whose per-cell voltages lie within `delta_volt` of the
+/// DC field `v_dc` (B-bit codes, LSB `lsb_volt`, the ideal quantiser or the SAR, which is the same
+/// floor): 100 |safe| / |reachable|, where a cell is safe when every descent any such read-out can
+/// take from it reaches a goal. Cell c is safe when (i) its best drop v_c - v_best > LSB + 2 delta
+/// and v_c > LSB + delta, so that in every such read-out some neighbour has a strictly lower code
+/// (also where codes clip at 0 or 2^B - 1), and (ii) every enterable neighbour n the descent may
+/// choose, i.e. v_n <= v_best + LSB + 2 delta (only those can have a code <= the best's), is safe
+/// or a goal. Such neighbours lie strictly below v_c, so the recursion ends (cells are visited in
+/// ascending DC voltage). Two read-outs then differ in validity by at most 100 - this.
+/// Dirichlet or Neumann fields (one settle) only; -1 when nothing is reachable.
+double guaranteed_validity_percent(const Grid& grid, const std::vector<double>& v_dc, double lsb_volt,
+                                   double delta_volt);
 
 /// min over reachable Free cells of max over enterable neighbours of (v_cell - v_neighbour),
 /// volts; +inf when no cell is reachable.

@@ -1,0 +1,200 @@
+// ADC-in-the-loop sweep runs on the co-simulated chip, and their child processes (sweep_cosim.h).
+#include "sweep_cosim.h"
+
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "chip_session.h"
+#include "hfgrid/core/error.h"
+#include "hfgrid/cosim/emulated_chip.h"
+#include "hfgrid/emulator/emulator.h"
+#include "hfgrid/host/chip_map.h"
+#include "hfgrid/host/chip_settle.h"
+
+namespace hfgrid::cli {
+
+using sweep::RunResult;
+
+RunResult run_sweep_on_chip(const sweep::RunSpec& run, const sweep::SweepSettings& settings) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (run.adc != sweep::AdcPath::Cosim) throw InputError("run_sweep_on_chip: not an adc = cosim run");
+  RunResult r = sweep::nominal_result(run, settings);
+  ChipOptions o;
+  o.array = static_cast<unsigned>(run.n);
+  o.adc_bits = static_cast<unsigned>(run.adc_bits);
+  o.model = emulator::channel_model_name(run.model);
+  o.process = run.process;
+  // The chip's mismatch is the preset's A_VT (the config checks a_vt is 0 or the preset's).
+  if (run.a_vt_volt_um > 0.0) o.mismatch_seed = run.mismatch_seed;
+  o.ideal_clamps = settings.ideal_clamps;
+  o.solver = settings.solver;
+  if (settings.kt_c_noise) o.noise_seed = sweep::readout_noise_seed(run, settings);
+  ChipSession s(o);
+  ChipDriver& drv = s.driver();
+  const unsigned w = drv.info().width, h = drv.info().height;
+  const Grid topo = sweep::run_grid(run, CellKind::DirichletObstacle);
+  const auto cells = static_cast<std::size_t>(topo.size());
+  std::vector<double> codes(cells, 0.0), v_dc(cells, 0.0);
+  const emulator::EmulatorParams ep = sweep::emulator_params(run, settings);
+  for (const sweep::FieldPart& part : sweep::field_parts(run)) {
+    const Grid g = sweep::run_grid(run, part.obstacle);
+    const std::vector<CellKind> image = place_on_array(g, w, h);
+    const SettleBound b = settle_bound(image, w, h, s.spec(), drv.info().adc_bits);
+    drv.program(image);
+    drv.settle(b.cycles);
+    const std::vector<std::uint32_t> burst = drv.burst(0, 0, w - 1, h - 1);
+    for (Index c = 0; c < topo.size(); ++c)
+      codes[static_cast<std::size_t>(c)] +=
+          part.weight * static_cast<double>(burst[static_cast<std::size_t>(array_node(topo, c, w))]);
+    // From the last configuration change (the last CELL_DATA write) to within 1/2 LSB, as the
+    // emulator alone sees it; NaN when not by t_max_s after it.
+    const double t_start_s = s.chip().engine().config_log().back().t_s;
+    const double t_alone_s =
+        s.chip().standalone_settling_time_s(r.settle_tol_volt, t_start_s + settings.t_max_s);
+    if (std::isnan(t_alone_s)) {
+      r.settled = false;
+      r.settling_time_s += settings.t_max_s;
+    } else {
+      r.settling_time_s += t_alone_s - t_start_s;
+    }
+    r.steps += s.chip().analog().stats().steps;
+    // The DC field of the same network (the drop columns describe it, not the read-out).
+    emulator::Emulator dc(g, ep);
+    const std::vector<double>& v = dc.dc_voltages();
+    for (std::size_t c = 0; c < cells; ++c) v_dc[c] += part.weight * v[c];
+  }
+  sweep::measure_readout(run, topo, codes, v_dc, r);
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+namespace {
+
+nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
+double num(const nlohmann::json& j) {
+  return j.is_number() ? j.get<double>() : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
+
+std::string cosim_result_line(const RunResult& r) {
+  const nlohmann::json j = {{"status", r.status},
+                            {"settled", r.settled},
+                            {"settle_tol_volt", num(r.settle_tol_volt)},
+                            {"settling_time_s", num(r.settling_time_s)},
+                            {"steps", r.steps},
+                            {"r_on_ohm", num(r.r_on_ohm)},
+                            {"tau1_theory_s", num(r.tau1_theory_s)},
+                            {"settle_theory_s", num(r.settle_theory_s)},
+                            {"lsb_volt", num(r.lsb_volt)},
+                            {"free_cells", r.free_cells},
+                            {"reachable_cells", r.reachable_cells},
+                            {"valid_cells", r.valid_cells},
+                            {"stuck_cells", r.stuck_cells},
+                            {"validity_percent", num(r.validity_percent)},
+                            {"min_drop_volt", num(r.min_drop_volt)},
+                            {"min_drop_lsb", num(r.min_drop_lsb)},
+                            {"drop_p10_volt", num(r.drop_p10_volt)},
+                            {"wall_s", num(r.wall_s)}};
+  return std::string(kCosimResultPrefix) + j.dump() + "\n";
+}
+
+RunResult parse_cosim_result(const std::string& text) {
+  RunResult r;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    r.status = j.at("status").get<std::string>();
+    r.settled = j.at("settled").get<bool>();
+    r.settle_tol_volt = num(j.at("settle_tol_volt"));
+    r.settling_time_s = num(j.at("settling_time_s"));
+    r.steps = j.at("steps").get<long>();
+    r.r_on_ohm = num(j.at("r_on_ohm"));
+    r.tau1_theory_s = num(j.at("tau1_theory_s"));
+    r.settle_theory_s = num(j.at("settle_theory_s"));
+    r.lsb_volt = num(j.at("lsb_volt"));
+    r.free_cells = j.at("free_cells").get<Index>();
+    r.reachable_cells = j.at("reachable_cells").get<Index>();
+    r.valid_cells = j.at("valid_cells").get<Index>();
+    r.stuck_cells = j.at("stuck_cells").get<Index>();
+    r.validity_percent = j.at("validity_percent").is_number() ? j["validity_percent"].get<double>() : -1.0;
+    r.min_drop_volt = num(j.at("min_drop_volt"));
+    r.min_drop_lsb = num(j.at("min_drop_lsb"));
+    r.drop_p10_volt = num(j.at("drop_p10_volt"));
+    r.wall_s = num(j.at("wall_s"));
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(std::string("malformed cosim result: ") + e.what());
+  }
+  return r;
+}
+
+namespace {
+
+std::string sh_quote(const std::string& s) {
+  std::string o = "'";
+  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return o + "'";
+}
+
+}  // namespace
+
+RunResult run_cosim_child(const std::string& config_path, const sweep::RunSpec& run,
+                          const sweep::SweepSettings& settings, int omp_threads) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string key = sweep::run_key(run, settings);
+  const std::string what = "cosim child (hfgrid sweep " + config_path + " --cosim-run " + key + ")";
+  RunResult fail = sweep::nominal_result(run, settings);
+  fail.settled = false;
+  auto failed = [&](const std::string& why) {
+    fail.status = "error: " + what + " " + why;
+    fail.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return fail;
+  };
+  // HFGRID_SWEEP_CHILD: another hfgrid to run the children with (and the tests' way to make
+  // one fail); default this executable.
+  std::error_code ec;
+  const char* child = std::getenv("HFGRID_SWEEP_CHILD");
+  const std::string exe =
+      child && *child ? std::string(child) : std::filesystem::read_symlink("/proc/self/exe", ec).string();
+  if (ec) return failed("not started: cannot find this executable (" + ec.message() + ")");
+  // stderr into the pipe too: the child's last words explain a failure.
+  const std::string cmd = "OMP_NUM_THREADS=" + std::to_string(std::max(1, omp_threads)) + " " +
+                          sh_quote(exe) + " sweep " + sh_quote(config_path) + " --cosim-run " + key + " 2>&1";
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (!pipe) return failed("not started: popen failed");
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, pipe)) out += buf;
+  const int status = ::pclose(pipe);
+  std::string result_json, last;
+  std::size_t pos = 0;
+  while (pos < out.size()) {
+    std::size_t end = out.find('\n', pos);
+    if (end == std::string::npos) end = out.size();
+    const std::string line = out.substr(pos, end - pos);
+    if (line.rfind(kCosimResultPrefix, 0) == 0)
+      result_json = line.substr(std::string(kCosimResultPrefix).size());
+    else if (!line.empty())
+      last = line;
+    pos = end + 1;
+  }
+  if (status == -1) return failed("could not be waited for");
+  if (WIFSIGNALED(status))
+    return failed("was killed by signal " + std::to_string(WTERMSIG(status)) + ": " + last);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    return failed("exited with status " + std::to_string(WEXITSTATUS(status)) + ": " + last);
+  if (result_json.empty()) return failed("printed no result: " + last);
+  try {
+    return parse_cosim_result(result_json);
+  } catch (const Error& e) {
+    return failed(e.what());
+  }
+}
+
+}  // namespace hfgrid::cli
