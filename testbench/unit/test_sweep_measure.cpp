@@ -245,5 +245,53 @@ TEST(SweepValidity, EmptyGridFullyValidAtTwelveBits) {
   EXPECT_GT(res.min_drop_lsb, 1.0);
 }
 
+TEST(SweepValidity, GuaranteedValidityOfAHandComputedCorridor) {
+  // A 3 x 1 corridor: goal, then two free cells at 0.1 and 0.2 V; LSB 10 mV.
+  Grid g(GridShape({3, 1}));
+  g[0] = CellKind::Goal;
+  // delta 10 mV: both drops (100 mV) exceed LSB + 2 delta = 30 mV, both cells above LSB + delta.
+  EXPECT_DOUBLE_EQ(guaranteed_validity_percent(g, {0.0, 0.1, 0.2}, 0.01, 0.01), 100.0);
+  // delta 50 mV: the margin is 110 mV > 100 mV: neither cell is safe.
+  EXPECT_DOUBLE_EQ(guaranteed_validity_percent(g, {0.0, 0.1, 0.2}, 0.01, 0.05), 0.0);
+  // The far cell only 20 mV above its neighbour (< 30 mV): it alone is unsafe.
+  EXPECT_DOUBLE_EQ(guaranteed_validity_percent(g, {0.0, 0.1, 0.12}, 0.01, 0.01), 50.0);
+  // A branch: a 2 x 2 array, goal at (0, 0), A = (1, 0) and B = (0, 1) beside it, C = (1, 1)
+  // beside both. LSB 10 mV, delta 10 mV: margin 30 mV. B at 25 mV drops less than that: unsafe;
+  // A at 40 mV is safe; C at 200 mV may go to B (within 30 mV of its best, B itself): unsafe.
+  Grid sq(GridShape({2, 2}));
+  sq[0] = CellKind::Goal;
+  EXPECT_NEAR(guaranteed_validity_percent(sq, {0.0, 0.04, 0.025, 0.2}, 0.01, 0.01), 100.0 / 3.0, 1e-12);
+  // B at 45 mV is safe, and so is C (its candidates A and B both are).
+  EXPECT_DOUBLE_EQ(guaranteed_validity_percent(sq, {0.0, 0.04, 0.045, 0.2}, 0.01, 0.01), 100.0);
+  // C at 60 mV: its drop to A (20 mV) is below the margin.
+  EXPECT_NEAR(guaranteed_validity_percent(sq, {0.0, 0.04, 0.045, 0.06}, 0.01, 0.01), 200.0 / 3.0, 1e-12);
+}
+
+TEST(SweepValidity, GuaranteedValidityHoldsForEveryReadoutWithinDelta) {
+  // A CHOLMOD field on a random map; 300 read-outs with per-cell errors in [-delta, delta]
+  // (uniform, and at the extremes +-delta) quantised at 8 bits: none is below the guarantee,
+  // and two of them never differ by more than 100 - G.
+  Grid g = generate_random({20, 20}, 0.15, 7);
+  g[10 + 20 * 10] = CellKind::Goal;
+  const std::vector<double> v =
+      compute_field(g, BoundaryMix::Dirichlet, 1.0, Method::Cholmod).field.phi_values();
+  const double lsb = 1.0 / 256.0, delta = 0.6 * lsb;
+  const double guaranteed = guaranteed_validity_percent(g, v, lsb, delta);
+  EXPECT_GT(guaranteed, 20.0);  // the test means something
+  EXPECT_LT(guaranteed, 100.0);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-delta, delta);
+  double lo = 100.0, hi = 0.0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<double> read = v;
+    for (double& x : read) x += trial % 2 == 0 ? u(rng) : (rng() % 2 ? delta : -delta);
+    const double p = descent_validity(g, quantise(read, 1.0, 8)).percent;
+    EXPECT_GE(p, guaranteed) << "trial " << trial;
+    lo = std::min(lo, p), hi = std::max(hi, p);
+  }
+  EXPECT_LE(hi - lo, 100.0 - guaranteed);
+  EXPECT_GT(hi - lo, 0.0);  // the read-outs do differ
+}
+
 }  // namespace
 }  // namespace hfgrid::sweep
