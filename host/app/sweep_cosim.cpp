@@ -69,6 +69,20 @@ RunResult run_sweep_on_chip(const sweep::RunSpec& run, const sweep::SweepSetting
     emulator::Emulator dc(g, ep);
     const std::vector<double>& v = dc.dc_voltages();
     for (std::size_t c = 0; c < cells; ++c) v_dc[c] += part.weight * v[c];
+    // The chip's array is the run's network (same grid, ring, switches, mismatch draw): after
+    // the settle its free cells are within half an LSB of this DC field (measured: below 1 uV,
+    // the analog core snaps to its DC point once quiescent). A larger distance means another
+    // network or a settle bound that fell short; either makes the row meaningless.
+    const std::vector<double> v_chip = s.chip().node_voltages();
+    double dist = 0.0;
+    for (Index c = 0; c < topo.size(); ++c)
+      if (g[c] == CellKind::Free)
+        dist = std::max(dist, std::abs(v_chip[static_cast<std::size_t>(array_node(topo, c, w))] -
+                                       v[static_cast<std::size_t>(c)]));
+    if (dist > r.settle_tol_volt)
+      throw Error("after the settle the chip's array is " + std::to_string(dist) +
+                  " V from the run's DC field, more than half an LSB (" + std::to_string(r.settle_tol_volt) +
+                  " V)");
   }
   sweep::measure_readout(run, topo, codes, v_dc, r);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
