@@ -70,13 +70,16 @@ RunResult run_sweep_on_chip(const sweep::RunSpec& run, const sweep::SweepSetting
     const std::vector<double>& v = dc.dc_voltages();
     for (std::size_t c = 0; c < cells; ++c) v_dc[c] += part.weight * v[c];
     // The chip's array is the run's network (same grid, ring, switches, mismatch draw): after
-    // the settle its free cells are within half an LSB of this DC field (measured: below 1 uV,
+    // the settle its reachable cells are within half an LSB of this DC field (measured: below 1 uV,
     // the analog core snaps to its DC point once quiescent). A larger distance means another
     // network or a settle bound that fell short; either makes the row meaningless.
+    // (Reachable cells only: a free pocket that Neumann walls cut off from every clamp floats,
+    // its DC value is a convention, and no descent starts there.)
     const std::vector<double> v_chip = s.chip().node_voltages();
+    const std::vector<char> reach = sweep::reachable_from_goals(g);
     double dist = 0.0;
     for (Index c = 0; c < topo.size(); ++c)
-      if (g[c] == CellKind::Free)
+      if (reach[static_cast<std::size_t>(c)])
         dist = std::max(dist, std::abs(v_chip[static_cast<std::size_t>(array_node(topo, c, w))] -
                                        v[static_cast<std::size_t>(c)]));
     if (dist > r.settle_tol_volt)
