@@ -290,36 +290,35 @@ Plot make_plot(const CsvTable& t, const PlotSpec& spec) {
                     cset = t.column("settled"), cb = t.column("adc_bits"), cv = t.column("validity_percent"),
                     ca = t.column("a_vt_volt_um"), cd = t.column("min_drop_volt"), cl = t.column("lsb_volt"),
                     cp10 = t.column("drop_p10_volt"), cproc = t.column("process");
+  // The axes of each kind: x label, y label, default title, log-log (with geometric means).
+  struct Axes {
+    const char *x, *y, *title;
+    bool loglog;
+  };
+  static const std::map<PlotKind, Axes> axes = {
+      {PlotKind::SettlingVsN,
+       {"N (array side, cells)", "settling time to 1/2 LSB (s)",
+        "Settling time vs N (points: measured, settled runs; dashed: empty-grid theory tau1 ln(c "
+        "V_high/eps))",
+        true}},
+      {PlotKind::ValidityVsBits,
+       {"ADC bits B", "validity (% of reachable cells whose descent reaches the goal)",
+        "Validity vs ADC resolution", false}},
+      {PlotKind::ValidityVsMismatch,
+       {"A_VT (V um)", "validity (%)", "Validity vs Pelgrom mismatch A_VT", false}},
+      {PlotKind::MinDiffVsN,
+       {"N (array side, cells)", "smallest neighbouring drop along descent (V)",
+        "Smallest neighbouring voltage difference along descent vs N (solid: minimum; dashed: 10th "
+        "percentile; "
+        "dotted: 1 LSB)",
+        true}}};
+  const Axes& ax = axes.at(spec.kind);
   Plot p;
   p.name = spec.stem();
-  switch (spec.kind) {
-    case PlotKind::SettlingVsN:
-      p.xlabel = "N (array side, cells)";
-      p.ylabel = "settling time to 1/2 LSB (s)";
-      p.title =
-          "Settling time vs N (points: measured, settled runs; dashed: empty-grid theory tau1 ln(c "
-          "V_high/eps))";
-      p.logx = p.logy = p.geometric = true;
-      break;
-    case PlotKind::ValidityVsBits:
-      p.xlabel = "ADC bits B";
-      p.ylabel = "validity (% of reachable cells whose descent reaches the goal)";
-      p.title = "Validity vs ADC resolution";
-      break;
-    case PlotKind::ValidityVsMismatch:
-      p.xlabel = "A_VT (V um)";
-      p.ylabel = "validity (%)";
-      p.title = "Validity vs Pelgrom mismatch A_VT";
-      break;
-    case PlotKind::MinDiffVsN:
-      p.xlabel = "N (array side, cells)";
-      p.ylabel = "smallest neighbouring drop along descent (V)";
-      p.title =
-          "Smallest neighbouring voltage difference along descent vs N (solid: minimum; dashed: 10th "
-          "percentile; dotted: 1 LSB)";
-      p.logx = p.logy = p.geometric = true;
-      break;
-  }
+  p.xlabel = ax.x;
+  p.ylabel = ax.y;
+  p.title = ax.title;
+  p.logx = p.logy = p.geometric = ax.loglog;
   if (!spec.title.empty()) p.title = spec.title;
   std::set<std::pair<double, std::string>> lsbs;
   for (const auto& r : t.rows) {
