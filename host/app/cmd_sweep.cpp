@@ -110,9 +110,12 @@ void add_sweep_command(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("config", o->config, "Sweep configuration (JSON, docs/sweeps.md)")->required();
   cmd->add_option("--out", o->out,
                   "CSV of results, one row per run; resumed when it exists (default: CONFIG stem.csv)");
-  cmd->add_option("--plots", o->plots, "Write gnuplot PNGs, their scripts and the growth exponents into DIR");
+  cmd->add_option("--plots", o->plots,
+                  "Draw the config's plots (its \"plots\" section, or four defaults) with gnuplot, and the "
+                  "growth exponents, into DIR");
   cmd->add_option("--jobs", o->jobs, "Runs in parallel (default 0: one per core)")->capture_default_str();
-  cmd->add_flag("--plots-only", o->plots_only, "Do not run: only plot the existing --out CSV");
+  cmd->add_flag("--plots-only", o->plots_only,
+                "Do not run: only draw the plots (--plots DIR) from the existing --out CSV");
   cmd->add_flag("--dry-run", o->dry_run, "Validate and list the runs (run key and parameters), run nothing");
   // The child process of an adc = cosim run (sweep_cosim.h); not for users, hence no group.
   cmd->add_option("--cosim-run", o->cosim_run, "Run the adc = cosim run with this key here")->group("");
