@@ -8,9 +8,16 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
 #include <thread>
 
 #include "cli_runner.h"
+#include "hfgrid/emulator/emulator.h"
+#include "hfgrid/sweep/sweep_config.h"
+#include "hfgrid/sweep/sweep_csv.h"
+#include "hfgrid/sweep/sweep_run.h"
 
 namespace hfgrid::test {
 namespace {
@@ -110,6 +117,133 @@ TEST(CliSweep, ResumeAfterSigkillEqualsAnUninterruptedRun) {
   }
   const std::string ex = slurp(plots / "sweep_exponents.csv");
   EXPECT_NE(ex.find("dirichlet"), std::string::npos) << ex;
+}
+
+TEST(CliSweep, PlotsOnlyRedrawsTheConfigsPlotsFromAnExistingCsv) {
+  // 4 runs of a few milliseconds: N = 8, 12 x 8, 10 bits.
+  const std::string grid = R"("sweep": {"n": [8, 12], "adc_bits": [8, 10]})";
+  const auto cfg = write_config("plots.json", "{" + grid + R"(, "plots": [
+      {"kind": "settling_vs_n", "file": "settle10.png", "where": {"adc_bits": 10}, "title": "ten bits"},
+      {"kind": "validity_vs_bits", "file": "bits.png", "where": {"n": 12}, "series": ["n"]}]})");
+  const auto csv = temp_dir() / "plots.csv", dir = temp_dir() / "plots-only";
+  std::filesystem::remove(csv);
+  std::filesystem::remove_all(dir);
+  // --plots-only needs --plots, and a missing CSV is an error, not a run.
+  EXPECT_EQ(run_cli("sweep " + cfg + " --out " + csv.string() + " --plots-only").code, 2);
+  const CliResult none =
+      run_cli("sweep " + cfg + " --out " + csv.string() + " --plots-only --plots " + dir.string());
+  EXPECT_EQ(none.code, 2) << none.err;
+  EXPECT_FALSE(std::filesystem::exists(csv));
+  ASSERT_EQ(run_cli("sweep " + cfg + " --out " + csv.string()).code, 0);
+  const std::string before = slurp(csv);
+  const CliResult r =
+      run_cli("sweep " + cfg + " --out " + csv.string() + " --plots-only --plots " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(slurp(csv), before);  // nothing ran, nothing appended
+  EXPECT_EQ(r.err.find("runs done now"), std::string::npos) << r.err;
+  for (const char* png : {"settle10.png", "bits.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / png)) << png;
+    EXPECT_GT(std::filesystem::file_size(dir / png), 1000u) << png;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "sweep_settling.png"));  // the section replaces the defaults
+  // settle10: the two 10-bit runs, one series, N = 8 and 12; bits: N = 12 at 8 and 10 bits.
+  const std::string settle = slurp(dir / "settle10.dat"), bits = slurp(dir / "bits.dat");
+  EXPECT_NE(slurp(dir / "settle10.gp").find("set title 'ten bits'"), std::string::npos);
+  EXPECT_NE(settle.find("\n8 "), std::string::npos) << settle;
+  EXPECT_NE(settle.find("\n12 "), std::string::npos) << settle;
+  EXPECT_NE(bits.find("# N=12\n8 "), std::string::npos) << bits;
+  EXPECT_NE(bits.find("\n10 "), std::string::npos) << bits;
+
+  // A bad spec is refused (exit 2, the file and key named) before the CSV is read or written.
+  const auto bad = write_config("plots-bad.json", "{" + grid + R"(, "plots": [
+      {"kind": "validity_vs_n", "file": "x.png"}]})");
+  const CliResult b = run_cli("sweep " + bad + " --out " + csv.string() + " --plots " + dir.string());
+  EXPECT_EQ(b.code, 2) << b.err;
+  EXPECT_NE(b.err.find("plots-bad.json: plots[0].kind: unknown plot kind"), std::string::npos) << b.err;
+  EXPECT_EQ(slurp(csv), before);
+}
+
+// ADC in the loop: the same runs through the ideal quantiser and through the co-simulated chip
+// (program, settle for the driver's bound, SAR burst readout, each run in its own process).
+// Both read-outs lie within delta = LSB/2 (settling tolerance: the ideal run reads at its
+// half-LSB crossing, the chip after the driver's settle bound to half an LSB) + 5 sigma_kTC
+// (the S/H's and Emulator::sample()'s noise, sigma = sqrt(kT/C); 5 sigma is exceeded with
+// probability 5.7e-7 per cell) of the DC field, so both validities are at least the
+// guaranteed validity G of that field (sweep_run.h) and differ by at most 100 - G.
+TEST(CliSweep, CosimValidityWithinTheNoiseBoundOfTheIdealQuantiser) {
+  const auto cfg_path =
+      write_config("cosim.json", R"({"sweep": {"n": [16], "boundary": ["dirichlet", "neumann"],
+      "map": [{"family": "empty"}, {"family": "random", "density": 0.2, "seed": 1}],
+      "process": ["2um", "65nm"], "adc_bits": [8, 10, 12], "adc": ["ideal", "cosim"]}})");
+  const auto csv = temp_dir() / "cosim.csv";
+  std::filesystem::remove(csv);
+  const CliResult r = run_cli("sweep " + cfg_path + " --out " + csv.string() + " --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const sweep::CsvTable t = sweep::read_csv(csv.string());
+  ASSERT_EQ(t.rows.size(), 48u);
+  const sweep::SweepConfig cfg = sweep::load_sweep_config(cfg_path);
+  std::map<std::string, const std::vector<std::string>*> by_key;
+  for (const auto& row : t.rows) by_key[row[t.column("run_key")]] = &row;
+  int compared = 0;
+  for (const sweep::RunSpec& run : cfg.runs) {
+    if (run.adc != sweep::AdcPath::Ideal) continue;
+    sweep::RunSpec chip = run;
+    chip.adc = sweep::AdcPath::Cosim;
+    const auto* a = by_key.at(sweep::run_key(run, cfg.settings));
+    const auto* b = by_key.at(sweep::run_key(chip, cfg.settings));
+    ASSERT_EQ((*a)[t.column("status")], "ok");
+    ASSERT_EQ((*b)[t.column("status")], "ok") << (*b)[t.column("status")];
+    EXPECT_EQ((*a)[t.column("reachable_cells")], (*b)[t.column("reachable_cells")]);
+    EXPECT_EQ((*a)[t.column("min_drop_volt")], (*b)[t.column("min_drop_volt")]);  // the same network
+    const emulator::EmulatorParams p = sweep::emulator_params(run, cfg.settings);
+    const Grid g = sweep::run_grid(
+        run, run.boundary == BoundaryMix::Neumann ? CellKind::NeumannObstacle : CellKind::DirichletObstacle);
+    emulator::Emulator dc(g, p);
+    const double lsb = p.process.v_high_volt / std::ldexp(1.0, run.adc_bits);
+    const double sigma = std::sqrt(1.380649e-23 * p.process.temperature_kelvin / p.process.c_node_farad);
+    const double guaranteed =
+        sweep::guaranteed_validity_percent(g, dc.dc_voltages(), lsb, lsb / 2 + 5 * sigma);
+    const double va = std::stod((*a)[t.column("validity_percent")]),
+                 vb = std::stod((*b)[t.column("validity_percent")]);
+    const std::string what = run.process + " " + boundary_mix_name(run.boundary).data() + " " +
+                             run.map.label() + " B=" + std::to_string(run.adc_bits);
+    EXPECT_GE(va, guaranteed - 1e-9) << what;
+    EXPECT_GE(vb, guaranteed - 1e-9) << what;
+    EXPECT_LE(std::abs(va - vb), 100.0 - guaranteed + 1e-9) << what;
+    std::printf("| %s | %.1f | %.1f | %.1f |\n", what.c_str(), va, vb, guaranteed);
+    ++compared;
+  }
+  EXPECT_EQ(compared, 24);
+}
+
+TEST(CliSweep, FailingCosimChildIsAnErrorRow) {
+  const auto cfg = write_config("cosim-fail.json",
+                                R"({"sweep": {"n": [16], "adc_bits": [8, 10], "adc": ["ideal", "cosim"]}})");
+  const auto csv = temp_dir() / "cosim-fail.csv";
+  std::filesystem::remove(csv);
+  // /bin/false as the child: exits 1 and prints nothing.
+  const CliResult r = run_command("HFGRID_SWEEP_CHILD=/bin/false " + std::string(HFGRID_BIN) + " sweep " +
+                                  cfg + " --out " + csv.string() + " --jobs 2");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("2 errors"), std::string::npos) << r.err;
+  const sweep::CsvTable t = sweep::read_csv(csv.string());
+  ASSERT_EQ(t.rows.size(), 4u);
+  int errors = 0;
+  for (const auto& row : t.rows) {
+    const std::string& st = row[t.column("status")];
+    if (row[t.column("adc")] == "ideal") {
+      EXPECT_EQ(st, "ok");
+      continue;
+    }
+    ++errors;
+    EXPECT_EQ(st.rfind("error: cosim child (hfgrid sweep " + cfg + " --cosim-run " +
+                           row[t.column("run_key")] + ") exited with status 1",
+                       0),
+              0u)
+        << st;
+    EXPECT_EQ(row[t.column("validity_percent")], "");
+  }
+  EXPECT_EQ(errors, 2);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 #include "hfgrid/sweep/sweep_config.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +16,8 @@
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/map_generator.h"
 #include "hfgrid/core/map_io.h"
+#include "hfgrid/sweep/sweep_csv.h"
+#include "hfgrid/sweep/sweep_run.h"
 
 namespace hfgrid::sweep {
 
@@ -286,6 +289,150 @@ std::string fmt(double x) {
   return buf;
 }
 
+/// The `"plots"` section: syntax only (the selection is checked against the runs afterwards).
+std::vector<PlotSpec> parse_plots(const Ctx& c, const json& list) {
+  if (!list.is_array()) c.fail("plots", "expected a list of plot objects, got " + type_name(list));
+  if (list.empty()) c.fail("plots", "empty list: leave the key out for the default plots");
+  std::string kind_list;
+  for (const auto& [name, kind] : plot_kinds()) kind_list += (kind_list.empty() ? "" : ", ") + name;
+  std::string col_list;
+  for (const auto& col : plot_parameter_columns()) col_list += (col_list.empty() ? "" : ", ") + col;
+  const auto& csv_cols = csv_columns();
+  auto check_column = [&](const std::string& col, const std::string& p) {
+    const auto& pc = plot_parameter_columns();
+    if (std::find(pc.begin(), pc.end(), col) != pc.end()) return;
+    if (std::find(csv_cols.begin(), csv_cols.end(), col) != csv_cols.end())
+      c.fail(p, "'" + col + "' is a result column; plots select and group rows by the run's parameters (" +
+                    col_list + ")");
+    c.fail(p, "unknown column '" + col + "' (parameter columns: " + col_list + ")");
+  };
+  std::vector<PlotSpec> out;
+  std::set<std::string> files;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string p = idx("plots", i);
+    const json& v = list[i];
+    if (!v.is_object())
+      c.fail(p, "expected a plot object such as {\"kind\": \"settling_vs_n\", \"file\": \"a.png\"}, got " +
+                    type_name(v));
+    check_keys(c, v, p, {"kind", "file", "title", "where", "series"});
+    PlotSpec s;
+    s.key = p;
+    if (!v.contains("kind")) c.fail(p, "missing key \"kind\" (" + kind_list + ")");
+    const std::string kind = get_string(c, v["kind"], p + ".kind");
+    bool found = false;
+    for (const auto& [name, k] : plot_kinds())
+      if (name == kind) s.kind = k, found = true;
+    if (!found) c.fail(p + ".kind", "unknown plot kind \"" + kind + "\" (expected " + kind_list + ")");
+    if (!v.contains("file")) c.fail(p, "missing key \"file\" (the PNG's name in the --plots folder)");
+    s.file = get_string(c, v["file"], p + ".file");
+    const bool plain = !s.file.empty() && std::all_of(s.file.begin(), s.file.end(), [](char ch) {
+      return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.';
+    });
+    if (!plain || s.file.size() <= 4 || s.file.compare(s.file.size() - 4, 4, ".png") != 0 || s.file[0] == '.')
+      c.fail(p + ".file",
+             "\"" + s.file + "\" is not a plain PNG file name (letters, digits, _ - ., ending in .png)");
+    if (!files.insert(s.file).second)
+      c.fail(p + ".file", "\"" + s.file + "\" is written by an earlier plot too");
+    if (v.contains("title")) s.title = get_string(c, v["title"], p + ".title");
+    if (v.contains("where")) {
+      const json& w = v["where"];
+      if (!w.is_object())
+        c.fail(p + ".where", "expected an object {\"column\": value or [values]}, got " + type_name(w));
+      for (auto it = w.begin(); it != w.end(); ++it) {
+        const std::string pw = p + ".where." + it.key();
+        check_column(it.key(), pw);
+        WhereClause cl;
+        cl.column = it.key();
+        const auto vals = scalar_or_list(c, it.value(), pw);
+        for (std::size_t j = 0; j < vals.size(); ++j) {
+          const std::string pv = it.value().is_array() ? idx(pw, j) : pw;
+          WhereValue wv;
+          if (vals[j].is_number()) {
+            wv.numeric = true;
+            wv.number = get_number(c, vals[j], pv);
+          } else if (vals[j].is_string()) {
+            wv.text = vals[j].get<std::string>();
+          } else if (vals[j].is_boolean()) {
+            wv.text = vals[j].get<bool>() ? "1" : "0";  // the CSV writes leakage as 1/0
+          } else {
+            c.fail(pv, "expected a number, a string or a boolean, got " + type_name(vals[j]));
+          }
+          cl.values.push_back(wv);
+        }
+        s.where.push_back(std::move(cl));
+      }
+    }
+    if (v.contains("series")) {
+      const json& sl = require_list(c, v["series"], p + ".series");
+      for (std::size_t j = 0; j < sl.size(); ++j) {
+        const std::string col = get_string(c, sl[j], idx(p + ".series", j));
+        check_column(col, idx(p + ".series", j));
+        s.series.push_back(col);
+      }
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+/// Every `where` value must match some run and every plot's selection must be non-empty: a typo
+/// in a filter is reported before the sweep runs, not as an empty figure after it.
+void check_plot_selections(const Ctx& c, const SweepConfig& cfg) {
+  const auto& cols = csv_columns();
+  auto col_index = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin());
+  };
+  std::vector<std::vector<std::string>> rows;
+  rows.reserve(cfg.runs.size());
+  for (const auto& r : cfg.runs) rows.push_back(csv_row(r, cfg.settings, RunResult{}));
+  for (const PlotSpec& s : cfg.plots) {
+    for (const WhereClause& cl : s.where) {
+      const std::size_t ci = col_index(cl.column);
+      for (std::size_t j = 0; j < cl.values.size(); ++j) {
+        bool any = false;
+        for (const auto& row : rows) any = any || cl.values[j].matches(row[ci]);
+        if (any) continue;
+        std::set<std::string> present;
+        for (const auto& row : rows) present.insert(row[ci].empty() ? "(empty)" : row[ci]);
+        std::string list;
+        for (const auto& x : present) list += (list.empty() ? "" : ", ") + x;
+        c.fail(s.key + ".where." + cl.column + (cl.values.size() > 1 ? "[" + std::to_string(j) + "]" : ""),
+               cl.values[j].to_string() + " matches no run of this sweep (values here: " + list + ")");
+      }
+    }
+    bool any = false;
+    for (const auto& row : rows) {
+      bool all = true;
+      for (const WhereClause& cl : s.where) {
+        const std::size_t ci = col_index(cl.column);
+        all = all && std::any_of(cl.values.begin(), cl.values.end(),
+                                 [&](const WhereValue& wv) { return wv.matches(row[ci]); });
+      }
+      any = any || all;
+    }
+    if (!any)
+      c.fail(s.key + ".where", "selects no run of this sweep (each value matches runs, not all together)");
+  }
+}
+
+/// A cosim run must be a chip that exists: the built rtl arrays and ADC widths (rtl/, docs/cosim.md),
+/// the preset's gate voltage (GATE_DAC code 255), node capacitance and A_VT (the chip's mismatch
+/// is the preset's, seeded), no leakage model.
+void check_cosim_run(const Ctx& c, const RunSpec& r, const emulator::ProcessParams& pp) {
+  const std::string why = "the co-simulated chip (\"adc\": \"cosim\") ";
+  if (r.n != 16 && r.n != 64)
+    c.fail("sweep.adc", why + "is built for n = 16 and 64 only, not n = " + std::to_string(r.n) +
+                            " (put the other sizes in a config with \"adc\": [\"ideal\"])");
+  if (r.adc_bits != 8 && r.adc_bits != 10 && r.adc_bits != 12)
+    c.fail("sweep.adc", why + "has 8, 10 or 12-bit ADCs, not " + std::to_string(r.adc_bits));
+  if (r.v_gate_volt != pp.v_gate_volt || r.c_node_farad != pp.c_node_farad)
+    c.fail("sweep.adc", why + "runs at the preset's gate voltage and node capacitance (use \"preset\")");
+  if (r.a_vt_volt_um != 0.0 && r.a_vt_volt_um != pp.a_vt_volt_um)
+    c.fail("sweep.adc", why + "has the preset's mismatch or none: a_vt_volt_um 0 or \"preset\", not " +
+                            fmt(r.a_vt_volt_um));
+  if (r.leakage) c.fail("sweep.adc", why + "has no leakage model (\"leakage\": [false])");
+}
+
 }  // namespace
 
 const char* map_family_name(MapFamily f) {
@@ -297,6 +444,8 @@ const char* map_family_name(MapFamily f) {
   }
   return "?";
 }
+
+const char* adc_path_name(AdcPath a) { return a == AdcPath::Cosim ? "cosim" : "ideal"; }
 
 const char* goal_placement_name(GoalPlacement g) {
   switch (g) {
@@ -359,6 +508,8 @@ std::string canonical_text(const RunSpec& r, const SweepSettings& s, bool with_n
   t += ";process=" + r.process + ";model=" + emulator::channel_model_name(r.model);
   t += ";v_gate=" + fmt(r.v_gate_volt) + ";c_node=" + fmt(r.c_node_farad);
   t += ";bits=" + std::to_string(r.adc_bits);
+  // Ideal runs keep the key they had before the adc key existed (their CSVs resume).
+  if (r.adc == AdcPath::Cosim) t += ";adc=cosim";
   t += ";a_vt=" + fmt(r.a_vt_volt_um);
   if (r.a_vt_volt_um > 0.0) t += ";mismatch_seed=" + std::to_string(r.mismatch_seed);
   t += ";leakage=" + std::string(r.leakage ? "1" : "0");
@@ -505,7 +656,7 @@ SweepConfig parse_sweep_config(const std::string& text, const std::string& path,
     throw InputError(where(path, line, std::string("not valid JSON: ") + e.what()));
   }
   if (!root.is_object()) c.fail("(top level)", "expected a JSON object, got " + type_name(root));
-  check_keys(c, root, "", {"description", "sweep", "settings"});
+  check_keys(c, root, "", {"description", "sweep", "settings", "plots"});
   SweepConfig cfg;
   cfg.path = path;
   if (root.contains("description")) cfg.description = get_string(c, root["description"], "description");
@@ -541,7 +692,7 @@ SweepConfig parse_sweep_config(const std::string& text, const std::string& path,
   if (!sw.is_object()) c.fail("sweep", "expected an object, got " + type_name(sw));
   check_keys(c, sw, "sweep",
              {"n", "boundary", "map", "goal", "process", "model", "v_gate_volt", "c_node_farad", "adc_bits",
-              "a_vt_volt_um", "mismatch_seed", "leakage"});
+              "a_vt_volt_um", "mismatch_seed", "leakage", "adc"});
   if (!sw.contains("n")) c.fail("sweep.n", "missing: the array sizes N (N x N cells), e.g. [16, 32, 64]");
 
   const auto ns = parse_list<Index>(c, sw, "n", {}, [&](const json& v, const std::string& p) {
@@ -604,6 +755,13 @@ SweepConfig parse_sweep_config(const std::string& text, const std::string& path,
       c, sw, "mismatch_seed", {1}, [&](const json& v, const std::string& p) { return get_seed(c, v, p); });
   const auto leaks = parse_list<bool>(c, sw, "leakage", {false},
                                       [&](const json& v, const std::string& p) { return get_bool(c, v, p); });
+  const auto adcs =
+      parse_list<AdcPath>(c, sw, "adc", {AdcPath::Ideal}, [&](const json& v, const std::string& p) {
+        const std::string s = get_string(c, v, p);
+        if (s == "ideal") return AdcPath::Ideal;
+        if (s == "cosim") return AdcPath::Cosim;
+        c.fail(p, "unknown ADC path \"" + s + "\" (expected ideal or cosim)");
+      });
 
   // The size of the product before expanding it (guards against a huge typo).
   const double count = static_cast<double>(ns.size()) * static_cast<double>(bcs.size()) *
@@ -611,7 +769,8 @@ SweepConfig parse_sweep_config(const std::string& text, const std::string& path,
                        static_cast<double>(procs.size()) * static_cast<double>(models.size()) *
                        static_cast<double>(v_gates.size()) * static_cast<double>(c_nodes.size()) *
                        static_cast<double>(bits.size()) * static_cast<double>(a_vts.size()) *
-                       static_cast<double>(mseeds.size()) * static_cast<double>(leaks.size());
+                       static_cast<double>(mseeds.size()) * static_cast<double>(leaks.size()) *
+                       static_cast<double>(adcs.size());
   if (count > static_cast<double>(kMaxRuns))
     c.fail("sweep", "the parameter grid has " + fmt(count) + " runs, more than the limit of " +
                         std::to_string(kMaxRuns));
@@ -649,33 +808,38 @@ SweepConfig parse_sweep_config(const std::string& text, const std::string& path,
                   for (int b : bits)
                     for (const OptD& avt : a_vts)
                       for (std::uint64_t ms : mseeds)
-                        for (bool leak : leaks) {
-                          const emulator::ProcessParams pp = emulator::process_preset(proc);
-                          RunSpec r;
-                          r.n = n;
-                          r.boundary = bc.mix;
-                          r.k = bc.k;
-                          r.map = m;
-                          r.goal = g;
-                          r.process = proc;
-                          r.model = model;
-                          r.v_gate_volt = vg ? *vg : pp.v_gate_volt;
-                          r.c_node_farad = cn ? *cn : pp.c_node_farad;
-                          r.adc_bits = b;
-                          r.a_vt_volt_um = avt ? *avt : pp.a_vt_volt_um;
-                          r.mismatch_seed = r.a_vt_volt_um > 0.0 ? ms : 0;
-                          r.leakage = leak;
-                          if (!seen.insert(canonical_text(r, st)).second) continue;  // a duplicate point
-                          emulator::EmulatorParams ep = emulator_params(r, st);
-                          ep.process.v_gate_volt = r.v_gate_volt;  // validate the run's gate voltage too
-                          try {
-                            emulator::validate(ep);
-                          } catch (const InputError& e) {
-                            c.fail("sweep", "process " + proc + " with v_gate_volt " + fmt(r.v_gate_volt) +
-                                                ", c_node_farad " + fmt(r.c_node_farad) + ": " + e.what());
+                        for (bool leak : leaks)
+                          for (AdcPath adc : adcs) {
+                            const emulator::ProcessParams pp = emulator::process_preset(proc);
+                            RunSpec r;
+                            r.n = n;
+                            r.boundary = bc.mix;
+                            r.k = bc.k;
+                            r.map = m;
+                            r.goal = g;
+                            r.process = proc;
+                            r.model = model;
+                            r.v_gate_volt = vg ? *vg : pp.v_gate_volt;
+                            r.c_node_farad = cn ? *cn : pp.c_node_farad;
+                            r.adc_bits = b;
+                            r.a_vt_volt_um = avt ? *avt : pp.a_vt_volt_um;
+                            r.mismatch_seed = r.a_vt_volt_um > 0.0 ? ms : 0;
+                            r.leakage = leak;
+                            r.adc = adc;
+                            if (!seen.insert(canonical_text(r, st)).second) continue;  // a duplicate point
+                            emulator::EmulatorParams ep = emulator_params(r, st);
+                            ep.process.v_gate_volt = r.v_gate_volt;  // validate the run's gate voltage too
+                            try {
+                              emulator::validate(ep);
+                            } catch (const InputError& e) {
+                              c.fail("sweep", "process " + proc + " with v_gate_volt " + fmt(r.v_gate_volt) +
+                                                  ", c_node_farad " + fmt(r.c_node_farad) + ": " + e.what());
+                            }
+                            if (adc == AdcPath::Cosim) check_cosim_run(c, r, pp);
+                            cfg.runs.push_back(std::move(r));
                           }
-                          cfg.runs.push_back(std::move(r));
-                        }
+  cfg.plots = root.contains("plots") ? parse_plots(c, root["plots"]) : default_plot_specs();
+  check_plot_selections(c, cfg);
   return cfg;
 }
 
