@@ -17,6 +17,10 @@ constexpr Index kCoarsestCells = 64;
 constexpr Index kParallelLevelCells = 65536;
 /// Iterations of the next level's cycle per coarse solve: 2 is the W-cycle.
 constexpr int kCoarseIterations = 2;
+/// A component of the fine link graph is supplied when one of its clamp terms exceeds this
+/// fraction of the largest conductance: ring channels and switches are of the order of a
+/// channel, the MOSFET model's junction leakage GMIN (1e-12 S) is 1e-8 of one.
+constexpr double kSupplyRelative = 1e-6;
 constexpr Index kNone = -1;
 }  // namespace
 
@@ -120,6 +124,7 @@ void GridPreconditioner::build(const Network& net, const std::vector<double>& g,
     }
     f.clamp[uz(c)] = static_cast<float>(std::max(0.0, diag - off));
   }
+  mark_unsupplied(f);
   finish_level(f);
   lv_.push_back(std::move(f));
   while (lv_.back().cells > kCoarsestCells) {
@@ -129,6 +134,40 @@ void GridPreconditioner::build(const Network& net, const std::vector<double>& g,
     finish_level(c);
     lv_.push_back(std::move(c));
   }
+}
+
+void GridPreconditioner::mark_unsupplied(Level& f) {
+  // Components of the link graph (union-find; links are stored at their lower end as +1 links).
+  std::vector<Index> parent(uz(f.cells));
+  for (Index c = 0; c < f.cells; ++c) parent[uz(c)] = c;
+  auto root = [&](Index x) {
+    while (parent[uz(x)] != x) x = parent[uz(x)] = parent[uz(parent[uz(x)])];
+    return x;
+  };
+  double scale = 0.0;
+  for (Index c = 0; c < f.cells; ++c) {
+    scale = std::max(scale, static_cast<double>(f.clamp[uz(c)]));
+    for (int a = 0; a < f.n; ++a) {
+      const float wv = f.w[uz(a)][uz(c)];
+      if (wv == 0.0f) continue;
+      scale = std::max(scale, static_cast<double>(wv));
+      const Index ea = f.e[uz(a)], sa = f.s[uz(a)], xa = (c / sa) % ea;
+      const Index nb = c + ((xa + 1) % ea - xa) * sa;
+      const Index ra = root(c), rb = root(nb);
+      if (ra != rb) parent[uz(std::max(ra, rb))] = std::min(ra, rb);
+    }
+  }
+  std::vector<char> supplied(uz(f.cells), 0);
+  const double threshold = kSupplyRelative * scale;
+  for (Index c = 0; c < f.cells; ++c)
+    if (f.clamp[uz(c)] > threshold) supplied[uz(root(c))] = 1;
+  f.keep.clear();
+  bool any = false;
+  for (Index c = 0; c < f.cells && !any; ++c) any = f.mass[uz(c)] > 0.0f && !supplied[uz(root(c))];
+  if (!any) return;
+  f.keep.assign(uz(f.cells), 1.0f);
+  for (Index c = 0; c < f.cells; ++c)
+    if (!supplied[uz(root(c))]) f.keep[uz(c)] = 0.0f;
 }
 
 void GridPreconditioner::finish_level(Level& l) {
@@ -173,6 +212,7 @@ void GridPreconditioner::coarsen(Level& f, Level& c) {
     const Index base = L * f.e0;
     for (Index i = 0; i < f.e0; ++i) {
       const Index fc = base + i, pc = f.parent_base[uz(L)] + i / 2;
+      if (!f.keep.empty() && f.keep[uz(fc)] == 0.0f) continue;  // unsupplied: not on the coarse levels
       c.clamp[uz(pc)] += f.clamp[uz(fc)];
       c.mass[uz(pc)] += f.mass[uz(fc)];
       for (int a = 0; a < f.n; ++a) {
@@ -330,8 +370,14 @@ void GridPreconditioner::cycle(std::size_t k) {
       float* cb = c.b.data() + L * ce0;
       std::fill(cb, cb + ce0, 0.0f);
       for (Index q = c.child_begin[uz(L)]; q < c.child_begin[uz(L) + 1]; ++q) {
-        const float* fr = l.r.data() + c.child_lines[uz(q)] * fe0;
-        for (Index i = 0; i < fe0; ++i) cb[i / 2] += fr[i];
+        const Index off = c.child_lines[uz(q)] * fe0;
+        const float* fr = l.r.data() + off;
+        if (l.keep.empty()) {
+          for (Index i = 0; i < fe0; ++i) cb[i / 2] += fr[i];
+        } else {
+          const float* kp = l.keep.data() + off;
+          for (Index i = 0; i < fe0; ++i) cb[i / 2] += kp[i] * fr[i];
+        }
       }
     });
   }
@@ -353,7 +399,12 @@ void GridPreconditioner::cycle(std::size_t k) {
     for_range(l.lines, threads_, par, [&](Index L) {
       const float* cx = c.x.data() + l.parent_base[uz(L)];
       float* x = l.x.data() + L * e0;
-      for (Index i = 0; i < e0; ++i) x[i] += cx[i / 2];
+      if (l.keep.empty()) {
+        for (Index i = 0; i < e0; ++i) x[i] += cx[i / 2];
+      } else {
+        const float* kp = l.keep.data() + L * e0;
+        for (Index i = 0; i < e0; ++i) x[i] += kp[i] * cx[i / 2];
+      }
     });
   }
   if (l.red_black) {

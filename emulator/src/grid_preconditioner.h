@@ -21,7 +21,16 @@
 //    instead of the V-cycle's 538 at the same CPU time; a gap expected to widen with more levels);
 //  - unscaled Galerkin coarse correction (an A-orthogonal projection), so every cycle is an
 //    A-norm contraction and B is SPD;
-//  - the coarsest level (at most 64 cells) is solved by dense Cholesky.
+//  - the coarsest level (at most 64 cells) is solved by dense Cholesky;
+//  - cells of a component of the link graph without a supply (a Neumann obstacle node, a free
+//    region enclosed by Neumann obstacles; the MOSFET model's GMIN does not count) are left off
+//    the coarse levels: they get the fine smoother only, so B is block diagonal, as P is.
+//    Otherwise the coarse correction of a box spreads the residual of its supplied cells into
+//    them; in P those nodes have an eigenvalue 1 (the charge of a floating region never decays),
+//    so every Krylov solve left a small error there that added up: floating nodes drifted by
+//    4e-5 to 7e-5 V (linear model) and up to 3 V (MOSFET model, GMRES) over a settle run, and the
+//    run never certified a 12-14-bit tolerance. With B block diagonal, a floating region at rest
+//    (zero right-hand side) stays exactly at rest in CG and GMRES.
 // Everything is single precision (the preconditioner only has to be close to P^{-1}; CVODE's
 // Krylov tolerance is a few digits); lines of the large levels are processed with OpenMP.
 #pragma once
@@ -62,10 +71,14 @@ class GridPreconditioner {
     std::vector<std::vector<float>> w;            // w[a][i]: weight of the link from i to its +1 neighbour
     std::vector<float> zeros;                     // e0 zeros: weights of a missing - neighbour line
     std::vector<float> clamp, mass, gdiag, d, dinv;
+    std::vector<float> keep;  // fine level: 1 for cells of supplied components, 0 else (empty: all 1)
     std::vector<float> x, b, r, xs, bs;  // work vectors
   };
   void init_geometry(Level& l, int n, const std::array<Index, kMaxDims>& e,
                      const std::array<bool, kMaxDims>& per);
+  /// Sets f.keep: cells of components (of the link graph) without a supply term are kept off
+  /// the coarse levels (see the header comment).
+  void mark_unsupplied(Level& f);
   void finish_level(Level& l);
   void coarsen(Level& f, Level& c);
   /// Gauss-Seidel on colour `colour` (0 red, 1 black) or, for -1 / -2, a lexicographic forward /
