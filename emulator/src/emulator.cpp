@@ -59,6 +59,7 @@ struct Emulator::Impl {
   bool krylov = false;
   bool fresh = false;  // CVODE's internal state continues from (t, y)
   double t = 0.0;
+  double cv_rtol = 0.0, cv_atol_volt = 0.0;  // the tolerances CVODE has now
 
   std::vector<double> dc_state, dc_cells;
   bool dc_valid = false;
@@ -172,6 +173,17 @@ struct Emulator::Impl {
     }
   }
 
+  /// CVODE's error weights (CVodeWFtolerances): w = 1 / (rtol |y| + atol), atol > 0.
+  static int error_weights(N_Vector yv, N_Vector w, void* ud) {
+    const auto* self = static_cast<const Impl*>(ud);
+    if (!(self->cv_atol_volt > 0.0)) return -1;
+    N_VAbs(yv, w);
+    N_VScale(self->cv_rtol, w, w);
+    N_VAddConst(w, self->cv_atol_volt, w);
+    N_VInv(w, w);
+    return 0;
+  }
+
   void rethrow_callback() {
     if (callback_error) {
       auto e = std::exchange(callback_error, nullptr);
@@ -248,7 +260,12 @@ struct Emulator::Impl {
     std::memcpy(yd(), v.data(), uz(n) * sizeof(double));
     cvode = detail::CvodeMem(detail::check_ptr(CVodeCreate(CV_BDF, ctx.get()), "CVodeCreate"));
     cv(CVodeInit(cvode.get(), &Impl::rhs, t, y.get()), "CVodeInit");
-    cv(CVodeSStolerances(cvode.get(), params.rtol, params.atol_volt), "CVodeSStolerances");
+    // The error weights 1 / (rtol |y| + atol) of CVodeSStolerances, from a function that reads
+    // the present tolerances (a settle run tightens them mid-integration; calling
+    // CVodeSStolerances after the first step leaves CVODE without its weight function's data).
+    cv_rtol = params.rtol;
+    cv_atol_volt = params.atol_volt;
+    cv(CVodeWFtolerances(cvode.get(), &Impl::error_weights), "CVodeWFtolerances");
     cv(CVodeSetUserData(cvode.get(), this), "CVodeSetUserData");
     cv(CVodeSetMaxNumSteps(cvode.get(), -1), "CVodeSetMaxNumSteps");  // no limit: t_max caps the run
     if (!want_krylov) {
@@ -344,6 +361,22 @@ struct Emulator::Impl {
     return net->params().model == ChannelModel::Linear ? e <= tol : e <= 0.25 * tol;
   }
 
+  /// CVODE's tolerances for a settle run to tol_volt: the user's, tightened so that the error
+  /// weight rtol |v| + atol of every node is at most about tol / 100 (rtol V_high <= tol / 100,
+  /// atol <= tol / 1000; the defaults 1e-5 and 1e-6 V are exactly that for 1 mV at 1 V). With the
+  /// defaults at a 14-bit tolerance (15 uV at 0.5 V) the weights were tol / 4 and the settling
+  /// time came out 1.3% (KLU) to 5.5% (Krylov) late, the MOSFET model's 57% (KLU, 12 bits).
+  void set_settle_tolerances(double tol_volt) {
+    const double v_high = std::max(v_high_volt, std::fabs(params.init_volt));
+    const double rtol = v_high > 0.0 ? std::min(params.rtol, 0.01 * tol_volt / v_high) : params.rtol;
+    set_tolerances(rtol, std::min(params.atol_volt, 1e-3 * tol_volt));
+  }
+  /// Takes effect at CVODE's next step (the weights are recomputed at every step).
+  void set_tolerances(double rtol, double atol_volt) {
+    cv_rtol = rtol;
+    cv_atol_volt = atol_volt;
+  }
+
   void ensure_fresh() {
     if (fresh || ns() == 0) return;
     cv(CVodeReInit(cvode.get(), t, y.get()), "CVodeReInit");
@@ -426,6 +459,7 @@ void Emulator::advance_to(double t_s) {
     return;
   }
   m.ensure_fresh();
+  m.set_tolerances(m.params.rtol, m.params.atol_volt);
   double tret = m.t;
   m.cv(CVode(m.cvode.get(), t_s, m.y.get(), &tret, CV_NORMAL), "CVode");
   m.t = t_s;
@@ -444,6 +478,7 @@ SettleResult Emulator::run_until_settled(double tol_volt, double t_max_s) {
   const long steps0 = stats().steps;
   m.ensure_dc();
   auto finish = [&](bool settled) {
+    m.set_tolerances(m.params.rtol, m.params.atol_volt);  // advance_to() integrates with the user's
     r.settled = settled;
     r.t_end_s = m.t;
     r.steps = stats().steps - steps0;
@@ -461,6 +496,7 @@ SettleResult Emulator::run_until_settled(double tol_volt, double t_max_s) {
     return finish(true);
   }
   m.ensure_fresh();
+  m.set_settle_tolerances(tol_volt);
   double* work = N_VGetArrayPointer(m.work.get());
   for (;;) {
     double tret = m.t;
