@@ -12,6 +12,7 @@
 
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/laplace_system.h"
+#include "hfgrid/core/map_generator.h"
 #include "hfgrid/core/npy.h"
 #include "hfgrid/emulator/emulator.h"
 #include "hfgrid/emulator/spice_export.h"
@@ -182,6 +183,93 @@ TEST(EmulatorLinear, PcgPathMatchesKluOnObstacleMap) {
     EXPECT_GT(kry.stats().lin_iters, 0);
     std::printf("[ %s ] max |v_pcg - v_klu| = %.3g V over 5 times, %ld PCG iterations\n",
                 g.shape().to_string().c_str(), worst, kry.stats().lin_iters);
+  }
+}
+
+/// The DC point of the linear network by CHOLMOD on G v = i_s (Network::jacobian / currents at
+/// 0 V), over the nodes that G joins to a supply (a breadth-first search from the nodes whose
+/// row of G has a positive sum: ring channels and switches); the other nodes (Neumann obstacles,
+/// enclosed free regions) keep their charge, 0 V from a start at 0 V.
+std::vector<double> cholmod_dc_from_zero(const Network& net) {
+  const Index ns = net.states();
+  std::vector<double> zero(uz(ns), 0.0), jac(uz(net.nnz())), i0(uz(ns)), rowsum(uz(ns), 0.0);
+  net.jacobian(zero.data(), jac.data());
+  net.currents(zero.data(), i0.data());
+  const auto& cp = net.col_ptr();
+  const auto& ri = net.row_idx();
+  for (Index c = 0; c < ns; ++c)
+    for (std::int64_t k = cp[uz(c)]; k < cp[uz(c) + 1]; ++k) rowsum[uz(ri[uz(k)])] -= jac[uz(k)];
+  std::vector<int> unknown(uz(ns), -1);
+  std::vector<Index> queue;
+  for (Index s = 0; s < ns; ++s)
+    if (rowsum[uz(s)] > 1e-9) unknown[uz(s)] = 0, queue.push_back(s);
+  for (std::size_t q = 0; q < queue.size(); ++q)
+    for (std::int64_t k = cp[uz(queue[q])]; k < cp[uz(queue[q]) + 1]; ++k) {
+      const Index r = ri[uz(k)];
+      if (jac[uz(k)] != 0.0 && unknown[uz(r)] < 0) unknown[uz(r)] = 0, queue.push_back(r);
+    }
+  int nu = 0;
+  for (Index s = 0; s < ns; ++s)
+    if (unknown[uz(s)] == 0) unknown[uz(s)] = nu++;
+  std::vector<Eigen::Triplet<double>> trip;
+  for (Index c = 0; c < ns; ++c)
+    for (std::int64_t k = cp[uz(c)]; k < cp[uz(c) + 1]; ++k) {
+      const Index r = ri[uz(k)];
+      if (unknown[uz(r)] >= 0 && unknown[uz(c)] >= 0)
+        trip.emplace_back(unknown[uz(r)], unknown[uz(c)], -jac[uz(k)] * 1e4);  // siemens x 1e4: O(1)
+    }
+  SparseMatrix gm(nu, nu);
+  gm.setFromTriplets(trip.begin(), trip.end());
+  Eigen::VectorXd b(nu);
+  for (Index s = 0; s < ns; ++s)
+    if (unknown[uz(s)] >= 0) b[unknown[uz(s)]] = i0[uz(s)] * 1e4;
+  Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower> llt(gm);
+  EXPECT_EQ(llt.info(), Eigen::Success);
+  const Eigen::VectorXd x = llt.solve(b);
+  std::vector<double> v(uz(ns), 0.0);
+  for (Index s = 0; s < ns; ++s)
+    if (unknown[uz(s)] >= 0) v[uz(s)] = x[unknown[uz(s)]];
+  return v;
+}
+
+// Issue 5: a Neumann map with obstacles on the Krylov path (the automatic choice from 8192 state
+// nodes) at 12- and 14-bit tolerances (half an LSB: 61 and 15 uV at 0.5 V), the configuration
+// of chip-limits' not_settled rows (N = 96, random 20%, 65nm). The Neumann obstacle nodes and
+// enclosed regions float; the W-cycle's coarse correction used to drift them by up to 7e-5 V, so
+// the run reached t_max without certifying. Now it settles like the KLU path (settling time
+// within 1%) and its voltages are within the tolerance of CHOLMOD's DC point.
+TEST(EmulatorLinear, KrylovPathSettlesNeumannMapToFourteenBits) {
+  Grid g = generate_random({96, 96}, 0.2, 1);
+  g.set_obstacle_kind(CellKind::NeumannObstacle);
+  g[48 + 96 * 48] = CellKind::Goal;
+  EmulatorParams p;
+  p.process = process_preset("65nm");
+  EmulatorParams pk = p;
+  p.linear_solver = EmulatorParams::LinearSolver::Klu;
+  const Network net(g, p, channel_w_um(p.process, p.body_effect), p.process.v_gate_volt,
+                    p.process.v_high_volt);
+  ASSERT_GE(net.states(), pk.krylov_min_nodes);
+  const std::vector<double> ref = cholmod_dc_from_zero(net);
+  for (int bits : {12, 14}) {
+    const double tol = p.process.v_high_volt / std::ldexp(1.0, bits + 1);
+    Emulator kry(g, pk), klu(g, p);
+    ASSERT_STREQ(kry.linear_solver_name(), "krylov");
+    ASSERT_STREQ(klu.linear_solver_name(), "klu");
+    const SettleResult rk = kry.run_until_settled(tol, 0.05), rl = klu.run_until_settled(tol, 0.05);
+    ASSERT_TRUE(rl.settled) << bits << " bits, KLU";
+    ASSERT_TRUE(rk.settled) << bits << " bits: max |v - v_DC| = " << rk.max_error_volt << " V at t_max";
+    EXPECT_NEAR(rk.settling_time_s, rl.settling_time_s, 0.01 * rl.settling_time_s) << bits << " bits";
+    const std::vector<double> v = kry.voltages(), dc = kry.dc_voltages();
+    double worst = 0.0, worst_dc = 0.0;
+    for (Index s = 0; s < net.states(); ++s) {
+      const Index c = net.cell_of_state(s);
+      worst = std::max(worst, std::fabs(v[uz(c)] - ref[uz(s)]));
+      worst_dc = std::max(worst_dc, std::fabs(dc[uz(c)] - ref[uz(s)]));
+    }
+    EXPECT_LE(worst, tol) << bits << " bits";
+    EXPECT_LE(worst_dc, 1e-9) << bits << " bits";  // the DC point itself was never the problem
+    std::printf("[ %d bits ] settling %.6g s (Krylov) vs %.6g s (KLU), max |v - v_CHOLMOD| = %.3g V\n", bits,
+                rk.settling_time_s, rl.settling_time_s, worst);
   }
 }
 
