@@ -356,17 +356,21 @@ struct Emulator::Impl {
   /// the heat equation): max|e| <= tol is the certificate. MOSFET model: the Jacobian's row sums
   /// may be positive (a node that is a drain), so max|e| is not provably monotone; the run goes
   /// on until max|e| <= tol / 4, a margin that the ngspice comparison shows to be ample.
-  bool certified(double tol) const {
-    const double e = max_err(yd());
-    return net->params().model == ChannelModel::Linear ? e <= tol : e <= 0.25 * tol;
+  bool certified(double tol) const { return max_err(yd()) <= certified_level(tol); }
+  /// The error the certificate needs: tol (linear model), tol / 4 (MOSFET model).
+  double certified_level(double tol) const {
+    return net->params().model == ChannelModel::Linear ? tol : 0.25 * tol;
   }
 
   /// CVODE's tolerances for a settle run to tol_volt: the user's, tightened so that the error
-  /// weight rtol |v| + atol of every node is at most about tol / 100 (rtol V_high <= tol / 100,
-  /// atol <= tol / 1000; the defaults 1e-5 and 1e-6 V are exactly that for 1 mV at 1 V). With the
-  /// defaults at a 14-bit tolerance (15 uV at 0.5 V) the weights were tol / 4 and the settling
-  /// time came out 1.3% (KLU) to 5.5% (Krylov) late, the MOSFET model's 57% (KLU, 12 bits).
+  /// weight rtol |v| + atol of every node is at most about e / 100 for the error level e the
+  /// certificate needs (rtol V_high <= e / 100, atol <= e / 1000; the defaults 1e-5 and 1e-6 V
+  /// are exactly that for the linear model at 1 mV and 1 V). With the defaults at a 14-bit
+  /// tolerance (15 uV at 0.5 V) the weights were tol / 4 and the settling time came out 1.3%
+  /// (KLU) to 5.5% (Krylov) late against rtol 1e-9; the MOSFET model's (KLU) 57% at 12 bits, and
+  /// still 3.3% with e = tol instead of tol / 4 on a street map.
   void set_settle_tolerances(double tol_volt) {
+    tol_volt = certified_level(tol_volt);
     const double v_high = std::max(v_high_volt, std::fabs(params.init_volt));
     const double rtol = v_high > 0.0 ? std::min(params.rtol, 0.01 * tol_volt / v_high) : params.rtol;
     set_tolerances(rtol, std::min(params.atol_volt, 1e-3 * tol_volt));
