@@ -8,7 +8,9 @@
 // Newton's method on the nodal currents with KLU, started from the linear model's operating point, damped by
 // a step limit (0.5 V, as SPICE limits junction voltages) and a backtracking line search on ||I||_2 (Dennis &
 // Schnabel 1983, Numerical Methods for Unconstrained Optimization, §6.3). The symbolic analysis is done once,
-// each iteration only refactorises (klu_l_refactor).
+// each iteration only refactorises (klu_l_refactor). When Newton fails (channels cut off inside the
+// signal range at a low gate voltage), pseudo-transient continuation from the present state
+// (backward Euler on the circuit itself with a growing step) reaches the operating point.
 //
 // Floating components (nodes with no conducting path to a supply, e.g. a Neumann-isolated
 // node in the linear model) keep their charge: their DC voltage is the mean of their present
@@ -17,6 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/laplace_system.h"
@@ -214,6 +217,7 @@ std::vector<double> dc_operating_point(const Network& net, const std::vector<dou
   }
 
   // MOSFET: start from the linear model's operating point (the same network, linearised).
+  const std::vector<double> v_present = v;  // floating components averaged
   {
     EmulatorParams lp = p;
     lp.model = ChannelModel::Linear;
@@ -227,45 +231,96 @@ std::vector<double> dc_operating_point(const Network& net, const std::vector<dou
   }
   Klu klu;
   std::vector<double> dx(uz(ns)), trial(uz(ns)), ftrial(uz(ns));
-  residual(v, f);
-  double fnorm = two_norm(f);
+  int total_iterations = 0;
   const double step_limit_volt = 0.5;
-  for (int it = 1; it <= 200; ++it) {
-    if (iterations) *iterations = it;
-    net.jacobian(v.data(), jac.data());
+  // Converged also when every node's current is at the level of rounding (1e-14 of one channel's
+  // current at V_high): a node held by GMIN alone (its channels cut off) has a Jacobian of
+  // ~1e-12 S, so rounding in its current moves Newton's step by more than 1e-10 V.
+  const double i_tol_amp = 1e-14 * net.v_high_volt() / p.process.r_on_ohm;
+  auto limited = [&](double dmax) { return std::min(1.0, step_limit_volt / std::max(dmax, 1e-300)); };
+  // Damped Newton from x; true when the step fell below 1e-10 V (or the currents to i_tol_amp)
+  // within max_it iterations.
+  auto newton = [&](std::vector<double>& x, int max_it) {
+    residual(x, f);
+    double fnorm = two_norm(f);
+    for (int it = 1; it <= max_it; ++it) {
+      if (inf_norm(f) <= i_tol_amp) return true;
+      if (iterations) *iterations = ++total_iterations;
+      net.jacobian(x.data(), jac.data());
+      pin_rows(net, anchored, jac);
+      klu.factor(ns, net.col_ptr().data(), net.row_idx().data(), jac.data());
+      for (Index s = 0; s < ns; ++s) dx[uz(s)] = -f[uz(s)];
+      klu.solve(ns, dx.data());
+      const double dmax = inf_norm(dx);
+      if (!std::isfinite(dmax)) throw Error("DC operating point: Newton step is not finite");
+      double alpha = limited(dmax);
+      if (dmax < 1e-6) {  // the quadratic-convergence region: take the full step
+        for (Index s = 0; s < ns; ++s) x[uz(s)] += dx[uz(s)];
+        residual(x, f);
+        fnorm = two_norm(f);
+        if (dmax <= 1e-10) return true;
+        continue;
+      }
+      for (int ls = 0; ls < 30; ++ls) {
+        for (Index s = 0; s < ns; ++s) trial[uz(s)] = x[uz(s)] + alpha * dx[uz(s)];
+        residual(trial, ftrial);
+        if (two_norm(ftrial) <= (1.0 - 1e-4 * alpha) * fnorm) break;
+        alpha *= 0.5;
+      }
+      // Without a decrease, the step is taken anyway (a plateau of the cutoff region).
+      x.swap(trial);
+      f.swap(ftrial);
+      fnorm = two_norm(f);
+    }
+    return false;
+  };
+  if (newton(v, 200)) return v;
+
+  // Fallback: pseudo-transient continuation (Kelley & Keyes, SIAM J. Numer. Anal. 35(2), 1998)
+  // from the present state, i.e. backward Euler on the circuit's own C dv/dt = I(v), one Newton
+  // iteration per pseudo step, with the step grown by the residual ratio (switched evolution
+  // relaxation) until it is a Newton step. Plain Newton stalls where channels are cut off inside
+  // the signal range (a low gate voltage: every channel whose lower terminal is above
+  // V_gate - Vt is off, its node held by GMIN alone, so the Jacobian there is nearly singular and
+  // each step overshoots); the pseudo time term C / dt keeps every step that of a passive circuit.
+  std::vector<std::int64_t> diag(uz(ns), -1);
+  for (Index c = 0; c < ns; ++c)
+    for (std::int64_t k = net.col_ptr()[uz(c)]; k < net.col_ptr()[uz(c) + 1]; ++k)
+      if (net.row_idx()[uz(k)] == c) diag[uz(c)] = k;
+  const double c_farad = net.c_node_farad();
+  const double rc_s = c_farad * p.process.r_on_ohm;
+  std::vector<double> x = v_present;
+  residual(x, f);
+  double fnorm = two_norm(f);
+  double dt = rc_s;
+  bool quasi_steady = false;
+  for (int k = 0; k < 2000 && !quasi_steady; ++k) {
+    if (iterations) *iterations = ++total_iterations;
+    net.jacobian(x.data(), jac.data());
+    for (Index s = 0; s < ns; ++s)
+      if (anchored[uz(s)] && diag[uz(s)] >= 0) jac[uz(diag[uz(s)])] -= c_farad / dt;
     pin_rows(net, anchored, jac);
     klu.factor(ns, net.col_ptr().data(), net.row_idx().data(), jac.data());
     for (Index s = 0; s < ns; ++s) dx[uz(s)] = -f[uz(s)];
     klu.solve(ns, dx.data());
     const double dmax = inf_norm(dx);
-    if (!std::isfinite(dmax)) throw Error("DC operating point: Newton step is not finite");
-    double alpha = std::min(1.0, step_limit_volt / std::max(dmax, 1e-300));
-    if (dmax < 1e-6) {  // the quadratic-convergence region: take the full step
-      for (Index s = 0; s < ns; ++s) v[uz(s)] += dx[uz(s)];
-      residual(v, f);
-      fnorm = two_norm(f);
-      if (dmax <= 1e-10) return v;
-      continue;
-    }
-    bool accepted = false;
-    for (int ls = 0; ls < 30; ++ls) {
-      for (Index s = 0; s < ns; ++s) trial[uz(s)] = v[uz(s)] + alpha * dx[uz(s)];
-      residual(trial, ftrial);
-      const double tn = two_norm(ftrial);
-      if (tn <= (1.0 - 1e-4 * alpha) * fnorm) {
-        accepted = true;
-        break;
-      }
-      alpha *= 0.5;
-    }
-    // Without a decrease, the step is taken anyway (a plateau of the cutoff region).
-    (void)accepted;
-    v.swap(trial);
-    f.swap(ftrial);
-    fnorm = two_norm(f);
+    if (!std::isfinite(dmax)) break;
+    const double alpha = limited(dmax);
+    for (Index s = 0; s < ns; ++s) x[uz(s)] += alpha * dx[uz(s)];
+    residual(x, f);
+    const double fnew = two_norm(f);
+    // Switched evolution relaxation, at least doubling while the residual does not grow (at a
+    // steady state the ratio stays 1, and dt has to reach a Newton step).
+    dt *= fnew <= fnorm ? std::clamp(fnorm / std::max(fnew, 1e-300), 2.0, 10.0) : 0.5;
+    fnorm = fnew;
+    if (inf_norm(f) <= i_tol_amp) return x;
+    quasi_steady = dmax <= 1e-6 && dt >= 1e6 * rc_s;
   }
-  throw Error("DC operating point: Newton's method did not converge in 200 iterations (residual " +
-              std::to_string(inf_norm(f)) + " A)");
+  if (quasi_steady && newton(x, 50)) return x;
+  throw Error("DC operating point: Newton's method did not converge in 200 iterations, nor after pseudo-" +
+              std::string("transient continuation (residual ") + std::to_string(inf_norm(f)) +
+              " A); with the MOSFET model this happens when channels are cut off inside the signal " +
+              "range: V_gate (--v-gate) " + std::to_string(net.v_gate_volt()) + " V");
 }
 
 }  // namespace hfgrid::emulator

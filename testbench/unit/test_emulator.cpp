@@ -332,6 +332,43 @@ TEST(EmulatorMosfet, KrylovPathMatchesKlu) {
   EXPECT_LE(worst, 1e-6);
 }
 
+// Issue 5: the MOSFET model's DC point at a low gate voltage (2um, V_gate 1.44 V: a channel
+// whose lower terminal is above ~0.5 V is cut off, so half the signal range is cut off and the
+// nodes near the ring are held by GMIN alone). Damped Newton used to stall there ("did not
+// converge in 200 iterations"); the DC point must be a zero of the nodal currents and the state
+// the transient (CVODE, an independent computation) reaches and keeps.
+TEST(EmulatorMosfet, DcConvergesWithChannelsCutOffInsideTheSignalRange) {
+  const Grid g = test::random_grid({24, 24}, {false, false}, 0.2, 3, CellKind::NeumannObstacle, 1);
+  EmulatorParams p;
+  p.model = ChannelModel::Mosfet;
+  p.process.v_gate_volt = 1.44;
+  p.rtol = 1e-9;
+  p.atol_volt = 1e-12;
+  validate(p);  // an accepted gate voltage (overdrive at V_high / 2)
+  const Network net(g, p, channel_w_um(p.process, p.body_effect), p.process.v_gate_volt,
+                    p.process.v_high_volt);
+  const Index ns = net.states();
+  const std::vector<double> zero(uz(ns), 0.0);
+  std::vector<double> dc;
+  ASSERT_NO_THROW(dc = dc_operating_point(net, zero));
+  std::vector<double> i(uz(ns));
+  net.currents(dc.data(), i.data());
+  double imax = 0.0, vmax = 0.0;
+  for (Index s = 0; s < ns; ++s) imax = std::max(imax, std::fabs(i[uz(s)])), vmax = std::max(vmax, dc[uz(s)]);
+  EXPECT_LE(imax, 1e-17);  // amperes; one channel at V_high carries 1e-4 A
+  EXPECT_LT(vmax, 0.6);    // the nodes stop where the channels from the ring cut off
+  Emulator emu(g, p);
+  const SettleResult r = emu.run_until_settled(1e-4, 1.0);
+  EXPECT_TRUE(r.settled);
+  emu.advance_to(1.0);  // 20 C / GMIN: also the nodes held by GMIN alone have settled
+  const std::vector<double> v = emu.voltages();
+  double worst = 0.0;
+  for (Index s = 0; s < ns; ++s) worst = std::max(worst, std::fabs(v[uz(net.cell_of_state(s))] - dc[uz(s)]));
+  EXPECT_LE(worst, 1e-6);
+  std::printf("[ V_gate 1.44 V ] max node %.4f V, max |I(v_DC)| %.3g A, max |v(1 s) - v_DC| %.3g V\n", vmax,
+              imax, worst);
+}
+
 // Settling of an empty N x N grid inside its ring from 0 V. With w = 1 - v / V_high the nodal
 // equations are the 5-point heat equation with zero Dirichlet data; its modes are
 // sin(pi k x / (N+1)) sin(pi l y / (N+1)) with rates 4 (sin^2(pi k / 2(N+1)) +

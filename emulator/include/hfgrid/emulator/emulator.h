@@ -91,9 +91,9 @@ class Emulator {
 };
 
 /// The DC operating point of a network with the given present state voltages (which fix the
-/// charge of floating components): Newton with KLU (damped, with voltage limiting) for the
-/// MOSFET model, one direct solve (KLU, or the core's multigrid from 4096 nodes) for the linear one. Returns
-/// per-state voltages. Throws hfgrid::Error when Newton fails.
+/// charge of floating components): Newton with KLU (damped, with voltage limiting; pseudo-transient
+/// continuation when Newton fails) for the MOSFET model, one direct solve (KLU, or the core's multigrid from
+/// 4096 nodes) for the linear one. Returns per-state voltages. Throws hfgrid::Error when Newton fails.
 std::vector<double> dc_operating_point(const Network& net, const std::vector<double>& v_state_volt,
                                        int* iterations = nullptr);
 
