@@ -389,6 +389,14 @@ emulator::EmulatorParams emulator_params(const RunSpec& run, const SweepSettings
   p.ideal_clamps = settings.ideal_clamps;
   p.linear_solver = settings.solver;
   p.init_volt = 0.0;
+  // CVODE's tolerances at the level a settle run to the finest ADC (kMaxAdcBits) ties them to
+  // (Emulator::run_until_settled: rtol V_high <= e / 100, atol <= e / 1000, e = tol or tol / 4
+  // for MOSFET), for every run: so they do not depend on adc_bits, and the runs of a group
+  // settled on one array stay equal to separate runs (docs/sweeps.md).
+  const double e_rel =
+      std::ldexp(1.0, -(kMaxAdcBits + 1)) * (run.model == emulator::ChannelModel::Mosfet ? 0.25 : 1.0);
+  p.rtol = std::min(p.rtol, 0.01 * e_rel);
+  p.atol_volt = std::min(p.atol_volt, 1e-3 * e_rel * p.process.v_high_volt);
   return p;
 }
 
@@ -593,7 +601,7 @@ SweepConfig parse_sweep_config(const std::string& text, const std::string& path,
         return x;
       });
   const auto bits = parse_list<int>(c, sw, "adc_bits", {10}, [&](const json& v, const std::string& p) {
-    return static_cast<int>(get_int(c, v, p, 6, 14));
+    return static_cast<int>(get_int(c, v, p, 6, kMaxAdcBits));
   });
   const auto a_vts = parse_list<OptD>(c, sw, "a_vt_volt_um", {0.0}, [&](const json& v, const std::string& p) {
     const OptD x = get_number_or_preset(c, v, p);

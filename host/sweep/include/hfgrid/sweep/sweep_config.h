@@ -99,10 +99,14 @@ std::string run_key(const RunSpec& run, const SweepSettings& settings);
 /// The key of the run's series over N: hash_hex(canonical_text(run, settings, false)).
 std::string group_key(const RunSpec& run, const SweepSettings& settings);
 
+/// The finest ADC a sweep accepts (`adc_bits` 6..14).
+inline constexpr int kMaxAdcBits = 14;
+
 /// The emulator parameters of a run: the process preset with the run's node capacitance, A_VT
 /// and mismatch seed, model, leakage, clamps and solver. The gate voltage is NOT applied here: the
 /// channel width is sized by the preset's R_on at the preset's gate voltage, and the run's gate
 /// voltage is then set on the built array (Emulator::set_gate_voltage), as a gate DAC would.
+/// CVODE's tolerances are those of a settle run at kMaxAdcBits, whatever the run's adc_bits.
 emulator::EmulatorParams emulator_params(const RunSpec& run, const SweepSettings& settings);
 
 /// The run's n x n map of Free and DirichletObstacle cells (before the boundary kind and goal).
