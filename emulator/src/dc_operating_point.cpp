@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "hfgrid/core/error.h"
@@ -317,10 +318,13 @@ std::vector<double> dc_operating_point(const Network& net, const std::vector<dou
     quasi_steady = dmax <= 1e-6 && dt >= 1e6 * rc_s;
   }
   if (quasi_steady && newton(x, 50)) return x;
-  throw Error("DC operating point: Newton's method did not converge in 200 iterations, nor after pseudo-" +
-              std::string("transient continuation (residual ") + std::to_string(inf_norm(f)) +
-              " A); with the MOSFET model this happens when channels are cut off inside the signal " +
-              "range: V_gate (--v-gate) " + std::to_string(net.v_gate_volt()) + " V");
+  char msg[320];
+  std::snprintf(msg, sizeof msg,
+                "DC operating point: Newton's method did not converge in 200 iterations, nor after "
+                "pseudo-transient continuation (largest node current %.3g A); with the MOSFET model this "
+                "happens when channels are cut off inside the signal range: V_gate (--v-gate) %g V",
+                inf_norm(f), net.v_gate_volt());
+  throw Error(msg);
 }
 
 }  // namespace hfgrid::emulator
