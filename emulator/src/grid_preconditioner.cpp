@@ -5,6 +5,7 @@
 #include <string>
 
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/grid_lines.h"
 #include "parallel.h"
 
 namespace hfgrid::emulator::detail {
@@ -30,46 +31,19 @@ bool GridPreconditioner::parallel(const Level& l) const {
 
 void GridPreconditioner::init_geometry(Level& l, int n, const std::array<Index, kMaxDims>& e,
                                        const std::array<bool, kMaxDims>& per) {
+  GridLines g = GridLines::make(n, e, per);
   l.n = n;
   l.e = e;
   l.per = per;
-  Index size = 1;
-  for (int a = 0; a < n; ++a) {
-    l.s[uz(a)] = size;
-    size *= e[uz(a)];
-  }
-  l.cells = size;
-  l.e0 = e[0];
-  l.lines = size / l.e0;
-  l.red_black = true;
-  for (int a = 0; a < n; ++a)
-    if (per[uz(a)] && e[uz(a)] > 2 && e[uz(a)] % 2 == 1) l.red_black = false;  // the wrap joins one colour
-  const std::size_t na = uz(std::max(n - 1, 0));
-  l.lp.assign(uz(l.lines) * na, kNone);
-  l.lm.assign(uz(l.lines) * na, kNone);
-  l.lpar.assign(uz(l.lines), 0);
-  for (Index L = 0; L < l.lines; ++L) {
-    const Index base = L * l.e0;
-    Index parity = 0;
-    for (int a = 1; a < n; ++a) {
-      const Index ea = e[uz(a)], sa = l.s[uz(a)], xa = (base / sa) % ea;
-      parity += xa;
-      Index plus = kNone, minus = kNone;
-      if (ea > 1) {
-        if (xa + 1 < ea)
-          plus = base + sa;
-        else if (per[uz(a)])
-          plus = base - (ea - 1) * sa;
-        if (xa >= 1)
-          minus = base - sa;
-        else if (per[uz(a)])
-          minus = base + (ea - 1) * sa;
-      }
-      l.lp[uz(L) * na + uz(a - 1)] = plus;
-      l.lm[uz(L) * na + uz(a - 1)] = minus;
-    }
-    l.lpar[uz(L)] = static_cast<std::uint8_t>(parity & 1);
-  }
+  l.s = g.s;
+  l.cells = g.cells;
+  l.e0 = g.e0;
+  l.lines = g.lines;
+  // the wrap of an odd periodic axis (x included) joins one colour
+  l.red_black = !g.any_odd_seam && !(per[0] && e[0] > 2 && e[0] % 2 == 1);
+  l.lp = std::move(g.plus);
+  l.lm = std::move(g.minus);
+  l.lpar = std::move(g.parity);
   l.w.assign(uz(n), std::vector<float>(uz(l.cells), 0.0f));
   l.clamp.assign(uz(l.cells), 0.0f);
   l.mass.assign(uz(l.cells), 0.0f);

@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <initializer_list>
 #include <memory>
 #include <optional>
 #include <string>
@@ -43,6 +44,9 @@ struct ChipOptions {
 /// Adds --array, --adc-bits, --mode, --clock-hz, --model, --process, --mismatch-seed,
 /// --ideal-clamps, --gate-code, --settle-cycles, --settle-margin (and --vcd when `vcd`).
 void add_chip_options(CLI::App& cmd, ChipOptions& o, bool vcd);
+/// For a command run with --backend digital: InputError "OPT: goes with --backend chip" for the
+/// first of add_chip_options' options (--vcd aside) or of `extra` that was given.
+void reject_chip_options(const CLI::App& cmd, std::initializer_list<const char*> extra);
 
 /// An open emulated chip with its driver.
 class ChipSession {

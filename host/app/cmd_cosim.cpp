@@ -100,6 +100,17 @@ void add_chip_options(CLI::App& cmd, ChipOptions& o, bool vcd) {
   if (vcd) cmd.add_option("--vcd", o.vcd, "Write a VCD of the run (digital signals and traced analog nodes)");
 }
 
+void reject_chip_options(const CLI::App& cmd, std::initializer_list<const char*> extra) {
+  static constexpr const char* kChipOptions[] = {"--array",         "--adc-bits",      "--mode",
+                                                 "--clock-hz",      "--model",         "--process",
+                                                 "--mismatch-seed", "--ideal-clamps",  "--gate-code",
+                                                 "--settle-cycles", "--settle-margin", "--plateau-search"};
+  for (const char* opt : kChipOptions)
+    if (cmd.count(opt)) throw InputError(std::string(opt) + ": goes with --backend chip");
+  for (const char* opt : extra)
+    if (cmd.count(opt)) throw InputError(std::string(opt) + ": goes with --backend chip");
+}
+
 ChipSession::ChipSession(const ChipOptions& o) {
   if (o.array != 16 && o.array != 64)
     throw InputError("--array: " + std::to_string(o.array) + " is not built (16 or 64)");

@@ -406,10 +406,7 @@ int run_plan(const PlanOptions& o, const CLI::App& cmd) {
   if (o.scale < 1) throw InputError("--scale: must be at least 1, got " + std::to_string(o.scale));
   if (o.backend == "chip") return run_plan_chip(o, cmd, mix);
   if (o.backend != "digital") throw InputError("--backend: '" + o.backend + "' is not one of digital|chip");
-  for (const char* opt : {"--array", "--adc-bits", "--mode", "--clock-hz", "--model", "--process",
-                          "--mismatch-seed", "--ideal-clamps", "--gate-code", "--settle-cycles",
-                          "--settle-margin", "--chip-path", "--scale", "--plateau-search"})
-    if (cmd.count(opt)) throw InputError(std::string(opt) + ": goes with --backend chip");
+  reject_chip_options(cmd, {"--chip-path", "--scale"});
   if (!o.scen.empty()) return run_scen(o, cmd, mix);
   if (o.ks.size() != 1) throw InputError("--k: one weight only, except with --scen");
   if (o.goals.empty()) throw InputError("--goal: at least one goal is required");

@@ -161,12 +161,7 @@ int run_react(const ReactOptions& o, const CLI::App& cmd) {
   if (o.backend != "digital" && o.backend != "chip")
     throw InputError("--backend: '" + o.backend + "' is not one of digital|chip");
   const bool chip = o.backend == "chip";
-  if (!chip)
-    for (const char* opt :
-         {"--array", "--adc-bits", "--mode", "--clock-hz", "--model", "--process", "--mismatch-seed",
-          "--ideal-clamps", "--gate-code", "--settle-cycles", "--settle-margin", "--plateau-search",
-          "--chip-bc", "--chip-step-cycles", "--chip-window"})
-      if (cmd.count(opt)) throw InputError(std::string(opt) + ": goes with --backend chip");
+  if (!chip) reject_chip_options(cmd, {"--chip-bc", "--chip-step-cycles", "--chip-window"});
   if (chip && cmd.count("--iters-per-step"))
     throw InputError(
         "--iters-per-step: the chip's field re-settles in analog time; set --chip-step-cycles instead");

@@ -25,6 +25,7 @@ target_sources(hfgrid_core PRIVATE
 
 # multigrid
 target_sources(hfgrid_core PRIVATE
+  src/grid_lines.cpp
   src/multigrid_solver.cpp)
 
 # map formats and field I/O

@@ -40,6 +40,7 @@ class ChipReactField final : public ReactField {
     program(model);
     ++stats_->remodels;
     base_stale_ = true;
+    rebuild(model);  // the sensed cells are blocked now
   }
 
   void relax(const Grid& model, std::span<const double> p) override {
@@ -64,12 +65,7 @@ class ChipReactField final : public ReactField {
     return base_.direction(p, dir) == DirectionStatus::Ok;
   }
 
-  std::vector<double> cell_values(const Grid& model) override {
-    const std::vector<Wide> u = ChipFieldSource::codes_to_u(model, codes_, driver_.info().adc_bits);
-    std::vector<double> out(u.size());
-    for (std::size_t i = 0; i < u.size(); ++i) out[i] = u[i].to_double();
-    return out;
-  }
+  std::vector<double> cell_values(const Grid& /*model*/) override { return u_; }
 
   std::vector<double> frame_values(const Grid& model) override {
     if (since_change_ < target_cycles_) read_all(model);  // a frame shows the whole array now
@@ -137,10 +133,13 @@ class ChipReactField final : public ReactField {
     rebuild(model);
   }
 
+  /// The field of the codes read so far on `model`: the planner's field, and u per cell for
+  /// cell_values().
   void rebuild(const Grid& model) {
-    live_ =
-        PlanningField::from_values(model, ChipFieldSource::codes_to_u(model, codes_, driver_.info().adc_bits),
-                                   params_.obstacle == CellKind::NeumannObstacle);
+    std::vector<Wide> u = ChipFieldSource::codes_to_u(model, codes_, driver_.info().adc_bits);
+    u_.resize(u.size());
+    for (std::size_t i = 0; i < u.size(); ++i) u_[i] = u[i].to_double();
+    live_ = PlanningField::from_values(model, std::move(u), params_.obstacle == CellKind::NeumannObstacle);
   }
 
   /// Does the read-out field say something at p: every free corner of the interpolation cell is
@@ -170,6 +169,7 @@ class ChipReactField final : public ReactField {
   ReactChipStats* stats_;
   unsigned map_w_ = 0, map_h_ = 0;
   std::vector<std::uint32_t> codes_;  ///< last code read per map cell (x fastest)
+  std::vector<double> u_;             ///< u = 1 - phi of codes_ on the present model
   std::uint64_t target_cycles_ = 0;   ///< settle cycles the present model needs (the host's bound)
   std::uint64_t since_change_ = 0;    ///< settle cycles run since the last model change
   PlanningField live_, base_;

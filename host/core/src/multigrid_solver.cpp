@@ -2,6 +2,7 @@
 // CG, matrix-free on the structured grid. See multigrid_solver.h for the method and its sources.
 #include "hfgrid/core/multigrid_solver.h"
 
+#include "hfgrid/core/grid_lines.h"
 #include "hfgrid/core/parallel_for.h"
 
 #include <omp.h>
@@ -129,46 +130,22 @@ struct DoubleStencil {
 
 void init_geometry(Level& lv, int n, const std::array<Index, kMaxDims>& e,
                    const std::array<bool, kMaxDims>& per) {
+  GridLines g = GridLines::make(n, e, per);
   lv.n = n;
   lv.e = e;
   lv.per = per;
-  Index size = 1;
-  for (int a = 0; a < n; ++a) {
-    lv.s[uz(a)] = size;
-    size *= e[uz(a)];
-  }
-  lv.cells = size;
-  lv.e0 = e[0];
-  lv.lines = size / lv.e0;
+  lv.s = g.s;
+  lv.cells = g.cells;
+  lv.e0 = g.e0;
+  lv.lines = g.lines;
+  lv.line_plus = std::move(g.plus);
+  lv.line_minus = std::move(g.minus);
+  // colour 2: a line on the seam of an odd periodic axis, relaxed sequentially after both colours
   lv.line_colour.assign(uz(lv.lines), 0);
-  lv.line_plus.assign(uz(lv.lines * std::max(n - 1, 0)), kNone);
-  lv.line_minus = lv.line_plus;
   lv.seq_lines.clear();
   for (Index L = 0; L < lv.lines; ++L) {
-    Index parity = 0;
-    bool seq = false;
-    const Index base = L * lv.e0;
-    for (int a = 1; a < n; ++a) {
-      const Index ea = e[uz(a)], sa = lv.s[uz(a)];
-      const Index xa = lv.line_coord(L, a);
-      parity += xa;
-      if (per[uz(a)] && ea > 1 && ea % 2 == 1 && xa == ea - 1) seq = true;
-      Index plus = kNone, minus = kNone;
-      if (ea > 1) {
-        if (xa + 1 < ea)
-          plus = base + sa;
-        else if (per[uz(a)])
-          plus = base - (ea - 1) * sa;
-        if (xa >= 1)
-          minus = base - sa;
-        else if (per[uz(a)])
-          minus = base + (ea - 1) * sa;
-      }
-      lv.line_plus[uz(L * (n - 1) + a - 1)] = plus;
-      lv.line_minus[uz(L * (n - 1) + a - 1)] = minus;
-    }
-    lv.line_colour[uz(L)] = seq ? 2 : static_cast<std::uint8_t>(parity & 1);
-    if (seq) lv.seq_lines.push_back(L);
+    lv.line_colour[uz(L)] = g.odd_seam[uz(L)] ? 2 : g.parity[uz(L)];
+    if (g.odd_seam[uz(L)]) lv.seq_lines.push_back(L);
   }
 }
 
