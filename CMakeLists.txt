@@ -16,6 +16,7 @@ option(HFGRID_BUILD_BENCHMARKS "Build the Google Benchmark cases" ON)
 option(HFGRID_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 include(HfgridWarnings)
+include(HfgridTargets)
 include(GNUInstallDirs)
 
 if(HFGRID_SANITIZE)
@@ -34,13 +35,17 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SystemC REQUIRED IMPORTED_TARGET systemc)
 find_package(SUNDIALS 6.4 REQUIRED)
 
-# ---- components, bottom to top (see ../shared/STYLE.md) ----
+# ---- components, bottom to top (docs/architecture.md) ----
 add_subdirectory(host/core)
-add_subdirectory(distributed)
 add_subdirectory(rtl)
 add_subdirectory(emulator)
-add_subdirectory(host)
+add_subdirectory(host/planner)
+add_subdirectory(host/arm)
+add_subdirectory(host/react)
+add_subdirectory(host/chip)
 add_subdirectory(host/sweep)
+add_subdirectory(host/chip/emulated)
+add_subdirectory(host/distributed)
 add_subdirectory(host/app)
 
 if(HFGRID_BUILD_TESTS)

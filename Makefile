@@ -35,7 +35,7 @@ test: build
 bench: build
 	@bash scripts/bench.sh $(BUILD_DIR)
 
-# make accept: issue 3's acceptance run, every scenario of the four MovingAI street maps for
+# make accept: the planner's acceptance run (docs/planner.md), every scenario of the four MovingAI street maps for
 # k = 0, 0.5 and 1 (one field pair per scenario, the three weights planned on it). Results:
 # $(BUILD_DIR)/accept/<map>.json (per query) and $(BUILD_DIR)/accept/summary.txt; see docs/planner.md.
 ACCEPT_MAPS := Berlin_1_256 Boston_2_256 Denver_2_256 Milan_2_256

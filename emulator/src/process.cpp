@@ -39,7 +39,7 @@ ChannelModel parse_channel_model(const std::string& text, const std::string& wha
   throw InputError(what + ": unknown channel model '" + text + "' (expected linear|mosfet)");
 }
 
-const char* channel_model_name(ChannelModel model) {
+const char* to_string(ChannelModel model) {
   return model == ChannelModel::Linear ? "linear" : "mosfet";
 }
 

@@ -39,6 +39,7 @@ void add_emulate_command(CLI::App& app, std::function<int()>& run);
 void add_plan_command(CLI::App& app, std::function<int()>& run);
 void add_arm_command(CLI::App& app, std::function<int()>& run);
 void add_react_command(CLI::App& app, std::function<int()>& run);
+void add_cosim_command(CLI::App& app, std::function<int()>& run);
 void add_sweep_command(CLI::App& app, std::function<int()>& run);
 
 }  // namespace hfgrid::cli

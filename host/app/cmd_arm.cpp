@@ -9,9 +9,9 @@
 #include "hfgrid/core/map_io.h"
 #include "hfgrid/core/npy.h"
 #include "hfgrid/core/png_image.h"
-#include "hfgrid/host/arm_cspace.h"
-#include "hfgrid/host/arm_plan.h"
-#include "hfgrid/host/arm_render.h"
+#include "hfgrid/arm/cspace.h"
+#include "hfgrid/arm/plan.h"
+#include "hfgrid/arm/render.h"
 
 namespace hfgrid::cli {
 

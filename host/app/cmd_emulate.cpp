@@ -110,7 +110,7 @@ int run_emulate(const EmulateOptions& o, const CLI::App& cmd) {
   const EmulatorStats st = emu.stats();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
-  note(std::string("emulate: ") + channel_model_name(p.model) + " model, process " + p.process.name + ", " +
+  note(std::string("emulate: ") + to_string(p.model) + " model, process " + p.process.name + ", " +
        std::to_string(emu.network().states()) + " state nodes, " + emu.linear_solver_name() + ", " +
        (r.settled ? "settled to " + std::to_string(o.settle_tol) +
                         " V at t = " + std::to_string(r.settling_time_s) + " s"
@@ -137,7 +137,7 @@ int run_emulate(const EmulateOptions& o, const CLI::App& cmd) {
                 {"nodes", grid.size()},
                 {"state_nodes", emu.network().states()},
                 {"max_error_v", r.max_error_volt},
-                {"model", channel_model_name(p.model)},
+                {"model", to_string(p.model)},
                 {"process", p.process.name},
                 {"linear_solver", emu.linear_solver_name()},
                 {"dc_s", st.dc_s},

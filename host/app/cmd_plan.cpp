@@ -1,18 +1,19 @@
-// hfgrid plan: harmonic-function paths on a map (Connolly & Grupen 1993, §3), on the planner of
-// host/ (wide-exponent fields, streamlines, completeness by region labels). docs/planner.md.
+// hfgrid plan: harmonic-function paths on a map (Connolly & Grupen 1993, §3): plan_paths
+// (hfgrid/planner/plan_request.h), run_scenarios (scenario_runner.h), and through the emulated
+// chip plan_on_chip / run_chip_scenarios (hfgrid/chip/plan.h, scenarios.h). docs/planner.md.
 #include <chrono>
-#include <cmath>
-#include <fstream>
 
-#include "chip_session.h"
+#include "cli_chip.h"
 #include "cli_common.h"
+#include "hfgrid/chip/array_map.h"
+#include "hfgrid/chip/plan.h"
+#include "hfgrid/chip/scenarios.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/map_io.h"
-#include "hfgrid/core/png_image.h"
-#include "hfgrid/host/chip_map.h"
-#include "hfgrid/host/chip_scenarios.h"
-#include "hfgrid/host/planner.h"
-#include "hfgrid/host/scenario_runner.h"
+#include "hfgrid/planner/path_check.h"
+#include "hfgrid/planner/plan_picture.h"
+#include "hfgrid/planner/plan_request.h"
+#include "hfgrid/planner/scenario_runner.h"
 
 namespace hfgrid::cli {
 
@@ -30,47 +31,10 @@ struct PlanOptions {
   bool validity = false;
   bool verify = false;
   std::string backend = "digital";  ///< digital | chip (the emulated chip through the host driver)
-  ChipOptions chip;
+  EmulatedChipOptions chip;
   std::string chip_path = "streamline";
   Index scale = 1;
 };
-
-// --verify: every segment of a 2-D path against every blocked cell (and the ghost ring) near it
-// by the separating-axis test (Ericson, "Real-Time Collision Detection", §5.3.3), written
-// independently of the planner's own segment check. Touching a cell's boundary does not count.
-bool segment_meets_open_square(double ax, double ay, double bx, double by, double cx, double cy) {
-  const double mx = 0.5 * (ax + bx) - cx, my = 0.5 * (ay + by) - cy;
-  const double hx = 0.5 * (bx - ax), hy = 0.5 * (by - ay);
-  if (std::abs(mx) >= 0.5 + std::abs(hx) || std::abs(my) >= 0.5 + std::abs(hy)) return false;
-  return std::abs(mx * hy - my * hx) < 0.5 * (std::abs(hx) + std::abs(hy));
-}
-
-Index blocked_crossings(const Grid& g, const Streamline& path) {
-  const auto& s = g.shape();
-  if (s.dims() != 2) throw InputError("--verify: 2-D maps only");
-  Index crossings = 0;
-  for (Index i = 0; i + 1 < path.size(); ++i) {
-    const double ax = path.point(i)[0], ay = path.point(i)[1];
-    double bx = path.point(i + 1)[0], by = path.point(i + 1)[1];
-    if (s.periodic(0)) bx = ax + std::remainder(bx - ax, static_cast<double>(s.extent(0)));
-    if (s.periodic(1)) by = ay + std::remainder(by - ay, static_cast<double>(s.extent(1)));
-    bool hit = false;
-    for (auto y = static_cast<Index>(std::floor(std::min(ay, by))) - 1;
-         y <= static_cast<Index>(std::ceil(std::max(ay, by))) + 1 && !hit; ++y)
-      for (auto x = static_cast<Index>(std::floor(std::min(ax, bx))) - 1;
-           x <= static_cast<Index>(std::ceil(std::max(ax, bx))) + 1 && !hit; ++x) {
-        Index cx = x, cy = y;
-        if (s.periodic(0)) cx = ((x % s.extent(0)) + s.extent(0)) % s.extent(0);
-        if (s.periodic(1)) cy = ((y % s.extent(1)) + s.extent(1)) % s.extent(1);
-        const bool outside = cx < 0 || cy < 0 || cx >= s.extent(0) || cy >= s.extent(1);
-        const bool blocked = outside || is_blocked(g.at(std::vector<Index>{cx, cy}));
-        hit = blocked &&
-              segment_meets_open_square(ax, ay, bx, by, static_cast<double>(x), static_cast<double>(y));
-      }
-    crossings += hit;
-  }
-  return crossings;
-}
 
 nlohmann::json path_json(const Streamline& s) {
   nlohmann::json pts = nlohmann::json::array();
@@ -86,55 +50,6 @@ nlohmann::json query_json(const PlanResult& r, double field_s) {
   return {{"reachable", r.reachable}, {"reached", r.reached},      {"reason", r.reason},
           {"escapes", r.escapes},     {"path", path_json(r.path)}, {"length", r.path.length_cells},
           {"field_s", field_s},       {"query_s", r.query_s}};
-}
-
-std::vector<Coord> read_starts(const std::string& path, int dims) {
-  std::ifstream in(path);
-  if (!in) throw InputError(where(path, 0, "cannot open the starts file"));
-  std::vector<Coord> out;
-  std::string line;
-  long no = 0;
-  while (std::getline(in, line)) {
-    ++no;
-    const auto b = line.find_first_not_of(" \t\r");
-    if (b == std::string::npos || line[b] == '#') continue;
-    const auto e = line.find_last_not_of(" \t\r");
-    const std::string text = line.substr(b, e - b + 1);
-    Coord c;
-    try {
-      c = parse_coord(text, "start");
-    } catch (const InputError& err) {
-      throw InputError(where(path, no, err.what()));
-    }
-    if (static_cast<int>(c.size()) != dims)
-      throw InputError(where(path, no,
-                             "start " + text + " has " + std::to_string(c.size()) +
-                                 " coordinates, the map has " + std::to_string(dims) + " axes"));
-    out.push_back(std::move(c));
-  }
-  if (out.empty()) throw InputError(where(path, 0, "no start in the file"));
-  return out;
-}
-
-Polyline polyline(const Streamline& s) {
-  Polyline p;
-  for (Index i = 0; i < s.size(); ++i) p.push_back({s.point(i)[0], s.dims > 1 ? s.point(i)[1] : 0.0});
-  return p;
-}
-
-// The field as log10(1 - phi) (finite wherever a goal is reachable) with the paths over it.
-void write_plan_png(const std::string& path, const Planner& pl, const std::vector<Polyline>& paths,
-                    const std::vector<Index>& slice) {
-  std::vector<double> lg = pl.field().log_values();
-  for (double& v : lg) v /= std::log(10.0);
-  FieldPngOptions po;
-  po.scale = FieldScale::Linear;
-  po.paths = paths;
-  const Index longest =
-      *std::max_element(pl.grid().shape().extents().begin(), pl.grid().shape().extents().end());
-  po.view.scale = static_cast<int>(std::clamp<Index>(1024 / std::max<Index>(longest, 1), 1, 16));
-  po.view.slice = slice;
-  write_field_png(path, pl.grid(), lg, po);
 }
 
 int run_scen(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
@@ -172,7 +87,7 @@ int run_scen(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
       if (o.verify) results.back()["blocked_crossings"] = crossings;
     }
     failed |= run.failures > 0 || crossing_paths > 0;
-    note("plan --scen " + o.scen + " (" + std::string(boundary_mix_name(mix)) +
+    note("plan --scen " + o.scen + " (" + std::string(to_string(mix)) +
          ", k = " + std::to_string(run.k) + "): " + std::to_string(run.reached) + "/" +
          std::to_string(run.results.size()) + " reached, " + std::to_string(run.failures) +
          " failures, mean length ratio " + std::to_string(run.mean_length_ratio) + ", escapes " +
@@ -181,7 +96,7 @@ int run_scen(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
                    {"reached", run.reached},
                    {"failures", run.failures},
                    {"mean_length_ratio", run.mean_length_ratio},
-                   {"bc", boundary_mix_name(mix)},
+                   {"bc", to_string(mix)},
                    {"k", run.k},
                    {"escapes", run.escapes},
                    {"paths_crossing_blocked", o.verify ? nlohmann::json(crossing_paths) : nlohmann::json()},
@@ -202,7 +117,7 @@ int run_scen(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
     pl.set_boundary(mix, runs.front().k);
     pl.compute_field();
     std::vector<Polyline> paths;
-    for (const auto& r : runs.front().results) paths.push_back(polyline(r.path));
+    for (const auto& r : runs.front().results) paths.push_back(to_polyline(r.path));
     write_plan_png(o.png, pl, paths, {});
   }
   if (o.json) print_json(out.size() == 1 ? out[0] : out);
@@ -240,7 +155,7 @@ nlohmann::json chip_run_json(const ChipScenarioRun& run, const ChipScenarioRepor
           {"saturated", run.saturated},
           {"failure_reasons", reasons},
           {"escapes", run.escapes},
-          {"bc", boundary_mix_name(mix)},
+          {"bc", to_string(mix)},
           {"k", run.k},
           {"settles", rep.settles},
           {"mean_settle_cycles",
@@ -271,7 +186,7 @@ int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
     for (std::size_t i : sample_scenarios(all.size(), cmd.count("--sample") ? o.sample : all.size(), o.seed))
       chosen.push_back(all[i]);
     // check sizes before opening the chip
-    const Grid coarse = downscale_blocked_any(fine, o.scale);
+    const Grid coarse = downscale_any_blocked(fine, o.scale);
     check_fits_array(coarse, o.chip.array, o.chip.array, "--map " + o.map.path);
     ChipSession s(o.chip);
     const ChipScenarioReport rep =
@@ -280,13 +195,13 @@ int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
     bool failed = false;
     for (const auto& run : rep.runs) {
       failed |= run.field_guided < run.planned;
-      note("plan --backend chip --scen " + o.scen + " (" + std::string(boundary_mix_name(mix)) +
-           ", k = " + std::to_string(run.k) + ", " + chip_path_mode_name(mode) + "): " +
+      note("plan --backend chip --scen " + o.scen + " (" + std::string(to_string(mix)) +
+           ", k = " + std::to_string(run.k) + ", " + to_string(mode) + "): " +
            std::to_string(run.field_guided) + "/" + std::to_string(run.planned) + " reached by the field (" +
            std::to_string(run.reached) + " reached), " + std::to_string(rep.not_scalable) + " of " +
            std::to_string(rep.scenarios) + " not scalable, escapes " + std::to_string(run.escapes));
       out.push_back(chip_run_json(run, rep, mix));
-      out.back()["chip_path"] = chip_path_mode_name(mode);
+      out.back()["chip_path"] = to_string(mode);
       out.back()["adc_bits"] = s.driver().info().adc_bits;
       out.back()["model"] = o.chip.model;
       out.back()["cycles"] = s.chip_cycles();
@@ -297,88 +212,44 @@ int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
   }
   if (o.ks.size() != 1) throw InputError("--k: one weight only, except with --scen");
   if (o.goals.empty()) throw InputError("--goal: at least one goal is required");
-  const Grid map = downscale_blocked_any(fine, o.scale);
-  check_fits_array(map, o.chip.array, o.chip.array, "--map " + o.map.path);
-  Planner pl;
-  pl.set_grid(map);
-  std::vector<Coord> goals;
-  for (const auto& g : o.goals) goals.push_back(downscale_coord(parse_coord(g, "--goal"), o.scale));
-  for (const auto& w : pl.set_goals(goals)) note("warning: " + w);
-  pl.set_boundary(mix, o.ks.front());
-  std::vector<Coord> starts = o.start.empty() ? read_starts(o.starts, pl.grid().dims())
-                                              : std::vector<Coord>{parse_coord(o.start, "--start")};
-  for (auto& st : starts) {
-    if (static_cast<int>(st.size()) != pl.grid().dims())
-      throw InputError("--start " + format_coord(st) + ": has " + std::to_string(st.size()) +
-                       " coordinates, the grid has " + std::to_string(pl.grid().dims()) + " axes");
-    if (!fine.shape().contains(st))
-      throw InputError("--start " + format_coord(st) + ": outside the grid " + fine.shape().to_string());
-    st = downscale_coord(st, o.scale);
-    if (is_blocked(pl.grid().at(st)))
-      throw InputError("--start: scaled start " + format_coord(st) + " is in an obstacle of the " +
-                       (o.scale > 1 ? "downscaled " : "") + "map");
-  }
+  check_fits_array(downscale_any_blocked(fine, o.scale), o.chip.array, o.chip.array, "--map " + o.map.path);
+  ChipPlanRequest req;
+  req.map = fine;
+  req.scale = o.scale;
+  for (const auto& g : o.goals) req.goals.push_back(parse_coord(g, "--goal"));
+  req.starts = o.start.empty() ? read_starts(o.starts, fine.dims())
+                               : std::vector<Coord>{parse_coord(o.start, "--start")};
+  req.mix = mix;
+  req.k = o.ks.front();
+  req.mode = mode;
+  req.validity = o.validity;
+  ChipPlanSetup setup = prepare_chip_plan(std::move(req));
+  for (const auto& w : setup.warnings) note("warning: " + w);
   ChipSession s(o.chip);
-  const unsigned bits = s.driver().info().adc_bits;
-  std::vector<PlanResult> results;
-  std::vector<char> saturated;
-  double field_s = 0.0;
-  const auto tf = std::chrono::steady_clock::now();
-  if (mode == ChipPathMode::Streamline) {
-    pl.set_field(s.source().field(pl.grid(), mix, o.ks.front()));
-    field_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
-    const auto& rd = s.source().readouts();
-    for (const auto& st : starts) {
-      results.push_back(pl.plan(st));
-      const Index c = pl.grid().shape().index(st);
-      const Index limit = s.source().params().plateau_search_cells;
-      saturated.push_back(start_plateau_cells(pl.grid(), rd, mix, o.ks.front(), c, bits, limit) > limit);
-    }
-  } else {
-    const ChipReadout rd = s.source().settle_and_read(
-        pl.grid(), mix == BoundaryMix::Neumann ? CellKind::NeumannObstacle : CellKind::DirichletObstacle);
-    field_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
-    for (const auto& st : starts) {
-      const auto q0 = std::chrono::steady_clock::now();
-      const ChipDescentPath p = s.source().follow_descent(pl.grid(), rd, st);
-      PlanResult r;
-      r.reachable = pl.reachable(pl.grid().shape().index(st));
-      r.reached = p.reached;
-      r.reason = p.reason;
-      r.escapes = p.escapes;
-      r.path = p.as_streamline(pl.grid().shape());
-      r.query_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - q0).count();
-      results.push_back(std::move(r));
-      saturated.push_back(p.saturated);
-    }
-  }
-  bool failed = false;
+  const ChipPlanResponse res = plan_on_chip(s.source(), setup);
   nlohmann::json arr = nlohmann::json::array();
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    const auto& r = results[i];
-    const bool guided = r.reached && !saturated[i];
-    failed |= r.reachable && !guided;
-    note("start " + format_coord(starts[i]) + ": " +
-         (saturated[i] ? "1 - phi below one LSB at the start; " : "") + r.reason +
+  for (std::size_t i = 0; i < res.queries.size(); ++i) {
+    const ChipPlanQuery& q = res.queries[i];
+    const PlanResult& r = q.result;
+    note("start " + format_coord(setup.scaled_starts[i]) + ": " +
+         (q.saturated ? "1 - phi below one LSB at the start; " : "") + r.reason +
          (r.reached ? ", length " + std::to_string(r.path.length_cells) : "") +
          (r.escapes ? ", escapes " + std::to_string(r.escapes) : ""));
-    arr.push_back(query_json(r, field_s));
-    arr.back()["field_guided"] = guided;
-    arr.back()["saturated"] = static_cast<bool>(saturated[i]);
+    arr.push_back(query_json(r, res.field_s));
+    arr.back()["field_guided"] = q.field_guided;
+    arr.back()["saturated"] = q.saturated;
   }
   nlohmann::json out = o.start.empty() ? arr : arr[0];
   if (!o.start.empty()) {
     out["backend"] = "chip";
-    out["chip_path"] = chip_path_mode_name(mode);
-    out["adc_bits"] = bits;
-    out["scaled_start"] = starts.front();
+    out["chip_path"] = to_string(mode);
+    out["adc_bits"] = s.driver().info().adc_bits;
+    out["scaled_start"] = setup.scaled_starts.front();
     out["cycles"] = s.chip_cycles();
-    nlohmann::json st = nlohmann::json::array();
-    for (const auto& rd : s.source().readouts()) st.push_back(rd.settle_cycles);
-    out["settle_cycles"] = st;
+    out["settle_cycles"] = res.settle_cycles;
   }
-  if (o.validity && mode == ChipPathMode::Streamline) {
-    const ValidityReport v = pl.validity();
+  if (res.validity) {
+    const ValidityReport& v = *res.validity;
     note("validity: " + std::to_string(v.percent) + "% of " + std::to_string(v.reachable_cells) +
          " reachable free cells");
     if (!o.start.empty()) {
@@ -388,11 +259,11 @@ int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
   }
   if (!o.png.empty()) {
     std::vector<Polyline> paths;
-    for (const auto& r : results) paths.push_back(polyline(r.path));
-    write_plan_png(o.png, pl, paths, {});
+    for (const auto& q : res.queries) paths.push_back(to_polyline(q.result.path));
+    write_plan_png(o.png, setup.planner, paths, {});
   }
   if (o.json) print_json(out);
-  return failed ? kFailed : kOk;
+  return res.any_failed() ? kFailed : kOk;
 }
 
 int run_plan(const PlanOptions& o, const CLI::App& cmd) {
@@ -411,45 +282,29 @@ int run_plan(const PlanOptions& o, const CLI::App& cmd) {
   if (o.ks.size() != 1) throw InputError("--k: one weight only, except with --scen");
   if (o.goals.empty()) throw InputError("--goal: at least one goal is required");
 
-  Planner pl;
-  pl.set_grid(load_grid(o.map));
-  std::vector<Coord> goals;
-  for (const auto& g : o.goals) goals.push_back(parse_coord(g, "--goal"));
-  for (const auto& w : pl.set_goals(goals)) note("warning: " + w);
-  pl.set_boundary(mix, o.ks.front());
-  std::vector<Coord> starts = o.start.empty() ? read_starts(o.starts, pl.grid().dims())
-                                              : std::vector<Coord>{parse_coord(o.start, "--start")};
-  // check every start before the (possibly long) field computation
-  for (const auto& s : starts) {
-    if (static_cast<int>(s.size()) != pl.grid().dims())
-      throw InputError("--start " + format_coord(s) + ": has " + std::to_string(s.size()) +
-                       " coordinates, the grid has " + std::to_string(pl.grid().dims()) + " axes");
-    if (!pl.grid().shape().contains(s))
-      throw InputError("--start " + format_coord(s) + ": outside the grid " + pl.grid().shape().to_string());
-  }
-  double field_s = 0.0;
-  if (!o.field.empty()) {
-    pl.load_field(o.field);
-    field_s = pl.field_stats().seconds;
-  } else {
-    field_s = pl.compute_field().seconds;
-  }
-  note("field: " + std::to_string(field_s) + " s (" + std::string(boundary_mix_name(mix)) + ")");
-  std::vector<PlanResult> results;
-  for (const auto& s : starts) results.push_back(pl.plan(s));
-  bool failed = false;
+  PlanRequest req;
+  req.grid = load_grid(o.map);
+  for (const auto& g : o.goals) req.goals.push_back(parse_coord(g, "--goal"));
+  req.starts = o.start.empty() ? read_starts(o.starts, req.grid.dims())
+                               : std::vector<Coord>{parse_coord(o.start, "--start")};
+  req.mix = mix;
+  req.k = o.ks.front();
+  req.field_path = o.field;
+  req.validity = o.validity;
+  const PlanResponse res = plan_paths(req);
+  for (const auto& w : res.warnings) note("warning: " + w);
+  note("field: " + std::to_string(res.field_s) + " s (" + std::string(to_string(mix)) + ")");
   nlohmann::json arr = nlohmann::json::array();
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    const auto& r = results[i];
-    failed |= r.reachable && !r.reached;
-    note("start " + format_coord(starts[i]) + ": " + r.reason +
+  for (std::size_t i = 0; i < res.results.size(); ++i) {
+    const auto& r = res.results[i];
+    note("start " + format_coord(req.starts[i]) + ": " + r.reason +
          (r.reached ? ", length " + std::to_string(r.path.length_cells) : "") +
          (r.escapes ? ", escapes " + std::to_string(r.escapes) : ""));
-    arr.push_back(query_json(r, field_s));
+    arr.push_back(query_json(r, res.field_s));
   }
   nlohmann::json out = o.start.empty() ? arr : arr[0];
-  if (o.validity) {
-    const ValidityReport v = pl.validity();
+  if (res.validity) {
+    const ValidityReport& v = *res.validity;
     note("validity: " + std::to_string(v.percent) + "% of " + std::to_string(v.reachable_cells) +
          " reachable free cells");
     if (!o.start.empty()) {
@@ -460,13 +315,13 @@ int run_plan(const PlanOptions& o, const CLI::App& cmd) {
   }
   if (!o.png.empty()) {
     std::vector<Polyline> paths;
-    for (const auto& r : results) paths.push_back(polyline(r.path));
+    for (const auto& r : res.results) paths.push_back(to_polyline(r.path));
     std::vector<Index> slice;
-    for (std::size_t a = 2; a < starts.front().size(); ++a) slice.push_back(starts.front()[a]);
-    write_plan_png(o.png, pl, paths, slice);
+    for (std::size_t a = 2; a < req.starts.front().size(); ++a) slice.push_back(req.starts.front()[a]);
+    write_plan_png(o.png, res.planner, paths, slice);
   }
   if (o.json) print_json(out);
-  return failed ? kFailed : kOk;
+  return res.any_failed() ? kFailed : kOk;
 }
 
 }  // namespace

@@ -3,15 +3,15 @@
 #include <cmath>
 #include <memory>
 
-#include "chip_session.h"
+#include "cli_chip.h"
 #include "cli_common.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/npy.h"
-#include "hfgrid/host/chip_map.h"
-#include "hfgrid/host/react_chip.h"
-#include "hfgrid/host/react_render.h"
-#include "hfgrid/host/react_scenarios.h"
-#include "hfgrid/host/react_sim.h"
+#include "hfgrid/chip/array_map.h"
+#include "hfgrid/chip/react_field.h"
+#include "hfgrid/react/render.h"
+#include "hfgrid/react/scenarios.h"
+#include "hfgrid/react/simulation.h"
 
 namespace hfgrid::cli {
 
@@ -24,7 +24,7 @@ struct ReactOptions {
   std::string backend = "digital";
   std::string controller = "admittance";
   ReactParams params;
-  ChipOptions chip;
+  EmulatedChipOptions chip;
   std::string chip_bc = "dirichlet";
   std::uint64_t chip_step_cycles = 0;
   Index chip_window = 2;
@@ -111,50 +111,38 @@ int run_family(const ReactOptions& o, ReactParams p, const ReactChipParams& cp) 
     session = std::make_unique<ChipSession>(o.chip);
     p.field = chip_react_field(session->source(), cp, &st);
   }
+  const ReactFamilyResult fam = run_react_family(first, count, o.random_size, p, [](const ReactFamilyEpisode& e) {
+    note("react --random seed " + std::to_string(e.seed) + ": " + e.result.reason);
+  });
   nlohmann::json episodes = nlohmann::json::array();
-  long reached = 0, entered = 0, worst_stall = 0, worst_contact = 0, fallback = 0, steps = 0;
-  double wall = 0.0;
-  for (long i = 0; i < count; ++i) {
-    const std::uint64_t seed = first + static_cast<std::uint64_t>(i);
-    const ReactScenario sc = react_random_scenario(seed, o.random_size);
-    const ReactResult r = simulate_react(sc.truth, sc.known, sc.start, sc.goal, p,
-                                         "random scenario " + std::to_string(seed) + " (true)",
-                                         "random scenario " + std::to_string(seed) + " (known)");
-    reached += r.reached;
-    entered += r.entered_obstacle;
-    worst_stall = std::max(worst_stall, r.worst_stall_steps);
-    worst_contact = std::max(worst_contact, r.worst_contact_run);
-    fallback += r.fallback_directions;
-    steps += r.steps;
-    wall += r.wall_s;
-    note("react --random seed " + std::to_string(seed) + ": " + r.reason);
-    nlohmann::json e = episode_json(r, sc.known);
-    e["seed"] = seed;
-    e["start"] = sc.start;
-    e["goal"] = sc.goal;
-    episodes.push_back(std::move(e));
+  for (const ReactFamilyEpisode& e : fam.episodes) {
+    nlohmann::json j = episode_json(e.result, e.scenario.known);
+    j["seed"] = e.seed;
+    j["start"] = e.scenario.start;
+    j["goal"] = e.scenario.goal;
+    episodes.push_back(std::move(j));
   }
   note("react --random " + o.random + " (" + std::to_string(o.random_size) + "x" +
-       std::to_string(o.random_size) + ", " + o.backend + "): " + std::to_string(reached) + "/" +
-       std::to_string(count) + " reached, " + std::to_string(entered) +
-       " entered a true obstacle, worst stall " + std::to_string(worst_stall) + " steps, " +
-       std::to_string(fallback) + " of " + std::to_string(steps) + " directions from the wide field" +
+       std::to_string(o.random_size) + ", " + o.backend + "): " + std::to_string(fam.reached) + "/" +
+       std::to_string(count) + " reached, " + std::to_string(fam.entered_obstacle) +
+       " entered a true obstacle, worst stall " + std::to_string(fam.worst_stall_steps) + " steps, " +
+       std::to_string(fam.fallback_directions) + " of " + std::to_string(fam.steps) +
+       " directions from the wide field" +
        (chip ? "; chip: " + chip_note(st, *session) : std::string()));
   if (o.json)
     print_json({{"backend", o.backend},
                 {"runs", count},
                 {"size", o.random_size},
-                {"reached", reached},
-                {"entered_obstacle", entered},
-                {"worst_stall_steps", worst_stall},
-                {"worst_contact_run", worst_contact},
-                {"fallback_directions", fallback},
-                {"steps", steps},
+                {"reached", fam.reached},
+                {"entered_obstacle", fam.entered_obstacle},
+                {"worst_stall_steps", fam.worst_stall_steps},
+                {"worst_contact_run", fam.worst_contact_run},
+                {"fallback_directions", fam.fallback_directions},
+                {"steps", fam.steps},
                 {"episodes", episodes},
                 {"chip", chip ? chip_summary(o, st, *session) : nlohmann::json(nullptr)},
-                {"wall_s", wall}});
-  // every family scenario is reachable in its true world (react_random_scenario checks by BFS)
-  return reached == count && entered == 0 ? kOk : kFailed;
+                {"wall_s", fam.wall_s}});
+  return fam.ok() ? kOk : kFailed;
 }
 
 int run_react(const ReactOptions& o, const CLI::App& cmd) {

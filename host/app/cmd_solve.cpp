@@ -11,16 +11,16 @@
 #include "hfgrid/distributed/distributed_field.h"
 #include "hfgrid/distributed/mpi_session.h"
 #include "hfgrid/distributed/parallel_npy.h"
-#include "hfgrid/host/planning_field.h"
+#include "hfgrid/planner/planning_field.h"
 
 namespace hfgrid::cli {
 
 namespace {
 
-// The JSON object of `hfgrid solve --json` (issue 2's keys; the MPI path adds its own).
+// The JSON object of `hfgrid solve --json` (its keys are part of the CLI's contract; the MPI path adds its own).
 nlohmann::json solve_json(const SolveReport& rep, BoundaryMix mix, Index cells, Index free_cells) {
   return {{"method", rep.method},
-          {"bc", boundary_mix_name(mix)},
+          {"bc", to_string(mix)},
           {"converged", static_cast<bool>(rep)},
           {"status", to_string(rep.status)},
           {"reason", rep.reason},
@@ -61,7 +61,7 @@ int run_solve(const SolveOptions& o, const CLI::App& cmd) {
 
   const FieldResult res = compute_field(grid, mix, o.k, method, o.params);
   const auto& rep = res.report;
-  note(std::string(method_name(method)) + ": " + rep.reason + ", relative residual " +
+  note(std::string(to_string(method)) + ": " + rep.reason + ", relative residual " +
        std::to_string(rep.residual) + ", " + std::to_string(rep.seconds) + " s");
   if (!o.out.empty()) write_npy_field(o.out, res.field.shape, res.field.phi_values());
   if (!o.out_log.empty()) {

@@ -1,16 +1,17 @@
-// hfgrid sweep: settling-time and resolution sweeps of the emulated analog array (issue 9).
+// hfgrid sweep: settling-time and resolution sweeps of the emulated analog array (docs/sweeps.md).
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <thread>
 
 #include "cli_common.h"
+#include "hfgrid/chip/sweep_on_chip.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/sweep/sweep_config.h"
 #include "hfgrid/sweep/sweep_driver.h"
 #include "hfgrid/sweep/sweep_plots.h"
-#include "sweep_cosim.h"
 
 namespace hfgrid::cli {
 
@@ -23,7 +24,7 @@ struct SweepOptions {
   bool plots_only = false, dry_run = false;
 };
 
-// The child's side of an adc = cosim run (sweep_cosim.h): one chip in this process, the result
+// The child's side of an adc = cosim run (hfgrid/chip/sweep_on_chip.h): one chip in this process, the result
 // as one line on stdout. A chip failure is printed (stderr) and exits 1; the parent makes it the
 // row's "error: ..." status.
 int run_one_on_chip(const sweep::SweepConfig& cfg, const std::string& key) {
@@ -32,12 +33,12 @@ int run_one_on_chip(const sweep::SweepConfig& cfg, const std::string& key) {
     if (r.adc != sweep::AdcPath::Cosim) throw InputError("--cosim-run " + key + ": not an adc = cosim run");
     sweep::RunResult res;
     try {
-      res = run_sweep_on_chip(r, cfg.settings);
+      res = sweep::run_on_chip(r, cfg.settings);
     } catch (const std::exception& e) {
       note(std::string("cosim run failed: ") + e.what());
       return kFailed;
     }
-    std::fputs(cosim_result_line(res).c_str(), stdout);
+    std::fputs(sweep::cosim_result_line(res).c_str(), stdout);
     std::fflush(stdout);
     return kOk;
   }
@@ -71,9 +72,16 @@ int run_sweep_cmd(const SweepOptions& o) {
     // sized like a worker's.
     const int omp_threads =
         std::max(1, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) / d.jobs);
-    d.cosim_run = [config = o.config, omp_threads](const RunSpec& r, const SweepSettings& st) {
-      return run_cosim_child(config, r, st, omp_threads);
-    };
+    // HFGRID_SWEEP_CHILD: another hfgrid to run the children with (and the tests' way to make
+    // one fail); default this executable.
+    CosimChild child;
+    const char* env_child = std::getenv("HFGRID_SWEEP_CHILD");
+    std::error_code ec;
+    child.executable = env_child && *env_child ? std::string(env_child)
+                                               : std::filesystem::read_symlink("/proc/self/exe", ec).string();
+    child.config_path = o.config;
+    child.omp_threads = omp_threads;
+    d.cosim_run = [child](const RunSpec& r, const SweepSettings& st) { return run_cosim_child(child, r, st); };
     const DriverSummary s = run_sweep(cfg, d);
     note("sweep: " + out + ": " + std::to_string(s.ran) + " runs done now, " + std::to_string(s.skipped) +
          " already present, " + std::to_string(s.not_settled) + " not settled by t_max_s, " +
@@ -117,7 +125,7 @@ void add_sweep_command(CLI::App& app, std::function<int()>& run) {
   cmd->add_flag("--plots-only", o->plots_only,
                 "Do not run: only draw the plots (--plots DIR) from the existing --out CSV");
   cmd->add_flag("--dry-run", o->dry_run, "Validate and list the runs (run key and parameters), run nothing");
-  // The child process of an adc = cosim run (sweep_cosim.h); not for users, hence no group.
+  // The child process of an adc = cosim run (hfgrid/chip/sweep_on_chip.h); not for users, hence no group.
   cmd->add_option("--cosim-run", o->cosim_run, "Run the adc = cosim run with this key here")->group("");
   cmd->callback([o, &run] { run = [o] { return run_sweep_cmd(*o); }; });
 }

@@ -4,10 +4,6 @@
 #include "cli_common.h"
 #include "hfgrid/core/error.h"
 
-namespace hfgrid::cli {
-void add_cosim_command(CLI::App& app, std::function<int()>& run);  // cmd_cosim.cpp (issue 7)
-}
-
 int main(int argc, char** argv) {
   using namespace hfgrid;
   CLI::App app{

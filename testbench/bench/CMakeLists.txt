@@ -2,13 +2,20 @@
 # PFMG-preconditioned CG side by side; docs/performance.md holds the measured table.
 find_package(HYPRE REQUIRED)
 
-add_executable(hfgrid_bench_solvers bench_solvers.cpp)
-hfgrid_target_warnings(hfgrid_bench_solvers)
-target_link_libraries(hfgrid_bench_solvers PRIVATE hfgrid::core SuiteSparse::CHOLMOD HYPRE::HYPRE benchmark::benchmark)
+hfgrid_add_benchmark(hfgrid_bench_solvers SOURCES bench_solvers.cpp LIBS hfgrid::core SuiteSparse::CHOLMOD HYPRE::HYPRE)
 
-# The other components' benchmark binaries (hfgrid_bench_<part>), one file each.
-foreach(part planner emulator arm cosim)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}_bench.cmake)
-    include(${CMAKE_CURRENT_SOURCE_DIR}/${part}_bench.cmake)
-  endif()
-endforeach()
+# hfgrid_bench_planner: the planner's wide-exponent field and path queries, side by side with a
+# log-space Gauss-Seidel peer (Wray, Ruiken, Grupen & Zilberstein, IROS 2016); docs/planner.md
+# holds the measured table.
+hfgrid_add_benchmark(hfgrid_bench_planner SOURCES planner_bench.cpp LIBS hfgrid::planner)
+# hfgrid_bench_emulator: the analog emulator side by side with ngspice on the same exported
+# netlist, and a 1024^2 array settled on the Krylov path.
+hfgrid_add_benchmark(hfgrid_bench_emulator SOURCES emulator_bench.cpp LIBS hfgrid::emulator hfgrid::core)
+# hfgrid_bench_arm: conservative arm C-space construction (2-link 256^2, 3-link 128^3);
+# docs/paper-figures.md holds the numbers.
+hfgrid_add_benchmark(hfgrid_bench_arm SOURCES arm_bench.cpp LIBS hfgrid::arm)
+# hfgrid_bench_cosim: PCLK cycles simulated per second during burst readout of a settled 64x64
+# array in time-stepped mode (docs/cosim.md).
+hfgrid_add_benchmark(hfgrid_bench_cosim SOURCES cosim_bench.cpp ${PROJECT_SOURCE_DIR}/testbench/cosim/chip_ops.cpp
+  LIBS hfgrid::cosim hfgrid::core)
+target_include_directories(hfgrid_bench_cosim PRIVATE ${PROJECT_SOURCE_DIR}/testbench/cosim)

@@ -1,8 +1,8 @@
-// hfgrid_bench_arm: conservative C-space construction for arms (issue 4 targets: a 2-link
+// hfgrid_bench_arm: conservative C-space construction for arms (targets: a 2-link
 // 256^2 C-space in under 1 s, a 3-link 128^3 one in under 20 s). docs/paper-figures.md.
 #include <benchmark/benchmark.h>
 
-#include "hfgrid/host/arm_cspace.h"
+#include "hfgrid/arm/cspace.h"
 
 namespace {
 

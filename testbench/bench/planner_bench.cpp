@@ -1,4 +1,4 @@
-// Planner benchmarks (issue 3): the full field of a 256^2 street map next to log-space
+// Planner benchmarks (docs/planner.md): the full field of a 256^2 street map next to log-space
 // Gauss-Seidel (the peer), 1024^2 fields (a street map scaled 4x, and a maze), and a typical
 // path query on an existing field. Run: hfgrid_bench_planner --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
@@ -10,8 +10,8 @@
 
 #include "hfgrid/core/map_generator.h"
 #include "hfgrid/core/map_io.h"
-#include "hfgrid/host/planner.h"
-#include "hfgrid/host/wide_field.h"
+#include "hfgrid/planner/planner.h"
+#include "hfgrid/planner/wide_field.h"
 
 namespace hfgrid {
 namespace {

@@ -205,7 +205,7 @@ TEST(CliSweep, CosimValidityWithinTheNoiseBoundOfTheIdealQuantiser) {
         sweep::guaranteed_validity_percent(g, dc.dc_voltages(), lsb, lsb / 2 + 5 * sigma);
     const double va = std::stod((*a)[t.column("validity_percent")]),
                  vb = std::stod((*b)[t.column("validity_percent")]);
-    const std::string what = run.process + " " + boundary_mix_name(run.boundary).data() + " " +
+    const std::string what = run.process + " " + to_string(run.boundary).data() + " " +
                              run.map.label() + " B=" + std::to_string(run.adc_bits);
     EXPECT_GE(va, guaranteed - 1e-9) << what;
     EXPECT_GE(vb, guaranteed - 1e-9) << what;

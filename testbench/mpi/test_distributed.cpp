@@ -208,7 +208,7 @@ TEST(Field3DPeriodic, ShortPeriodicAxesMatchCholmod) {
   for (auto m : {HypreMethod::Struct, HypreMethod::BoomerAmg}) {
     const auto c = compare_with_cholmod(g, BoundaryMix::Dirichlet, 0.5, m);
     EXPECT_TRUE(c.report) << c.report.reason;
-    EXPECT_LT(c.err, 1e-8) << hypre_method_name(m);
+    EXPECT_LT(c.err, 1e-8) << to_string(m);
   }
 }
 

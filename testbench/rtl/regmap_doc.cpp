@@ -45,7 +45,7 @@ std::string tables() {
   std::ostringstream os;
   os << "| Offset | Name | Access | Reset | Description |\n|---|---|---|---|---|\n";
   for (const rm::Register& r : rm::kRegisters) {
-    os << "| " << hex(r.offset, 3) << " | " << r.name << " | " << rm::access_name(r.access) << " | "
+    os << "| " << hex(r.offset, 3) << " | " << r.name << " | " << rm::to_string(r.access) << " | "
        << (r.reset_note != nullptr ? "`" : "") << (r.reset_note != nullptr ? r.reset_note : hex(r.reset, 8))
        << (r.reset_note != nullptr ? "`" : "") << " | " << r.description << " |\n";
   }

@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "hfgrid/host/arm_cspace.h"
+#include "hfgrid/arm/cspace.h"
 #include "test_arm_helpers.h"
 
 namespace hfgrid {

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "hfgrid/core/map_io.h"
-#include "hfgrid/host/arm_cspace.h"
+#include "hfgrid/arm/cspace.h"
 
 namespace hfgrid::test {
 

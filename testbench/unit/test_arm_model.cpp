@@ -6,7 +6,7 @@
 #include <random>
 
 #include "hfgrid/core/error.h"
-#include "hfgrid/host/arm_cspace.h"
+#include "hfgrid/arm/cspace.h"
 #include "test_arm_helpers.h"
 
 namespace hfgrid {

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "hfgrid/core/error.h"
-#include "hfgrid/host/arm_plan.h"
+#include "hfgrid/arm/plan.h"
 #include "test_arm_helpers.h"
 
 namespace hfgrid {

@@ -19,12 +19,12 @@
 #include "hfgrid/core/field.h"
 #include "hfgrid/core/map_io.h"
 #include "hfgrid/cosim/emulated_chip.h"
-#include "hfgrid/host/chip_driver.h"
-#include "hfgrid/host/chip_field_source.h"
-#include "hfgrid/host/chip_map.h"
-#include "hfgrid/host/chip_scenarios.h"
-#include "hfgrid/host/planner.h"
-#include "hfgrid/host/scenario_runner.h"
+#include "hfgrid/chip/driver.h"
+#include "hfgrid/chip/field_source.h"
+#include "hfgrid/chip/array_map.h"
+#include "hfgrid/chip/scenarios.h"
+#include "hfgrid/planner/planner.h"
+#include "hfgrid/planner/scenario_runner.h"
 #include "hfgrid/rtl/register_map.h"
 
 namespace hfgrid {
@@ -34,19 +34,9 @@ namespace rm = rtl::regmap;
 constexpr unsigned kN = HFGRID_CHIP_TEST_ARRAY;
 constexpr Index kCells = Index{kN} * kN;
 
-class Irq : public ChipIrq {
- public:
-  explicit Irq(cosim::EmulatedChip& c) : c_(c) {}
-  bool wait(std::uint64_t n) override { return c_.wait_irq(n); }
-
- private:
-  cosim::EmulatedChip& c_;
-};
-
 struct Bench {
   cosim::EmulatedChip chip;
-  Irq irq{chip};
-  ChipDriver drv{chip, &irq};
+  ChipDriver drv{chip, &chip};
   ChipAnalogSpec spec;
   explicit Bench(const cosim::CosimConfig& cfg) : chip(cfg) {
     drv.set_gate_dac(255);  // the preset's R_on (dac_mapping.h)
@@ -174,7 +164,7 @@ TEST(ChipFieldSource, CodesMatchTheDigitalSolutionOfTheMapAlone) {
     Grid g = map;
     g.set_obstacle_kind(obstacle);
     const Field ref = compute_field(g, BoundaryMix::Given, 1.0, Method::Cholmod).field;
-    const std::vector<Index> comp = free_components(g);
+    const std::vector<Index> comp = free_components(g).label;
     for (Index c = 0; c < map.size(); ++c) {
       if (is_blocked(g[c])) continue;
       // Neumann pockets with no goal and no ring float: their readout is meaningless
@@ -185,7 +175,7 @@ TEST(ChipFieldSource, CodesMatchTheDigitalSolutionOfTheMapAlone) {
       if (!live) continue;
       const double ideal = std::min(4095.0, std::floor(4096.0 * ref.phi(c)));
       EXPECT_LE(std::abs(static_cast<double>(r.codes[static_cast<std::size_t>(c)]) - ideal), 1.0)
-          << cell_kind_name(obstacle) << " cell " << c;
+          << to_string(obstacle) << " cell " << c;
     }
   }
 }
@@ -247,7 +237,7 @@ TEST(ChipFieldSource, MixedFieldFromTwoSettlesPlansAroundAnObstacle) {
 double lsb_volt() { return bench().chip.engine().lsb_volt(); }
 
 Grid street_map(const char* name) {
-  return downscale_blocked_any(read_movingai_map(std::string(HFGRID_MOVINGAI_DIR) + "/" + name), 4);
+  return downscale_any_blocked(read_movingai_map(std::string(HFGRID_MOVINGAI_DIR) + "/" + name), 4);
 }
 
 // the first free cell in raster order from (x, y)
@@ -316,7 +306,7 @@ TEST(ChipDriver, SettleBoundIsNeverEarlyOnAStreetMapDirichlet) {
   check_settle_not_early(m, free_near(m, 2, 2), free_near(m, 40, 40), CellKind::DirichletObstacle, false);
 }
 
-// Acceptance sample (issue 7): linear model, 12-bit ADC, k = 0, the four street maps scaled to
+// Acceptance sample of planning through the chip (docs/chip-driver.md): linear model, 12-bit ADC, k = 0, the four street maps scaled to
 // 64x64; a seeded sample of scenarios per map. Every scalable query reaches the goal, and the
 // chip's field guides it (field_guided: no top-code plateau of more than 64 cells at the start)
 // wherever the exact field resolves the start: where the digital wide-exponent field has
@@ -340,7 +330,7 @@ TEST_P(ChipAcceptance, StreetMapSampleK0Reaches) {
   for (const auto& r : rep.runs[0].results) {
     EXPECT_TRUE(r.reached) << "line " << r.scenario.line << ": " << r.reason;
     Planner pl;  // the digital reference on the same scaled map
-    pl.set_grid(downscale_blocked_any(fine, 4));
+    pl.set_grid(downscale_any_blocked(fine, 4));
     pl.set_goals({r.goal});
     pl.set_boundary(BoundaryMix::Neumann, 0.5);
     pl.compute_field();

@@ -12,8 +12,8 @@
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/field.h"
 #include "hfgrid/core/map_io.h"
-#include "hfgrid/host/chip_map.h"
-#include "hfgrid/host/chip_settle.h"
+#include "hfgrid/chip/array_map.h"
+#include "hfgrid/chip/settle.h"
 
 namespace hfgrid {
 namespace {
@@ -89,7 +89,7 @@ TEST(ChipSettle, BoundIsNeverBelowTheTrueSlowestModeOnRandomMaps) {
     std::vector<CellKind> ref = cells;
     Grid g(GridShape({Index{w}, Index{h}}));
     g.cells() = cells;
-    const std::vector<Index> comp = free_components(g);
+    const std::vector<Index> comp = free_components(g).label;
     std::vector<char> grounded(cells.size(), 0);
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
@@ -162,7 +162,7 @@ TEST(ChipMap, TooLargeOrPeriodicMapsAreRejected) {
 
 TEST(ChipMap, DownscaleBlocksACoarseCellIfAnyFineCellIsBlocked) {
   const Grid fine = read_movingai_map(std::string(HFGRID_MOVINGAI_DIR) + "/Berlin_1_256.map");
-  const Grid coarse = downscale_blocked_any(fine, 4);
+  const Grid coarse = downscale_any_blocked(fine, 4);
   ASSERT_EQ(coarse.shape().extent(0), 64);
   for (Index y = 0; y < 64; ++y)
     for (Index x = 0; x < 64; ++x) {
@@ -173,12 +173,12 @@ TEST(ChipMap, DownscaleBlocksACoarseCellIfAnyFineCellIsBlocked) {
     }
   // a size that is not a multiple: the cells beyond the map count as blocked
   Grid odd(GridShape({Index{5}, Index{3}}));
-  const Grid c2 = downscale_blocked_any(odd, 2);
+  const Grid c2 = downscale_any_blocked(odd, 2);
   EXPECT_EQ(c2.shape().extent(0), 3);
   EXPECT_FALSE(is_blocked(c2[0]));
   EXPECT_TRUE(is_blocked(c2[2]));  // covers x = 4..5, x = 5 outside
   EXPECT_TRUE(is_blocked(c2[3]));  // covers y = 2..3, y = 3 outside
-  EXPECT_THROW(downscale_blocked_any(odd, 0), InputError);
+  EXPECT_THROW(downscale_any_blocked(odd, 0), InputError);
 }
 
 }  // namespace

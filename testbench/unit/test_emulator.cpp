@@ -232,7 +232,7 @@ std::vector<double> cholmod_dc_from_zero(const Network& net) {
   return v;
 }
 
-// Issue 5: a Neumann map with obstacles on the Krylov path (the automatic choice from 8192 state
+// A Neumann map with obstacles on the Krylov path (the automatic choice from 8192 state
 // nodes) at 12- and 14-bit tolerances (half an LSB: 61 and 15 uV at 0.5 V), the configuration
 // of chip-limits' not_settled rows (N = 96, random 20%, 65nm). The Neumann obstacle nodes and
 // enclosed regions float; the W-cycle's coarse correction used to drift them by up to 7e-5 V, so
@@ -332,7 +332,7 @@ TEST(EmulatorMosfet, KrylovPathMatchesKlu) {
   EXPECT_LE(worst, 1e-6);
 }
 
-// Issue 5: the MOSFET model's DC point at a low gate voltage (2um, V_gate 1.44 V: a channel
+// The MOSFET model's DC point at a low gate voltage (2um, V_gate 1.44 V: a channel
 // whose lower terminal is above ~0.5 V is cut off, so half the signal range is cut off and the
 // nodes near the ring are held by GMIN alone). Damped Newton used to stall there ("did not
 // converge in 200 iterations"); the DC point must be a zero of the nodal currents and the state
@@ -419,7 +419,7 @@ TEST(EmulatorPassivity, DecaysMonotonicallyToZero) {
       for (Index c = 0; c < g.size(); ++c) {
         if (g[c] == CellKind::NeumannObstacle) continue;  // isolated: keeps its charge
         ASSERT_LE(v[uz(c)], prev[uz(c)] + 10 * p.atol_volt)
-            << channel_model_name(model) << " cell " << c << " step " << k;
+            << to_string(model) << " cell " << c << " step " << k;
         ASSERT_GE(v[uz(c)], -10 * p.atol_volt);  // within the integration error
       }
       prev = v;

@@ -1,4 +1,4 @@
-// Acceptance of issue 3 in the suite: a seeded sample of the MovingAI street-map scenarios for
+// The planner's acceptance (docs/planner.md) in the suite: a seeded sample of the MovingAI street-map scenarios for
 // k = 0, 0.5 and 1 (the full sets run as `make accept`), and serpentine mazes at 100% validity
 // for pure Dirichlet fields.
 #include <gtest/gtest.h>
@@ -9,8 +9,8 @@
 
 #include "hfgrid/core/map_generator.h"
 #include "hfgrid/core/map_io.h"
-#include "hfgrid/host/planner.h"
-#include "hfgrid/host/scenario_runner.h"
+#include "hfgrid/planner/planner.h"
+#include "hfgrid/planner/scenario_runner.h"
 #include "test_planner_helpers.h"
 
 namespace hfgrid {

@@ -9,9 +9,9 @@
 
 #include "hfgrid/core/laplace_system.h"
 #include "hfgrid/core/map_generator.h"
-#include "hfgrid/host/planning_field.h"
-#include "hfgrid/host/wide.h"
-#include "hfgrid/host/wide_field.h"
+#include "hfgrid/planner/planning_field.h"
+#include "hfgrid/planner/wide.h"
+#include "hfgrid/planner/wide_field.h"
 
 namespace hfgrid {
 namespace {
@@ -162,7 +162,7 @@ TEST(WideField, StraightCorridorFollowsTheAnalyticDecayWhereDoubleUnderflows) {
 }
 
 TEST(WideField, SerpentineMazeKeepsEveryReachableCellPositiveWithTheCorridorRate) {
-  // 512^2, 4-cell corridors: 1 - phi at the far end is about 10^-8600 (issue 3).
+  // 512^2, 4-cell corridors: 1 - phi at the far end is about 10^-8600 (docs/planner.md).
   Grid g = generate_maze({512, 512}, 4);
   g.set(std::vector<Index>{0, 0}, CellKind::Goal);
   const WideField f = solve_wide(g);

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "hfgrid/core/grid.h"
-#include "hfgrid/host/streamline.h"
+#include "hfgrid/planner/streamline.h"
 
 namespace hfgrid::test {
 

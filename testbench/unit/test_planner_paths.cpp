@@ -9,7 +9,7 @@
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/map_generator.h"
 #include "hfgrid/core/npy.h"
-#include "hfgrid/host/planner.h"
+#include "hfgrid/planner/planner.h"
 #include "test_planner_helpers.h"
 
 namespace hfgrid {

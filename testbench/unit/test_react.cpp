@@ -1,4 +1,4 @@
-// Reactive planning (issue 8): the admittance term, contact, field updates, the paper's Fig. 7
+// Reactive planning (§4 of the paper, docs/reactive.md): the admittance term, contact, field updates, the paper's Fig. 7
 // and Fig. 8 scenarios, a seeded random family checked against BFS, and bad input.
 #include <gtest/gtest.h>
 
@@ -9,10 +9,10 @@
 
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/map_io.h"
-#include "hfgrid/host/react_admittance.h"
-#include "hfgrid/host/react_render.h"
-#include "hfgrid/host/react_scenarios.h"
-#include "hfgrid/host/react_sim.h"
+#include "hfgrid/react/admittance.h"
+#include "hfgrid/react/render.h"
+#include "hfgrid/react/scenarios.h"
+#include "hfgrid/react/simulation.h"
 
 namespace hfgrid {
 namespace {

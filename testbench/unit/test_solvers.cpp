@@ -28,8 +28,8 @@ void expect_matches_reference(const Grid& g, Method m) {
   const auto ref = cholmod_reference(sys);
   Eigen::VectorXd u;
   const auto rep = make_solver(m, tight())->solve(sys, u);
-  ASSERT_TRUE(rep) << method_name(m) << ": " << rep.reason;
-  EXPECT_LT(max_rel_diff(u, ref), 1e-8) << method_name(m) << " on " << g.shape().to_string();
+  ASSERT_TRUE(rep) << to_string(m) << ": " << rep.reason;
+  EXPECT_LT(max_rel_diff(u, ref), 1e-8) << to_string(m) << " on " << g.shape().to_string();
   EXPECT_LE(rep.residual, 1e-13);
 }
 
@@ -88,7 +88,7 @@ TEST_P(EverySolver, MinMaxPrincipleHoldsOverManySeeds) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Solvers, EverySolver, ::testing::ValuesIn(kAll),
-                         [](const auto& p) { return std::string(method_name(p.param)); });
+                         [](const auto& p) { return std::string(to_string(p.param)); });
 
 class IterativeSolver : public ::testing::TestWithParam<Method> {};
 
@@ -125,7 +125,7 @@ TEST_P(IterativeSolver, RoundOffFloorEndsTheSolveEarly) {
 INSTANTIATE_TEST_SUITE_P(Solvers, IterativeSolver,
                          ::testing::Values(Method::Jacobi, Method::GaussSeidel, Method::Sor, Method::RedBlackSor,
                                            Method::Multigrid),
-                         [](const auto& p) { return std::string(method_name(p.param)); });
+                         [](const auto& p) { return std::string(to_string(p.param)); });
 
 TEST(Solvers, ExactChainSolution) {
   // u = 1 - x / N on a chain (goal at 0, ring beyond N-1), every solver.
@@ -134,10 +134,10 @@ TEST(Solvers, ExactChainSolution) {
   const auto sys = assemble_laplace(g);
   for (Method m : kAll) {
     Eigen::VectorXd u;
-    ASSERT_TRUE(make_solver(m, tight())->solve(sys, u)) << method_name(m);
+    ASSERT_TRUE(make_solver(m, tight())->solve(sys, u)) << to_string(m);
     for (Index i = 0; i < sys.unknowns(); ++i)
       EXPECT_NEAR(u[i], 1.0 - double(sys.cell_of_unknown[static_cast<std::size_t>(i)]) / 50.0, 1e-9)
-          << method_name(m);
+          << to_string(m);
   }
 }
 
@@ -161,7 +161,7 @@ TEST(Solvers, EmptySystemConverges) {
   ASSERT_EQ(sys.unknowns(), 0);
   for (Method m : kAll) {
     Eigen::VectorXd u;
-    EXPECT_TRUE(make_solver(m)->solve(sys, u)) << method_name(m);
+    EXPECT_TRUE(make_solver(m)->solve(sys, u)) << to_string(m);
   }
 }
 

@@ -52,7 +52,7 @@ StepMode parse_step_mode(const std::string& text, const std::string& what) {
   throw InputError(what + ": unknown step mode '" + text + "' (expected time|cycle)");
 }
 
-const char* step_mode_name(StepMode mode) { return mode == StepMode::Time ? "time" : "cycle"; }
+const char* to_string(StepMode mode) { return mode == StepMode::Time ? "time" : "cycle"; }
 
 AnalogEngine::AnalogEngine(unsigned width, unsigned height, unsigned adc_bits,
                            const emulator::EmulatorParams& params, std::optional<std::uint64_t> noise_seed,

@@ -14,7 +14,7 @@ BoundaryMix parse_boundary_mix(const std::string& text, const std::string& what)
   throw InputError(what + ": unknown boundary condition '" + text + "' (dirichlet, neumann, mixed, given)");
 }
 
-std::string_view boundary_mix_name(BoundaryMix mix) {
+std::string_view to_string(BoundaryMix mix) {
   switch (mix) {
     case BoundaryMix::Dirichlet: return "dirichlet";
     case BoundaryMix::Neumann: return "neumann";
@@ -43,7 +43,7 @@ std::size_t place_goals(Grid& grid, const std::vector<Coord>& goals, std::vector
       grid.set(g, CellKind::Goal);
       ++placed;
     } else {
-      warnings.push_back("goal " + format_coord(g) + " lies in a " + std::string(cell_kind_name(k)) +
+      warnings.push_back("goal " + format_coord(g) + " lies in a " + std::string(to_string(k)) +
                          " cell: dropped (inaccessible)");
     }
   }

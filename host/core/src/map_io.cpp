@@ -92,7 +92,7 @@ Image binary_image(const std::string& path, const Grid& grid) {
     if (k != CellKind::Free && k != CellKind::DirichletObstacle)
       throw InputError(where(path, 0,
                              "cell " + format_coord(grid.shape().coord(i)) + " is a " +
-                                 std::string(cell_kind_name(k)) +
+                                 std::string(to_string(k)) +
                                  ", which an image map cannot hold (use .npy)"));
     img.samples[static_cast<std::size_t>(i)] = k == CellKind::Free ? 255 : 0;
   }

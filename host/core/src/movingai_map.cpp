@@ -135,7 +135,7 @@ void write_movingai_map(const std::string& path, const Grid& grid) {
       if (k != CellKind::Free && k != CellKind::DirichletObstacle)
         throw InputError(where(path, 0,
                                "cell " + std::to_string(x) + "," + std::to_string(y) + " is a " +
-                                   std::string(cell_kind_name(k)) +
+                                   std::string(to_string(k)) +
                                    ", which a .map file cannot hold (use .npy)"));
       out += k == CellKind::Free ? '.' : '@';
     }
@@ -232,7 +232,7 @@ void check_scenario(const Scenario& s, const Grid& grid, const std::string& scen
     if (is_blocked(k))
       throw InputError(where(scen_path, s.line,
                              std::string(c == &s.start ? "start " : "goal ") + format_coord(*c) +
-                                 " is on a " + std::string(cell_kind_name(k)) + " cell"));
+                                 " is on a " + std::string(to_string(k)) + " cell"));
   }
 }
 

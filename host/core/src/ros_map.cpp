@@ -252,7 +252,7 @@ void write_ros_map(const std::string& yaml_path, const Grid& grid, const MapMeta
     if (k != CellKind::Free && k != CellKind::DirichletObstacle)
       throw InputError(where(yaml_path, 0,
                              "cell " + format_coord(grid.shape().coord(i)) + " is a " +
-                                 std::string(cell_kind_name(k)) +
+                                 std::string(to_string(k)) +
                                  ", which a ROS map cannot hold (use .npy)"));
     // map_saver: free 254 (p = 0.004), occupied 0 (p = 1).
     img.samples[static_cast<std::size_t>(i)] = k == CellKind::Free ? 254 : 0;

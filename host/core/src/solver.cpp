@@ -34,7 +34,7 @@ Method parse_method(const std::string& text, const std::string& what) {
   throw InputError(what + ": unknown method '" + text + "' (cholmod, jacobi, gs, sor, rbsor, mg)");
 }
 
-std::string_view method_name(Method method) {
+std::string_view to_string(Method method) {
   for (const auto& m : kMethods)
     if (m.method == method) return m.name;
   return "?";

@@ -19,7 +19,7 @@ const std::vector<std::pair<std::string, PlotKind>>& plot_kinds() {
   return kinds;
 }
 
-const char* plot_kind_name(PlotKind k) {
+const char* to_string(PlotKind k) {
   for (const auto& [name, kind] : plot_kinds())
     if (kind == k) return name.c_str();
   return "?";

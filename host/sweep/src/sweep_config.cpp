@@ -435,7 +435,7 @@ void check_cosim_run(const Ctx& c, const RunSpec& r, const emulator::ProcessPara
 
 }  // namespace
 
-const char* map_family_name(MapFamily f) {
+const char* to_string(MapFamily f) {
   switch (f) {
     case MapFamily::Empty: return "empty";
     case MapFamily::Random: return "random";
@@ -445,9 +445,9 @@ const char* map_family_name(MapFamily f) {
   return "?";
 }
 
-const char* adc_path_name(AdcPath a) { return a == AdcPath::Cosim ? "cosim" : "ideal"; }
+const char* to_string(AdcPath a) { return a == AdcPath::Cosim ? "cosim" : "ideal"; }
 
-const char* goal_placement_name(GoalPlacement g) {
+const char* to_string(GoalPlacement g) {
   switch (g) {
     case GoalPlacement::Center: return "center";
     case GoalPlacement::Corner: return "corner";
@@ -489,9 +489,9 @@ std::string hash_hex(const std::string& text) {
 std::string canonical_text(const RunSpec& r, const SweepSettings& s, bool with_n) {
   std::string t;
   if (with_n) t += "n=" + std::to_string(r.n) + ";";
-  t += "bc=" + std::string(boundary_mix_name(r.boundary));
+  t += "bc=" + std::string(to_string(r.boundary));
   if (r.boundary == BoundaryMix::Mixed) t += ";k=" + fmt(r.k);
-  t += ";map=" + std::string(map_family_name(r.map.family));
+  t += ";map=" + std::string(to_string(r.map.family));
   switch (r.map.family) {
     case MapFamily::Empty: break;
     case MapFamily::Random:
@@ -504,8 +504,8 @@ std::string canonical_text(const RunSpec& r, const SweepSettings& s, bool with_n
       t += ";file=" + r.map.file_label + ";file_fnv=" + std::to_string(r.map.file_hash);
       break;
   }
-  t += ";goal=" + std::string(goal_placement_name(r.goal));
-  t += ";process=" + r.process + ";model=" + emulator::channel_model_name(r.model);
+  t += ";goal=" + std::string(to_string(r.goal));
+  t += ";process=" + r.process + ";model=" + emulator::to_string(r.model);
   t += ";v_gate=" + fmt(r.v_gate_volt) + ";c_node=" + fmt(r.c_node_farad);
   t += ";bits=" + std::to_string(r.adc_bits);
   // Ideal runs keep the key they had before the adc key existed (their CSVs resume).

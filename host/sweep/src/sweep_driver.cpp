@@ -111,7 +111,7 @@ DriverSummary run_sweep(const SweepConfig& cfg, const DriverOptions& opt) {
       char buf[64];
       std::snprintf(buf, sizeof buf, "%.1f s", res.wall_s);
       log("sweep: " + std::to_string(done) + "/" + std::to_string(todo_runs) + " n=" + std::to_string(r.n) +
-          " " + boundary_mix_name(r.boundary).data() + " " + r.map.label() + " " + r.process +
+          " " + to_string(r.boundary).data() + " " + r.map.label() + " " + r.process +
           " B=" + std::to_string(r.adc_bits) + (r.adc == AdcPath::Cosim ? " cosim" : "") + ": " + res.status +
           " (" + buf + "), elapsed " + format_duration(el) + ", ETA " + format_duration(eta) + "\n");
     }

@@ -18,7 +18,7 @@ enum class ChannelModel {
 };
 
 ChannelModel parse_channel_model(const std::string& text, const std::string& what = "--model");
-const char* channel_model_name(ChannelModel model);
+const char* to_string(ChannelModel model);
 
 /// One process: device, node and supply parameters (SI units, lengths in micrometres).
 struct ProcessParams {

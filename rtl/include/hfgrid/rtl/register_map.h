@@ -33,7 +33,7 @@ enum class Access : std::uint8_t {
   ReadWrite1Clear,  ///< reads the flags; writing 1 clears a flag
 };
 
-constexpr const char* access_name(Access a) {
+constexpr const char* to_string(Access a) {
   switch (a) {
     case Access::ReadOnly: return "RO";
     case Access::ReadWrite: return "RW";

@@ -41,7 +41,7 @@ enum class StepMode {
 };
 
 StepMode parse_step_mode(const std::string& text, const std::string& what = "--mode");
-const char* step_mode_name(StepMode mode);
+const char* to_string(StepMode mode);
 
 /// One sample instant of the S/H.
 struct SampleRecord {

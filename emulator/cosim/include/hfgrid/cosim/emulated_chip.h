@@ -44,7 +44,7 @@ struct CosimConfig {
   unsigned max_wait_states = 100000;        ///< a transfer with more wait states is an Error
 };
 
-class EmulatedChip : public rtl::BusInterface {
+class EmulatedChip : public rtl::BusInterface, public rtl::ChipIrq {
  public:
   /// Elaborates the chip and runs its reset (PRESETn low for 3 cycles, then one cycle). Throws
   /// InputError on an unsupported array size, ADC width, clock or emulator parameter, and
@@ -66,6 +66,8 @@ class EmulatedChip : public rtl::BusInterface {
   void run_cycles(std::uint64_t n);
   /// Runs until irq is high (true; at once if it is high already) or max_cycles elapsed (false).
   bool wait_irq(std::uint64_t max_cycles);
+  /// rtl::ChipIrq: the same as wait_irq.
+  bool wait(std::uint64_t max_cycles) override { return wait_irq(max_cycles); }
   /// Rising PCLK edges since the reset release.
   std::uint64_t cycles() const;
   /// Simulation time, seconds.

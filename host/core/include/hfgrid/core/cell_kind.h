@@ -41,7 +41,7 @@ constexpr bool is_blocked(CellKind kind) {
          kind == CellKind::Source;
 }
 
-constexpr std::string_view cell_kind_name(CellKind kind) {
+constexpr std::string_view to_string(CellKind kind) {
   switch (kind) {
     case CellKind::Free: return "free";
     case CellKind::DirichletObstacle: return "dirichlet-obstacle";

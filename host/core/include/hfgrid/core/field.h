@@ -15,7 +15,7 @@ namespace hfgrid {
 enum class BoundaryMix { Dirichlet, Neumann, Mixed, Given };
 
 BoundaryMix parse_boundary_mix(const std::string& text, const std::string& what = "--bc");
-std::string_view boundary_mix_name(BoundaryMix mix);
+std::string_view to_string(BoundaryMix mix);
 
 /// A field over every cell of a grid, stored as u = 1 - phi (see laplace_system.h).
 struct Field {

@@ -37,7 +37,7 @@ enum class Method { Cholmod, Jacobi, GaussSeidel, Sor, RedBlackSor, Multigrid };
 
 /// Parses "cholmod|jacobi|gs|sor|rbsor|mg"; throws InputError naming `what` otherwise.
 Method parse_method(const std::string& text, const std::string& what = "--method");
-std::string_view method_name(Method method);
+std::string_view to_string(Method method);
 
 /// The one parameter struct of the digital solvers; the CLI and sweeps set fields by name.
 struct SolverParams {

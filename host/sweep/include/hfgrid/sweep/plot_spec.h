@@ -15,7 +15,7 @@ enum class PlotKind {
   ValidityVsMismatch,  ///< validity vs Pelgrom A_VT
   MinDiffVsN,          ///< smallest neighbouring drop along descent vs N (min, 10th percentile, 1 LSB)
 };
-const char* plot_kind_name(PlotKind k);
+const char* to_string(PlotKind k);
 /// The kinds by name, for parsing and for the error message that lists them.
 const std::vector<std::pair<std::string, PlotKind>>& plot_kinds();
 

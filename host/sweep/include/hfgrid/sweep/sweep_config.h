@@ -1,5 +1,5 @@
 // A sweep configuration: a JSON parameter grid whose cartesian product is a list of runs of the
-// emulated analog array (issue 9). docs/sweeps.md documents every key.
+// emulated analog array. docs/sweeps.md documents every key.
 //
 // The whole configuration is validated before anything runs: unknown keys (named with their JSON
 // path), wrong types, empty lists, impossible sizes (N < 3 or N > kMaxN, a maze corridor too wide
@@ -24,7 +24,7 @@ namespace hfgrid::sweep {
 inline constexpr Index kMaxN = 1024;
 
 enum class MapFamily { Empty, Random, Street, Maze };
-const char* map_family_name(MapFamily f);
+const char* to_string(MapFamily f);
 
 /// Where the goal cell goes.
 enum class GoalPlacement {
@@ -32,7 +32,7 @@ enum class GoalPlacement {
   Corner,  ///< the cell of the largest free component nearest (0, 0)
   None,    ///< no goal: only the ring (at V_high) clamps the array; no validity is measured
 };
-const char* goal_placement_name(GoalPlacement g);
+const char* to_string(GoalPlacement g);
 
 /// How a run's field reaches the descent check.
 enum class AdcPath {
@@ -40,7 +40,7 @@ enum class AdcPath {
   Cosim,  ///< the co-simulated chip (rtl + analog core): program, settle, SAR burst readout, in a
           ///< child process (one EmulatedChip per process); needs n in {16, 64}, B in {8, 10, 12}
 };
-const char* adc_path_name(AdcPath a);
+const char* to_string(AdcPath a);
 
 /// One map of the family list (already expanded: one density, one seed, one width).
 struct MapSpec {

@@ -1,0 +1,72 @@
+# The per-target boilerplate of hfgrid's libraries and tests in one place.
+include(CMakeParseArguments)
+
+# hfgrid_add_library(<name> [SYSTEMC] SOURCES ... [PUBLIC ...] [PRIVATE ...] [DESCRIPTION text])
+#   A static library hfgrid_<name> with the alias hfgrid::<name> (export name <name>), its headers in
+#   <folder>/include (BUILD_INTERFACE) or the install include dir, the project's warning set, and
+#   the install rules of the hfgridTargets export set. SYSTEMC: compiled against SystemC
+#   (hfgrid_systemc_target).
+function(hfgrid_add_library name)
+  cmake_parse_arguments(A "SYSTEMC" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  set(t hfgrid_${name})
+  add_library(${t} ${A_SOURCES})
+  add_library(hfgrid::${name} ALIAS ${t})
+  set_target_properties(${t} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME ${t})
+  hfgrid_target_warnings(${t})
+  if(A_SYSTEMC)
+    hfgrid_systemc_target(${t})
+  endif()
+  target_include_directories(${t} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${t} PUBLIC ${A_PUBLIC} PRIVATE ${A_PRIVATE})
+  install(TARGETS ${t} EXPORT hfgridTargets)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  endif()
+endfunction()
+
+# hfgrid_add_test(<target> SOURCES ... LIBS ... [CLI] [DEFINES ...] [LABELS ...] [TIMEOUT s] [NO_MAIN])
+#   A GoogleTest executable linked to LIBS and gtest_main (NO_MAIN: gtest only), discovered into
+#   ctest. CLI: the test runs the built `hfgrid` binary (HFGRID_BIN, HFGRID_SOURCE_DIR defined and
+#   the CLI built first). Every test gets HFGRID_MOVINGAI_DIR, the shared street maps
+#   (../shared/data/maps/movingai beside the checkout), and HFGRID_DOCS_DATA_DIR.
+function(hfgrid_add_test target)
+  cmake_parse_arguments(A "CLI;NO_MAIN" "TIMEOUT" "SOURCES;LIBS;DEFINES;LABELS" ${ARGN})
+  add_executable(${target} ${A_SOURCES})
+  hfgrid_target_warnings(${target})
+  if(A_NO_MAIN)
+    target_link_libraries(${target} PRIVATE ${A_LIBS} GTest::gtest)
+  else()
+    target_link_libraries(${target} PRIVATE ${A_LIBS} GTest::gtest_main)
+  endif()
+  target_compile_definitions(${target} PRIVATE ${A_DEFINES}
+    HFGRID_MOVINGAI_DIR="${PROJECT_SOURCE_DIR}/../shared/data/maps/movingai"
+    HFGRID_DOCS_DATA_DIR="${PROJECT_SOURCE_DIR}/docs/data")
+  if(A_CLI)
+    target_compile_definitions(${target} PRIVATE HFGRID_BIN="$<TARGET_FILE:hfgrid_cli>"
+      HFGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_dependencies(${target} hfgrid_cli)
+  endif()
+  set(props "")
+  if(A_LABELS)
+    list(APPEND props LABELS "${A_LABELS}")
+  endif()
+  if(A_TIMEOUT)
+    list(APPEND props TIMEOUT ${A_TIMEOUT})
+  endif()
+  if(props)
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
+  else()
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60)
+  endif()
+endfunction()
+
+# hfgrid_add_benchmark(<target> SOURCES ... LIBS ...): a Google Benchmark executable.
+function(hfgrid_add_benchmark target)
+  cmake_parse_arguments(A "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${target} ${A_SOURCES})
+  hfgrid_target_warnings(${target})
+  target_link_libraries(${target} PRIVATE ${A_LIBS} benchmark::benchmark)
+  target_compile_definitions(${target} PRIVATE
+    HFGRID_MOVINGAI_DIR="${PROJECT_SOURCE_DIR}/../shared/data/maps/movingai")
+endfunction()

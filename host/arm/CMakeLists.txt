@@ -1,0 +1,10 @@
+# hfgrid::arm — arm models, workspaces, conservative C-spaces and arm planning (docs/paper-figures.md).
+hfgrid_add_library(arm
+  SOURCES
+    src/model.cpp
+    src/workspace.cpp
+    src/cspace.cpp
+    src/plan.cpp
+    src/render.cpp
+  PUBLIC hfgrid::planner
+  PRIVATE OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)

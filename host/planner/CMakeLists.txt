@@ -1,0 +1,15 @@
+# hfgrid::planner — the complete wide-range field (docs/planner.md), streamlines and path queries
+# on any grid of hfgrid::core.
+hfgrid_add_library(planner
+  SOURCES
+    src/wide_cholesky.cpp
+    src/wide_field.cpp
+    src/planning_field.cpp
+    src/streamline.cpp
+    src/planner.cpp
+    src/scenario_runner.cpp
+    src/path_check.cpp
+    src/plan_request.cpp
+    src/plan_picture.cpp
+  PUBLIC hfgrid::core
+  PRIVATE SuiteSparse::CHOLMOD SuiteSparse::CAMD)

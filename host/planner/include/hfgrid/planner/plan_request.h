@@ -1,0 +1,41 @@
+// Path queries as one library call: a request value in, a result value out (the shape of OMPL's
+// SimpleSetup). `hfgrid plan` and the Python module are thin layers over plan_paths().
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hfgrid/planner/planner.h"
+
+namespace hfgrid {
+
+struct PlanRequest {
+  Grid grid;                 ///< the map (obstacle kinds as given; `mix` overrides them)
+  std::vector<Coord> goals;  ///< at least one; goals in obstacles are dropped with a warning
+  std::vector<Coord> starts;  ///< at least one; each inside the grid
+  BoundaryMix mix = BoundaryMix::Dirichlet;
+  double k = 0.5;              ///< eq. (9) weight, with BoundaryMix::Mixed
+  std::string field_path;      ///< plan on this field file instead of computing it (Planner::load_field)
+  bool validity = false;       ///< also score every reachable cell (Planner::validity)
+};
+
+struct PlanResponse {
+  Planner planner;                    ///< the grid, goals and field the queries ran on
+  std::vector<std::string> warnings;  ///< goals dropped
+  double field_s = 0.0;               ///< field computed or read, seconds
+  std::vector<PlanResult> results;    ///< one per start, in order
+  std::optional<ValidityReport> validity;
+  /// A reachable start whose path did not reach a goal: the computation failed (exit 1).
+  bool any_failed() const;
+};
+
+/// Checks every start (axes, inside the grid) before the field, then computes (or loads) the
+/// field once and plans every start on it. InputError for bad goals, starts or field files.
+PlanResponse plan_paths(const PlanRequest& request);
+
+/// Starts file: one X,Y[,Z...] per line, '#' comments and blank lines skipped; each start must
+/// have `dims` coordinates. InputError naming the file and line.
+std::vector<Coord> read_starts(const std::string& path, int dims);
+
+}  // namespace hfgrid

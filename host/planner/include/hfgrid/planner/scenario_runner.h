@@ -1,0 +1,53 @@
+// MovingAI scenario sets (Sturtevant 2012) through the planner: each scenario is one query with
+// its own goal. Used by `hfgrid plan --scen`, `make accept` and the acceptance tests.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "hfgrid/core/map_io.h"
+#include "hfgrid/planner/planner.h"
+
+namespace hfgrid {
+
+struct ScenarioResult {
+  Scenario scenario;
+  bool reachable = false;
+  bool reached = false;
+  std::string reason;
+  Index escapes = 0;
+  double length_cells = 0.0;
+  Streamline path;  ///< kept only when asked for
+};
+
+/// One scenario set at one mixing weight.
+struct ScenarioRun {
+  BoundaryMix mix = BoundaryMix::Dirichlet;
+  double k = 1.0;
+  std::vector<ScenarioResult> results;
+  Index reached = 0;
+  Index failures = 0;              ///< reachable but not reached
+  Index escapes = 0;               ///< summed over queries
+  double mean_length_ratio = 0.0;  ///< mean of length / optimal_length over reached queries with optimal > 0
+  /// Turning angles at the path points of all reached queries (radians; 0 = straight on), and
+  /// the total turning per cell of path length.
+  double turning_p50_rad = 0.0, turning_p95_rad = 0.0, turning_p99_rad = 0.0, turning_max_rad = 0.0;
+  double turning_per_cell_rad = 0.0;
+  double field_s = 0.0;  ///< seconds, summed over scenarios
+  double query_s = 0.0;  ///< seconds, summed over queries
+};
+
+/// `n` distinct indices of [0, total) drawn by a seeded partial Fisher-Yates shuffle of
+/// std::mt19937_64 (its sequence is fixed by the standard), returned in ascending order; all of
+/// them when n >= total.
+std::vector<std::size_t> sample_scenarios(std::size_t total, std::size_t n, std::uint64_t seed);
+
+/// Runs every scenario on `map`. With BoundaryMix::Mixed the two components are solved once per
+/// scenario and every weight in `ks` is planned on them; otherwise `ks` is ignored. Scenarios are
+/// checked against the map first (check_scenario, errors name `scen_path` and the line).
+std::vector<ScenarioRun> run_scenarios(const Grid& map, const std::vector<Scenario>& scenarios,
+                                       const std::string& scen_path, BoundaryMix mix,
+                                       const std::vector<double>& ks, const StreamlineParams& params = {},
+                                       bool keep_paths = false);
+
+}  // namespace hfgrid

@@ -1,0 +1,106 @@
+#include "hfgrid/planner/scenario_runner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <random>
+
+namespace hfgrid {
+
+std::vector<std::size_t> sample_scenarios(std::size_t total, std::size_t n, std::uint64_t seed) {
+  std::vector<std::size_t> idx(total);
+  for (std::size_t i = 0; i < total; ++i) idx[i] = i;
+  if (n >= total) return idx;
+  std::mt19937_64 rng(seed);
+  for (std::size_t i = 0; i < n; ++i) {
+    // j uniform in [i, total) by rejection (no modulo bias, no implementation-defined distribution)
+    const std::uint64_t range = total - i;
+    const std::uint64_t limit =
+        std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % range;
+    std::uint64_t r = rng();
+    while (r >= limit) r = rng();
+    std::swap(idx[i], idx[i + static_cast<std::size_t>(r % range)]);
+  }
+  idx.resize(n);
+  std::sort(idx.begin(), idx.end());
+  return idx;
+}
+
+std::vector<ScenarioRun> run_scenarios(const Grid& map, const std::vector<Scenario>& scenarios,
+                                       const std::string& scen_path, BoundaryMix mix,
+                                       const std::vector<double>& ks, const StreamlineParams& params,
+                                       bool keep_paths) {
+  for (const auto& s : scenarios) check_scenario(s, map, scen_path);
+  std::vector<double> weights =
+      mix == BoundaryMix::Mixed ? ks : std::vector<double>{mix == BoundaryMix::Dirichlet ? 1.0 : 0.0};
+  if (weights.empty()) weights.push_back(0.5);
+  std::vector<ScenarioRun> runs(weights.size());
+  for (std::size_t w = 0; w < weights.size(); ++w) {
+    runs[w].mix = mix;
+    runs[w].k = weights[w];
+  }
+  Planner pl;
+  pl.set_grid(map);
+  pl.set_streamline_params(params);
+  pl.set_boundary(mix, mix == BoundaryMix::Mixed ? weights[0] : 0.5);
+  std::vector<std::vector<double>> angles(weights.size());
+  std::vector<double> turn_sum(weights.size(), 0.0), len_sum(weights.size(), 0.0);
+  std::vector<double> ratio_sum(weights.size(), 0.0);
+  std::vector<Index> ratio_n(weights.size(), 0);
+  for (const auto& s : scenarios) {
+    pl.set_goals({s.goal});
+    const auto t0 = std::chrono::steady_clock::now();
+    pl.compute_field();
+    const double field_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const PlanningField base = pl.field();
+    for (std::size_t w = 0; w < weights.size(); ++w) {
+      if (mix == BoundaryMix::Mixed) pl.set_field(base.with_k(weights[w]));
+      const PlanResult r = pl.plan(s.start);
+      ScenarioRun& run = runs[w];
+      run.field_s += field_s / static_cast<double>(weights.size());
+      run.query_s += r.query_s;
+      ScenarioResult res;
+      res.scenario = s;
+      res.reachable = r.reachable;
+      res.reached = r.reached;
+      res.reason = r.reason;
+      res.escapes = r.escapes;
+      res.length_cells = r.path.length_cells;
+      if (keep_paths) res.path = r.path;
+      if (r.reached) ++run.reached;
+      if (r.reachable && !r.reached) ++run.failures;
+      run.escapes += r.escapes;
+      if (r.reached) {
+        for (double a : turning_angles(r.path, map.shape(), 1e-9)) {
+          angles[w].push_back(a);
+          turn_sum[w] += a;
+        }
+        len_sum[w] += r.path.length_cells;
+      }
+      if (r.reached && s.optimal_length > 0.0) {
+        ratio_sum[w] += r.path.length_cells / s.optimal_length;
+        ++ratio_n[w];
+      }
+      run.results.push_back(std::move(res));
+    }
+  }
+  for (std::size_t w = 0; w < weights.size(); ++w) {
+    ScenarioRun& run = runs[w];
+    run.mean_length_ratio = ratio_n[w] > 0 ? ratio_sum[w] / static_cast<double>(ratio_n[w]) : 0.0;
+    auto& a = angles[w];
+    if (!a.empty()) {
+      std::sort(a.begin(), a.end());
+      auto q = [&](double f) {
+        return a[std::min(a.size() - 1, static_cast<std::size_t>(f * static_cast<double>(a.size())))];
+      };
+      run.turning_p50_rad = q(0.5);
+      run.turning_p95_rad = q(0.95);
+      run.turning_p99_rad = q(0.99);
+      run.turning_max_rad = a.back();
+    }
+    run.turning_per_cell_rad = len_sum[w] > 0.0 ? turn_sum[w] / len_sum[w] : 0.0;
+  }
+  return runs;
+}
+
+}  // namespace hfgrid

@@ -1,0 +1,241 @@
+#include "hfgrid/planner/wide_cholesky.h"
+
+#include <camd.h>
+#include <cholmod.h>
+
+#include <algorithm>
+#include <chrono>
+#include <string>
+
+#include "hfgrid/core/error.h"
+
+namespace hfgrid {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Flops per entry of L above which CHOLMOD factors supernodally (see analyze()).
+constexpr double kSupernodalSwitch = 400.0;
+
+}  // namespace
+
+// CHOLMOD's workspace and the factor, released together (cholmod_finish after cholmod_free_factor).
+struct WideCholesky::Impl {
+  cholmod_common common{};
+  cholmod_factor* factor = nullptr;
+  bool started = false;
+
+  Impl() {
+    cholmod_start(&common);
+    started = true;
+    common.print = 0;
+    common.error_handler = nullptr;
+  }
+  ~Impl() {
+    if (factor != nullptr) cholmod_free_factor(&factor, &common);
+    if (started) cholmod_finish(&common);
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+};
+
+WideCholesky::WideCholesky() : impl_(std::make_unique<Impl>()) {}
+WideCholesky::~WideCholesky() = default;
+WideCholesky::WideCholesky(WideCholesky&&) noexcept = default;
+WideCholesky& WideCholesky::operator=(WideCholesky&&) noexcept = default;
+
+void WideCholesky::factor(const SparseMatrix& a, std::span<const int> band) {
+  analyze(a, band);
+  factorize(a);
+}
+
+namespace {
+
+// A non-owning CHOLMOD view of a compressed Eigen matrix; CHOLMOD reads its lower triangle.
+cholmod_sparse cholmod_view(SparseMatrix& a) {
+  cholmod_sparse view{};
+  view.nrow = static_cast<std::size_t>(a.rows());
+  view.ncol = static_cast<std::size_t>(a.cols());
+  view.nzmax = static_cast<std::size_t>(a.nonZeros());
+  view.p = a.outerIndexPtr();
+  view.i = a.innerIndexPtr();
+  view.x = a.valuePtr();
+  view.stype = -1;  // lower triangle used; A is symmetric
+  view.itype = CHOLMOD_INT;
+  view.xtype = CHOLMOD_REAL;
+  view.dtype = CHOLMOD_DOUBLE;
+  view.sorted = 1;
+  view.packed = 1;
+  return view;
+}
+
+}  // namespace
+
+void WideCholesky::analyze(const SparseMatrix& a_in, std::span<const int> band) {
+  const int n = static_cast<int>(a_in.rows());
+  if (a_in.cols() != n || static_cast<int>(band.size()) != n)
+    throw Error("WideCholesky::analyze: matrix and band sizes disagree");
+  stats_ = {};
+  stats_.unknowns = n;
+  if (impl_->factor != nullptr) cholmod_free_factor(&impl_->factor, &impl_->common);
+  if (n == 0) return;
+  SparseMatrix a = a_in;
+  a.makeCompressed();
+
+  // Constrained minimum-degree ordering: set 0 (the farthest band) first.
+  auto t0 = std::chrono::steady_clock::now();
+  const int max_band = *std::max_element(band.begin(), band.end());
+  std::vector<int> cmember(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i)
+    cmember[static_cast<std::size_t>(i)] = max_band - band[static_cast<std::size_t>(i)];
+  stats_.bands = max_band + 1;
+  std::vector<int> perm(static_cast<std::size_t>(n));
+  double control[CAMD_CONTROL];
+  double info[CAMD_INFO];
+  camd_defaults(control);
+  const int st =
+      camd_order(n, a.outerIndexPtr(), a.innerIndexPtr(), perm.data(), control, info, cmember.data());
+  if (st != CAMD_OK && st != CAMD_OK_BUT_JUMBLED)
+    throw Error("camd_order failed with status " + std::to_string(st));
+  stats_.order_s = seconds_since(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  cholmod_sparse view = cholmod_view(a);
+  cholmod_common& c = impl_->common;
+  c.nmethods = 1;
+  c.method[0].ordering = CHOLMOD_GIVEN;
+  c.postorder = 1;  // an etree postorder yields the same factor entries (same elimination DAG)
+  // CHOLMOD chooses between the simplicial and the supernodal factorisation by flops per entry
+  // of L. Measured here on 2-D maps, the simplicial one is 5-8x faster up to about 60 flops per
+  // entry (a 256^2 street map has 45, where CHOLMOD's default switch of 40 picks supernodal),
+  // and still as fast at 141 (Milan_2_256 scaled to 1024^2: 2.4 s simplicial, 2.3-3.2 s
+  // supernodal), where the supernodal code's per-supernode OpenMP regions (libgomp futex calls,
+  // 30-50% system time) make two factorisations on two threads cost twice the CPU time of
+  // the simplicial ones; 3-D C-spaces (thousands of flops per entry) stay supernodal.
+  // Both are left in LL^T form and walked by solve().
+  c.supernodal = CHOLMOD_AUTO;
+  c.supernodal_switch = kSupernodalSwitch;
+  c.final_ll = 1;
+  c.final_super = 1;
+  impl_->factor = cholmod_analyze_p(&view, perm.data(), nullptr, 0, &c);
+  if (impl_->factor == nullptr || c.status < CHOLMOD_OK)
+    throw Error("cholmod_analyze_p failed (status " + std::to_string(c.status) + ")");
+  stats_.nnz_l = c.lnz;
+  stats_.flops = c.fl;
+  stats_.supernodal = impl_->factor->is_super != 0;
+  stats_.analyze_s = seconds_since(t0);
+}
+
+void WideCholesky::factorize(const SparseMatrix& a_in) {
+  if (stats_.unknowns == 0) return;
+  if (impl_->factor == nullptr || a_in.rows() != stats_.unknowns || a_in.cols() != stats_.unknowns)
+    throw Error("WideCholesky::factorize: no analysis of a matrix of this size");
+  const auto t0 = std::chrono::steady_clock::now();
+  SparseMatrix a = a_in;
+  a.makeCompressed();
+  cholmod_sparse view = cholmod_view(a);
+  cholmod_common& c = impl_->common;
+  cholmod_factorize(&view, impl_->factor, &c);
+  if (c.status != CHOLMOD_OK || impl_->factor->minor < impl_->factor->n)
+    throw Error("cholmod_factorize failed: the Laplace matrix is not positive definite (status " +
+                std::to_string(c.status) + ")");
+  if (!impl_->factor->is_ll) throw Error("CHOLMOD returned an LDL^T factor; LL^T expected");
+  stats_.factor_s = seconds_since(t0);
+}
+
+WideCholesky WideCholesky::copy_symbolic() const {
+  WideCholesky out;
+  out.stats_ = stats_;
+  out.stats_.factor_s = out.stats_.solve_s = 0.0;
+  if (impl_->factor == nullptr) return out;
+  if (impl_->factor->xtype != CHOLMOD_PATTERN)
+    throw Error("WideCholesky::copy_symbolic: the factor is already numeric");
+  // copy the settings analyze() chose, so factorize() behaves the same in the copy
+  out.impl_->common.nmethods = impl_->common.nmethods;
+  out.impl_->common.method[0].ordering = impl_->common.method[0].ordering;
+  out.impl_->common.postorder = impl_->common.postorder;
+  out.impl_->common.supernodal = impl_->common.supernodal;
+  out.impl_->common.supernodal_switch = impl_->common.supernodal_switch;
+  out.impl_->common.final_ll = impl_->common.final_ll;
+  out.impl_->common.final_super = impl_->common.final_super;
+  out.impl_->factor = cholmod_copy_factor(impl_->factor, &out.impl_->common);
+  if (out.impl_->factor == nullptr) throw Error("cholmod_copy_factor failed (out of memory?)");
+  return out;
+}
+
+std::vector<Wide> WideCholesky::solve(const Eigen::VectorXd& b) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Index n = stats_.unknowns;
+  if (b.size() != n) throw Error("WideCholesky::solve: right-hand side of the wrong size");
+  std::vector<Wide> out(static_cast<std::size_t>(n));
+  if (n == 0) return out;
+  const cholmod_factor* f = impl_->factor;
+  const int* perm = static_cast<const int*>(f->Perm);
+  const double* lx = static_cast<const double*>(f->x);
+
+  // L is the factor of P A P^T: work in the permuted numbering, x[k] = (P b)_k.
+  std::vector<Wide> x(static_cast<std::size_t>(n));
+  for (Index k = 0; k < n; ++k) x[static_cast<std::size_t>(k)] = Wide::from_double(b[perm[k]]);
+
+  if (f->is_super) {
+    const int* super = static_cast<const int*>(f->super);
+    const int* pi = static_cast<const int*>(f->pi);
+    const int* px = static_cast<const int*>(f->px);
+    const int* rows = static_cast<const int*>(f->s);
+    const auto nsuper = static_cast<int>(f->nsuper);
+    // Forward substitution L y = P b, supernode by supernode (column-oriented):
+    // y_j /= l_jj, then y_r += |l_rj| y_j for the rows r below j (all terms >= 0).
+    for (int s = 0; s < nsuper; ++s) {
+      const int k1 = super[s], nscol = super[s + 1] - k1;
+      const int psi = pi[s], nsrow = pi[s + 1] - psi;
+      const double* block = lx + px[s];  // nsrow x nscol, column-major
+      for (int jj = 0; jj < nscol; ++jj) {
+        const double* col = block + static_cast<std::ptrdiff_t>(jj) * nsrow;
+        Wide& yj = x[static_cast<std::size_t>(k1 + jj)];
+        yj = yj * (1.0 / col[jj]);
+        if (yj.is_zero()) continue;
+        for (int ii = jj + 1; ii < nsrow; ++ii)
+          add_scaled(x[static_cast<std::size_t>(rows[psi + ii])], -col[ii], yj);
+      }
+    }
+    // Back substitution L^T u = y (a dot product down each column of L).
+    for (int s = nsuper - 1; s >= 0; --s) {
+      const int k1 = super[s], nscol = super[s + 1] - k1;
+      const int psi = pi[s], nsrow = pi[s + 1] - psi;
+      const double* block = lx + px[s];
+      for (int jj = nscol - 1; jj >= 0; --jj) {
+        const double* col = block + static_cast<std::ptrdiff_t>(jj) * nsrow;
+        Wide acc = x[static_cast<std::size_t>(k1 + jj)];
+        for (int ii = jj + 1; ii < nsrow; ++ii)
+          add_scaled(acc, -col[ii], x[static_cast<std::size_t>(rows[psi + ii])]);
+        x[static_cast<std::size_t>(k1 + jj)] = acc * (1.0 / col[jj]);
+      }
+    }
+  } else {
+    // Simplicial LL^T: column j holds p[j] .. p[j] + nz[j] - 1, its diagonal first.
+    const int* cp = static_cast<const int*>(f->p);
+    const int* ci = static_cast<const int*>(f->i);
+    const int* cnz = static_cast<const int*>(f->nz);
+    for (Index j = 0; j < n; ++j) {
+      const int p0 = cp[j], p1 = cp[j] + cnz[j];
+      Wide& yj = x[static_cast<std::size_t>(j)];
+      yj = yj * (1.0 / lx[p0]);
+      if (yj.is_zero()) continue;
+      for (int k = p0 + 1; k < p1; ++k) add_scaled(x[static_cast<std::size_t>(ci[k])], -lx[k], yj);
+    }
+    for (Index j = n - 1; j >= 0; --j) {
+      const int p0 = cp[j], p1 = cp[j] + cnz[j];
+      Wide acc = x[static_cast<std::size_t>(j)];
+      for (int k = p0 + 1; k < p1; ++k) add_scaled(acc, -lx[k], x[static_cast<std::size_t>(ci[k])]);
+      x[static_cast<std::size_t>(j)] = acc * (1.0 / lx[p0]);
+    }
+  }
+  for (Index k = 0; k < n; ++k) out[static_cast<std::size_t>(perm[k])] = x[static_cast<std::size_t>(k)];
+  stats_.solve_s = seconds_since(t0);
+  return out;
+}
+
+}  // namespace hfgrid
