@@ -8,10 +8,7 @@
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/map_io.h"
 #include "hfgrid/core/npy.h"
-#include "hfgrid/core/png_image.h"
-#include "hfgrid/arm/cspace.h"
-#include "hfgrid/arm/plan.h"
-#include "hfgrid/arm/render.h"
+#include "hfgrid/arm/problem.h"
 
 namespace hfgrid::cli {
 
@@ -86,15 +83,13 @@ int run_arm(const ArmOptions& o, const CLI::App& cmd) {
   std::vector<double> widths(static_cast<std::size_t>(dof), 0.0);
   if (!o.widths.empty()) widths = fixed_list(o.widths, static_cast<std::size_t>(dof), "--widths");
 
-  ArmCSpace cs;
-  std::vector<GoalConfig> goal_cells;
-  PlanarArm parm;
-  SpatialArm sarm;
-  Workspace2D ws2;
-  Workspace3D ws3;
-  std::optional<std::array<double, 2>> goal_xy;
-  std::optional<std::array<double, 3>> goal_xyz;
+  ArmProblem pb;
+  pb.start_rad = start;
+  pb.goal_joints_rad = goal_q;
+  pb.plan.mix = mix;
+  pb.plan.k = o.k;
   if (!spatial) {
+    PlanarArm& parm = pb.planar.emplace();
     parm.lengths_m = links;
     parm.widths_m = widths;
     parm.joints = ranges;
@@ -120,16 +115,14 @@ int run_arm(const ArmOptions& o, const CLI::App& cmd) {
         meta.origin = {v[0], v[1], 0};
       }
     }
-    ws2 = Workspace2D(std::move(g), meta);
-    cs = build_planar_cspace(parm, ws2, parse_res(o.cspace_res, dof == 2 ? 128 : 64));
-    if (goal_q) {
-      goal_cells = {joint_goal(cs, *goal_q)};
-    } else {
+    pb.workspace_2d = Workspace2D(std::move(g), meta);
+    pb.cspace_cells = parse_res(o.cspace_res, dof == 2 ? 128 : 64);
+    if (!goal_q) {
       const auto v = fixed_list(o.goal_xy, 2, "--goal-xy");
-      goal_xy = std::array<double, 2>{v[0], v[1]};
-      goal_cells = planar_goal_cells(cs, parm, ws2, *goal_xy);
+      pb.goal_xy_m = std::array<double, 2>{v[0], v[1]};
     }
   } else {
+    SpatialArm& sarm = pb.spatial.emplace();
     sarm.column_m = links[0];
     sarm.lengths_m = {links[1], links[2]};
     sarm.widths_m = {widths[0], widths[1], widths[2]};
@@ -142,80 +135,43 @@ int run_arm(const ArmOptions& o, const CLI::App& cmd) {
     if (!o.boxes.empty()) {
       if (cmd.count("--resolution") || cmd.count("--origin"))
         throw InputError("--resolution/--origin: apply to --voxels (and plain-image workspaces) only");
-      ws3 = Workspace3D::read_boxes_json(o.boxes);
+      pb.workspace_3d = Workspace3D::read_boxes_json(o.boxes);
     } else {
       std::array<double, 3> org{0, 0, 0};
       if (!o.origin.empty()) {
         const auto v = fixed_list(o.origin, 3, "--origin");
         org = {v[0], v[1], v[2]};
       }
-      ws3 = Workspace3D::from_voxels(read_npy_grid(o.voxels), o.resolution_m, org);
+      pb.workspace_3d = Workspace3D::from_voxels(read_npy_grid(o.voxels), o.resolution_m, org);
     }
-    cs = build_spatial_cspace(sarm, ws3, parse_res(o.cspace_res, 64));
-    if (goal_q) {
-      goal_cells = {joint_goal(cs, *goal_q)};
-    } else {
+    pb.cspace_cells = parse_res(o.cspace_res, 64);
+    if (!goal_q) {
       const auto v = fixed_list(o.goal_xyz, 3, "--goal-xyz");
-      goal_xyz = std::array<double, 3>{v[0], v[1], v[2]};
-      const double cube = cmd.count("--goal-size") ? o.goal_size_m : 0.02;
-      goal_cells = spatial_goal_cells(cs, sarm, ws3, *goal_xyz, cube);
+      pb.goal_xyz_m = std::array<double, 3>{v[0], v[1], v[2]};
+      if (cmd.count("--goal-size")) pb.goal_size_m = o.goal_size_m;
     }
   }
-  note("C-space " + cs.grid.shape().to_string() + ": " +
-       std::to_string(cs.grid.count(CellKind::DirichletObstacle)) + " of " + std::to_string(cs.grid.size()) +
-       " cells occupied, built in " + std::to_string(cs.seconds) + " s");
-  if (!o.cspace_out.empty()) write_npy_grid(o.cspace_out, cs.grid);
-  if (goal_cells.empty())
-    throw InputError(
-        spatial ? "--goal-xyz: no configuration of the arm puts the end effector there (out of reach)"
-                : "--goal-xy: no configuration of the arm puts the end effector there (out of reach)");
-
-  ArmPlanParams pp;
-  pp.mix = mix;
-  pp.k = o.k;
-  const ArmPlanResult r = plan_arm(cs, start, goal_cells, pp);
+  const ArmSolution sol = solve_arm_problem(pb, [&o](const ArmCSpace& cs) {
+    note("C-space " + cs.grid.shape().to_string() + ": " +
+         std::to_string(cs.grid.count(CellKind::DirichletObstacle)) + " of " + std::to_string(cs.grid.size()) +
+         " cells occupied, built in " + std::to_string(cs.seconds) + " s");
+    if (!o.cspace_out.empty()) write_npy_grid(o.cspace_out, cs.grid);
+  });
+  const ArmCSpace& cs = sol.cspace;
+  const ArmPlanResult& r = sol.plan;
   if (r.goal_cells_dropped > 0)
-    note("warning: " + std::to_string(r.goal_cells_dropped) + " of " + std::to_string(goal_cells.size()) +
+    note("warning: " + std::to_string(r.goal_cells_dropped) + " of " + std::to_string(sol.goal_cells.size()) +
          " goal cells lie in C-space obstacles: dropped (inaccessible)");
   note(std::to_string(r.goal_cells) + " goal cells; " + r.reason + "; plan " + std::to_string(r.plan_s) +
        " s");
-
-  nlohmann::json jp = nlohmann::json::array(), cart = nlohmann::json::array();
-  for (const auto& q : r.joint_path) {
-    jp.push_back(q);
-    if (!spatial) {
-      const auto p = parm.end_effector(q);
-      cart.push_back({p[0], p[1]});
-    } else {
-      const auto p = sarm.end_effector({q[0], q[1], q[2]});
-      cart.push_back({p[0], p[1], p[2]});
-    }
-  }
-  if (!o.png.empty()) {
-    const int cscale =
-        o.scale > 0
-            ? o.scale
-            : static_cast<int>(std::max<Index>(1, 512 / std::max(cs.axes[0].cells, cs.axes[1].cells)));
-    write_png(o.png + "_cspace.png",
-              render_arm_cspace(cs, r.grid, r.joint_path, cscale, r.dropped_goal_cells));
-    if (!spatial) {
-      const Index ext = std::max(ws2.grid().shape().extent(0), ws2.grid().shape().extent(1));
-      const int wscale = static_cast<int>(std::max<Index>(1, 640 / ext));
-      write_png(o.png + "_workspace.png",
-                render_planar_workspace(ws2, parm, r.joint_path, o.frames, wscale, goal_xy));
-    } else {
-      write_png(o.png + "_workspace.png",
-                render_spatial_workspace(ws3, sarm, r.joint_path, o.frames, 480, goal_xyz));
-    }
-    write_png(o.png + "_joints.png", render_joint_plot(cs, r.joint_path, 800, 300));
-  }
+  if (!o.png.empty()) write_arm_pictures(o.png, pb, sol, o.frames, o.scale);
   if (o.json) {
     nlohmann::json j{{"reachable", r.reachable},
                      {"reached", r.reached},
                      {"reason", r.reason},
                      {"escapes", r.escapes},
-                     {"joint_path", jp},
-                     {spatial ? "xyz_path" : "xy_path", cart},
+                     {"joint_path", r.joint_path},
+                     {spatial ? "xyz_path" : "xy_path", sol.effector_path_m},
                      {"goal_cells", r.goal_cells},
                      {"goal_cells_dropped", r.goal_cells_dropped},
                      {"cspace_shape", cs.grid.shape().to_string()},

@@ -4,78 +4,47 @@
 #include <chrono>
 
 #include "cli_chip.h"
-#include "cli_common.h"
-#include "hfgrid/chip/array_map.h"
-#include "hfgrid/chip/plan.h"
-#include "hfgrid/chip/scenarios.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/map_io.h"
 #include "hfgrid/planner/path_check.h"
 #include "hfgrid/planner/plan_picture.h"
 #include "hfgrid/planner/plan_request.h"
 #include "hfgrid/planner/scenario_runner.h"
+#include "plan_options.h"
 
 namespace hfgrid::cli {
 
-namespace {
-
-struct PlanOptions {
-  MapOptions map;
-  std::string start, starts, scen, field, png;
-  std::vector<std::string> goals;
-  std::string bc = "dirichlet";
-  std::vector<double> ks{0.5};
-  std::size_t sample = 0;
-  std::uint64_t seed = 1;
-  bool json = false;
-  bool validity = false;
-  bool verify = false;
-  std::string backend = "digital";  ///< digital | chip (the emulated chip through the host driver)
-  EmulatedChipOptions chip;
-  std::string chip_path = "streamline";
-  Index scale = 1;
-};
-
-nlohmann::json path_json(const Streamline& s) {
+nlohmann::json query_json(const PlanResult& r, double field_s) {
   nlohmann::json pts = nlohmann::json::array();
-  for (Index i = 0; i < s.size(); ++i) {
+  for (Index i = 0; i < r.path.size(); ++i) {
     nlohmann::json p = nlohmann::json::array();
-    for (double x : s.point(i)) p.push_back(x);
+    for (double x : r.path.point(i)) p.push_back(x);
     pts.push_back(std::move(p));
   }
-  return pts;
-}
-
-nlohmann::json query_json(const PlanResult& r, double field_s) {
-  return {{"reachable", r.reachable}, {"reached", r.reached},      {"reason", r.reason},
-          {"escapes", r.escapes},     {"path", path_json(r.path)}, {"length", r.path.length_cells},
+  return {{"reachable", r.reachable}, {"reached", r.reached}, {"reason", r.reason},
+          {"escapes", r.escapes},     {"path", pts},          {"length", r.path.length_cells},
           {"field_s", field_s},       {"query_s", r.query_s}};
 }
+
+std::optional<std::size_t> sample(const PlanOptions& o, const CLI::App& cmd) {
+  return cmd.count("--sample") ? std::optional<std::size_t>(o.sample) : std::nullopt;
+}
+
+namespace {
 
 int run_scen(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
   if (!o.goals.empty()) throw InputError("--goal: not with --scen (each scenario has its own goal)");
   if (!o.field.empty()) throw InputError("--field: not with --scen (each scenario has its own goal)");
   if (!o.start.empty() || !o.starts.empty()) throw InputError("--start/--starts: not with --scen");
   const Grid grid = load_grid(o.map);
-  const auto all = read_scenarios(o.scen);
-  std::vector<Scenario> chosen;
-  for (std::size_t i : sample_scenarios(all.size(), cmd.count("--sample") ? o.sample : all.size(), o.seed))
-    chosen.push_back(all[i]);
-  const bool keep = !o.png.empty() || o.verify;
-  const auto runs = run_scenarios(grid, chosen, o.scen, mix, o.ks, {}, keep);
+  const std::vector<Scenario> chosen = select_scenarios(read_scenarios(o.scen), sample(o, cmd), o.seed);
+  auto runs = run_scenarios(grid, chosen, o.scen, mix, o.ks, {}, !o.png.empty() || o.verify);
   nlohmann::json out = nlohmann::json::array();
   bool failed = false;
-  for (const auto& run : runs) {
+  for (auto& run : runs) {
     nlohmann::json results = nlohmann::json::array();
-    Index crossing_paths = 0;
+    const Index crossing_paths = o.verify ? check_crossings(grid, run) : 0;
     for (const auto& r : run.results) {
-      Index crossings = 0;
-      if (o.verify && r.reached) {
-        Grid g = grid;
-        g.set(r.scenario.goal, CellKind::Goal);
-        crossings = blocked_crossings(g, r.path);
-        crossing_paths += crossings > 0;
-      }
       results.push_back({{"start", r.scenario.start},
                          {"goal", r.scenario.goal},
                          {"line", r.scenario.line},
@@ -84,7 +53,7 @@ int run_scen(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
                          {"escapes", r.escapes},
                          {"length", r.length_cells},
                          {"optimal_length", r.scenario.optimal_length}});
-      if (o.verify) results.back()["blocked_crossings"] = crossings;
+      if (o.verify) results.back()["blocked_crossings"] = r.blocked_crossings;
     }
     failed |= run.failures > 0 || crossing_paths > 0;
     note("plan --scen " + o.scen + " (" + std::string(to_string(mix)) +
@@ -122,148 +91,6 @@ int run_scen(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
   }
   if (o.json) print_json(out.size() == 1 ? out[0] : out);
   return failed ? kFailed : kOk;
-}
-
-// --backend chip: the field comes from the emulated chip (chip_field_source.h), the map and the
-// endpoints downscaled by --scale first; --chip-path descent follows the chip's descent unit.
-nlohmann::json chip_run_json(const ChipScenarioRun& run, const ChipScenarioReport& rep, BoundaryMix mix) {
-  nlohmann::json results = nlohmann::json::array();
-  for (const auto& r : run.results)
-    results.push_back({{"start", r.scenario.start},
-                       {"goal", r.scenario.goal},
-                       {"line", r.scenario.line},
-                       {"scaled_start", r.start},
-                       {"scaled_goal", r.goal},
-                       {"reached", r.reached},
-                       {"field_guided", r.field_guided},
-                       {"saturated", r.saturated},
-                       {"top_plateau_cells", r.top_plateau_cells},
-                       {"reason", r.reason},
-                       {"escapes", r.escapes},
-                       {"length", r.length_cells}});
-  nlohmann::json reasons = nlohmann::json::object();
-  for (const auto& [why, n] : run.failure_reasons) reasons[why] = n;
-  nlohmann::json skipped = nlohmann::json::object();
-  for (const auto& [why, n] : rep.not_scalable_reasons) skipped[why] = n;
-  return {{"scenarios", rep.scenarios},
-          {"not_scalable", rep.not_scalable},
-          {"not_scalable_reasons", skipped},
-          {"queries", run.planned},
-          {"reached", run.reached},
-          {"field_guided", run.field_guided},
-          {"failures", run.planned - run.field_guided},
-          {"saturated", run.saturated},
-          {"failure_reasons", reasons},
-          {"escapes", run.escapes},
-          {"bc", to_string(mix)},
-          {"k", run.k},
-          {"settles", rep.settles},
-          {"mean_settle_cycles",
-           rep.settles ? static_cast<double>(rep.settle_cycles) / static_cast<double>(rep.settles) : 0.0},
-          {"max_settle_cycles", rep.max_settle_cycles},
-          {"results", std::move(results)}};
-}
-
-int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
-  if (!o.field.empty()) throw InputError("--field: not with --backend chip (the chip computes the field)");
-  if (cmd.count("--settle-cycles") && o.chip.settle_cycles == 0)
-    throw InputError("--settle-cycles: must be at least 1 (0 would never settle)");
-  const ChipPathMode mode = parse_chip_path_mode(o.chip_path);
-  if (mode == ChipPathMode::Descent && mix == BoundaryMix::Mixed)
-    throw InputError(
-        "--chip-path descent: needs --bc dirichlet or neumann (the descent unit descends one settle)");
-  if (mode == ChipPathMode::Descent && (o.validity || o.verify))
-    throw InputError("--validity/--verify: go with --chip-path streamline");
-  if (!o.png.empty() && mode == ChipPathMode::Descent)
-    throw InputError("--png: goes with --chip-path streamline");
-  const auto t0 = std::chrono::steady_clock::now();
-  const Grid fine = load_grid(o.map);
-  if (!o.scen.empty()) {
-    if (!o.goals.empty() || !o.start.empty() || !o.starts.empty())
-      throw InputError("--goal/--start/--starts: not with --scen");
-    const auto all = read_scenarios(o.scen);
-    std::vector<Scenario> chosen;
-    for (std::size_t i : sample_scenarios(all.size(), cmd.count("--sample") ? o.sample : all.size(), o.seed))
-      chosen.push_back(all[i]);
-    // check sizes before opening the chip
-    const Grid coarse = downscale_any_blocked(fine, o.scale);
-    check_fits_array(coarse, o.chip.array, o.chip.array, "--map " + o.map.path);
-    ChipSession s(o.chip);
-    const ChipScenarioReport rep =
-        run_chip_scenarios(s.source(), fine, chosen, o.scen, o.scale, mix, o.ks, mode);
-    nlohmann::json out = nlohmann::json::array();
-    bool failed = false;
-    for (const auto& run : rep.runs) {
-      failed |= run.field_guided < run.planned;
-      note("plan --backend chip --scen " + o.scen + " (" + std::string(to_string(mix)) +
-           ", k = " + std::to_string(run.k) + ", " + to_string(mode) + "): " +
-           std::to_string(run.field_guided) + "/" + std::to_string(run.planned) + " reached by the field (" +
-           std::to_string(run.reached) + " reached), " + std::to_string(rep.not_scalable) + " of " +
-           std::to_string(rep.scenarios) + " not scalable, escapes " + std::to_string(run.escapes));
-      out.push_back(chip_run_json(run, rep, mix));
-      out.back()["chip_path"] = to_string(mode);
-      out.back()["adc_bits"] = s.driver().info().adc_bits;
-      out.back()["model"] = o.chip.model;
-      out.back()["cycles"] = s.chip_cycles();
-      out.back()["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    }
-    if (o.json) print_json(out.size() == 1 ? out[0] : out);
-    return failed ? kFailed : kOk;
-  }
-  if (o.ks.size() != 1) throw InputError("--k: one weight only, except with --scen");
-  if (o.goals.empty()) throw InputError("--goal: at least one goal is required");
-  check_fits_array(downscale_any_blocked(fine, o.scale), o.chip.array, o.chip.array, "--map " + o.map.path);
-  ChipPlanRequest req;
-  req.map = fine;
-  req.scale = o.scale;
-  for (const auto& g : o.goals) req.goals.push_back(parse_coord(g, "--goal"));
-  req.starts = o.start.empty() ? read_starts(o.starts, fine.dims())
-                               : std::vector<Coord>{parse_coord(o.start, "--start")};
-  req.mix = mix;
-  req.k = o.ks.front();
-  req.mode = mode;
-  req.validity = o.validity;
-  ChipPlanSetup setup = prepare_chip_plan(std::move(req));
-  for (const auto& w : setup.warnings) note("warning: " + w);
-  ChipSession s(o.chip);
-  const ChipPlanResponse res = plan_on_chip(s.source(), setup);
-  nlohmann::json arr = nlohmann::json::array();
-  for (std::size_t i = 0; i < res.queries.size(); ++i) {
-    const ChipPlanQuery& q = res.queries[i];
-    const PlanResult& r = q.result;
-    note("start " + format_coord(setup.scaled_starts[i]) + ": " +
-         (q.saturated ? "1 - phi below one LSB at the start; " : "") + r.reason +
-         (r.reached ? ", length " + std::to_string(r.path.length_cells) : "") +
-         (r.escapes ? ", escapes " + std::to_string(r.escapes) : ""));
-    arr.push_back(query_json(r, res.field_s));
-    arr.back()["field_guided"] = q.field_guided;
-    arr.back()["saturated"] = q.saturated;
-  }
-  nlohmann::json out = o.start.empty() ? arr : arr[0];
-  if (!o.start.empty()) {
-    out["backend"] = "chip";
-    out["chip_path"] = to_string(mode);
-    out["adc_bits"] = s.driver().info().adc_bits;
-    out["scaled_start"] = setup.scaled_starts.front();
-    out["cycles"] = s.chip_cycles();
-    out["settle_cycles"] = res.settle_cycles;
-  }
-  if (res.validity) {
-    const ValidityReport& v = *res.validity;
-    note("validity: " + std::to_string(v.percent) + "% of " + std::to_string(v.reachable_cells) +
-         " reachable free cells");
-    if (!o.start.empty()) {
-      out["validity_percent"] = v.percent;
-      out["validity_reachable_cells"] = v.reachable_cells;
-    }
-  }
-  if (!o.png.empty()) {
-    std::vector<Polyline> paths;
-    for (const auto& q : res.queries) paths.push_back(to_polyline(q.result.path));
-    write_plan_png(o.png, setup.planner, paths, {});
-  }
-  if (o.json) print_json(out);
-  return res.any_failed() ? kFailed : kOk;
 }
 
 int run_plan(const PlanOptions& o, const CLI::App& cmd) {

@@ -6,5 +6,6 @@ hfgrid_add_library(arm
     src/cspace.cpp
     src/plan.cpp
     src/render.cpp
+    src/problem.cpp
   PUBLIC hfgrid::planner
   PRIVATE OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)

@@ -2,6 +2,8 @@
 // a check that an InputError names what it must.
 #pragma once
 
+#include "expect_error.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -51,22 +53,6 @@ inline void write_bytes(const std::string& path, const std::string& bytes) {
 inline std::string read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-/// Runs `fn`, which must throw InputError whose message contains every one of `parts`.
-inline void expect_input_error(const std::function<void()>& fn, std::initializer_list<std::string> parts) {
-  try {
-    fn();
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    for (const auto& p : parts)
-      EXPECT_NE(msg.find(p), std::string::npos) << "message '" << msg << "' lacks '" << p << "'";
-    return;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "threw a non-InputError: " << e.what();
-    return;
-  }
-  ADD_FAILURE() << "did not throw";
 }
 
 }  // namespace hfgrid::test

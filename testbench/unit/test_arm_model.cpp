@@ -8,6 +8,7 @@
 #include "hfgrid/core/error.h"
 #include "hfgrid/arm/cspace.h"
 #include "test_arm_helpers.h"
+#include "expect_error.h"
 
 namespace hfgrid {
 namespace {
@@ -148,12 +149,7 @@ TEST(ArmWorkspace, BoxesJsonErrorsNameTheBox) {
     std::ofstream f(path);
     f << R"({"boxes": [{"min": [0, 0, 0], "max": [1, 1, 1]}, {"min": [0, 0], "max": [1, 1, 1]}]})";
   }
-  try {
-    Workspace3D::read_boxes_json(path);
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("box 1"), std::string::npos) << e.what();
-  }
+  test::expect_input_error([&] { Workspace3D::read_boxes_json(path); }, {"box 1"});
 }
 
 TEST(ArmWorkspace, SegmentBoxDistanceAgainstSampling) {

@@ -17,6 +17,7 @@
 #include "hfgrid/emulator/emulator.h"
 #include "hfgrid/emulator/spice_export.h"
 #include "test_util.h"
+#include "expect_error.h"
 
 namespace hfgrid::emulator {
 namespace {
@@ -602,12 +603,7 @@ TEST(EmulatorParamsTest, BadParametersAreInputErrors) {
   auto expect_bad = [&](auto mutate, const char* field) {
     EmulatorParams p;
     mutate(p);
-    try {
-      Emulator emu(g, p);
-      ADD_FAILURE() << "no error for " << field;
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-    }
+    test::expect_input_error([&] { Emulator emu(g, p); }, {field});
   };
   expect_bad([](EmulatorParams& p) { p.process.c_node_farad = -1e-15; }, "c_node_farad");
   expect_bad([](EmulatorParams& p) { p.process.c_node_farad = 0.0; }, "c_node_farad");

@@ -2,6 +2,7 @@
 
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/grid.h"
+#include "expect_error.h"
 
 namespace hfgrid {
 namespace {
@@ -52,12 +53,7 @@ TEST(Grid, ParsesCoordinatesAndRejectsGarbage) {
   EXPECT_THROW(parse_coord("", "--goal"), InputError);
   EXPECT_THROW(parse_coord("3,", "--goal"), InputError);
   EXPECT_THROW(parse_extents("3,0", "--size"), InputError);
-  try {
-    parse_coord("1;2", "--start");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("--start"), std::string::npos);
-  }
+  test::expect_input_error([] { parse_coord("1;2", "--start"); }, {"--start"});
   EXPECT_EQ(parse_axes("0,2", 3, "--periodic"), (std::vector<int>{0, 2}));
   EXPECT_THROW(parse_axes("3", 3, "--periodic"), InputError);
 }

@@ -57,13 +57,8 @@ TEST(MovingAiMap, BadInputNamesFileAndLine) {
     write_bytes(path, text);
     std::vector<std::string> all{path};
     all.insert(all.end(), parts.begin(), parts.end());
-    try {
-      (void)read_movingai_map(path);
-      ADD_FAILURE() << name << ": no error";
-    } catch (const InputError& e) {
-      for (const auto& p : all)
-        EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << " lacks " << p;
-    }
+    SCOPED_TRACE(name);
+    expect_input_error([&] { (void)read_movingai_map(path); }, all);
   };
   expect_input_error([&] { (void)read_movingai_map(dir.file("missing.map")); },
                      {dir.file("missing.map"), "cannot open"});
@@ -148,13 +143,8 @@ TEST(MovingAiScen, BadRowsNameTheirLine) {
     write_bytes(path, text);
     std::vector<std::string> all{path};
     all.insert(all.end(), parts.begin(), parts.end());
-    try {
-      (void)read_scenarios(path);
-      ADD_FAILURE() << name << ": no error";
-    } catch (const InputError& e) {
-      for (const auto& p : all)
-        EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << " lacks " << p;
-    }
+    SCOPED_TRACE(name);
+    expect_input_error([&] { (void)read_scenarios(path); }, all);
   };
   const std::string ok = "0\tm.map\t5\t3\t0\t0\t4\t2\t4.8\n";
   expect_input_error([&] { (void)read_scenarios(dir.file("none.scen")); },

@@ -166,13 +166,8 @@ TEST(Npy, RejectsBadFiles) {
     write_bytes(path, bytes);
     std::vector<std::string> all{path};
     all.insert(all.end(), parts.begin(), parts.end());
-    try {
-      (void)read_npy_grid(path);
-      ADD_FAILURE() << name << ": no error";
-    } catch (const InputError& e) {
-      for (const auto& p : all)
-        EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << " lacks " << p;
-    }
+    SCOPED_TRACE(name);
+    expect_input_error([&] { (void)read_npy_grid(path); }, all);
   };
   check("magic.npy", "PK\x03\x04 not numpy at all", {"magic"});
   check("empty.npy", "", {"magic"});

@@ -11,6 +11,7 @@
 #include "hfgrid/core/npy.h"
 #include "hfgrid/planner/planner.h"
 #include "test_planner_helpers.h"
+#include "expect_error.h"
 
 namespace hfgrid {
 namespace {
@@ -163,13 +164,7 @@ TEST(Planner, FieldFilesInPhiAndLogForm) {
   std::vector<double> bad(static_cast<std::size_t>(g.size()), -1.0);
   bad[7] = 0.5;
   write_npy_field(phi_file, g.shape(), bad);
-  try {
-    from_phi.load_field(phi_file);
-    ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(phi_file), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("7,0"), std::string::npos);
-  }
+  test::expect_input_error([&] { from_phi.load_field(phi_file); }, {phi_file, "7,0"});
   std::filesystem::remove(log_file);
   std::filesystem::remove(phi_file);
 }

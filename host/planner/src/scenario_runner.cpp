@@ -5,6 +5,8 @@
 #include <limits>
 #include <random>
 
+#include "hfgrid/planner/path_check.h"
+
 namespace hfgrid {
 
 std::vector<std::size_t> sample_scenarios(std::size_t total, std::size_t n, std::uint64_t seed) {
@@ -101,6 +103,25 @@ std::vector<ScenarioRun> run_scenarios(const Grid& map, const std::vector<Scenar
     run.turning_per_cell_rad = len_sum[w] > 0.0 ? turn_sum[w] / len_sum[w] : 0.0;
   }
   return runs;
+}
+
+std::vector<Scenario> select_scenarios(const std::vector<Scenario>& all, std::optional<std::size_t> n,
+                                       std::uint64_t seed) {
+  std::vector<Scenario> out;
+  for (std::size_t i : sample_scenarios(all.size(), n.value_or(all.size()), seed)) out.push_back(all[i]);
+  return out;
+}
+
+Index check_crossings(const Grid& map, ScenarioRun& run) {
+  Index crossing_paths = 0;
+  for (auto& r : run.results) {
+    if (!r.reached) continue;
+    Grid g = map;
+    g.set(r.scenario.goal, CellKind::Goal);
+    r.blocked_crossings = blocked_crossings(g, r.path);
+    crossing_paths += r.blocked_crossings > 0;
+  }
+  return crossing_paths;
 }
 
 }  // namespace hfgrid

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "hfgrid/core/map_io.h"
@@ -17,7 +18,8 @@ struct ScenarioResult {
   std::string reason;
   Index escapes = 0;
   double length_cells = 0.0;
-  Streamline path;  ///< kept only when asked for
+  Streamline path;           ///< kept only when asked for
+  Index blocked_crossings = 0;  ///< segments crossing a blocked cell (check_crossings; 0 until checked)
 };
 
 /// One scenario set at one mixing weight.
@@ -41,6 +43,9 @@ struct ScenarioRun {
 /// std::mt19937_64 (its sequence is fixed by the standard), returned in ascending order; all of
 /// them when n >= total.
 std::vector<std::size_t> sample_scenarios(std::size_t total, std::size_t n, std::uint64_t seed);
+/// The scenarios of sample_scenarios(all.size(), n, seed), in file order; every one without `n`.
+std::vector<Scenario> select_scenarios(const std::vector<Scenario>& all, std::optional<std::size_t> n,
+                                       std::uint64_t seed);
 
 /// Runs every scenario on `map`. With BoundaryMix::Mixed the two components are solved once per
 /// scenario and every weight in `ks` is planned on them; otherwise `ks` is ignored. Scenarios are
@@ -49,5 +54,10 @@ std::vector<ScenarioRun> run_scenarios(const Grid& map, const std::vector<Scenar
                                        const std::string& scen_path, BoundaryMix mix,
                                        const std::vector<double>& ks, const StreamlineParams& params = {},
                                        bool keep_paths = false);
+
+/// The independent crossing check (path_check.h) of every reached path of `run` (kept with
+/// keep_paths) on `map` with the scenario's goal placed: sets each result's blocked_crossings and
+/// returns the number of paths that cross a blocked cell.
+Index check_crossings(const Grid& map, ScenarioRun& run);
 
 }  // namespace hfgrid
