@@ -1,11 +1,9 @@
 #include "grid_preconditioner.h"
 
 #include <algorithm>
-#include <cmath>
-#include <string>
+#include <array>
 
 #include "hfgrid/core/error.h"
-#include "hfgrid/core/grid_lines.h"
 #include "parallel.h"
 
 namespace hfgrid::emulator::detail {
@@ -14,37 +12,32 @@ namespace {
 std::size_t uz(Index i) { return static_cast<std::size_t>(i); }
 /// Coarsening stops at this many cells (dense Cholesky; the W-cycle visits it 2^(levels-1) times).
 constexpr Index kCoarsestCells = 64;
-/// Levels with fewer cells run on one thread (a parallel region would cost more than it saves).
-constexpr Index kParallelLevelCells = 65536;
 /// Iterations of the next level's cycle per coarse solve: 2 is the W-cycle.
 constexpr int kCoarseIterations = 2;
 /// A component of the fine link graph is supplied when one of its clamp terms exceeds this
 /// fraction of the largest conductance: ring channels and switches are of the order of a
 /// channel, the MOSFET model's junction leakage GMIN (1e-12 S) is 1e-8 of one.
 constexpr double kSupplyRelative = 1e-6;
-constexpr Index kNone = -1;
+
+/// The stencil of P = m I + alpha G in the convention of multigrid_parts.h: the links of G scaled
+/// by alpha where they are read (one hierarchy of G serves every alpha), the diagonal of P.
+struct NewtonStencil {
+  const float* d;
+  const float* dinv;
+  std::array<const float*, kMaxDims> w;
+  float alpha;
+  float link(int a, Index i) const { return alpha * w[uz(a)][i]; }
+  float diag(Index i) const { return d[i]; }
+  float inv(Index i) const { return dinv[i]; }
+};
 }  // namespace
 
 bool GridPreconditioner::parallel(const Level& l) const {
-  return threads_ > 1 && l.cells >= kParallelLevelCells;
+  return threads_ > 1 && l.cells >= multigrid::kParallelCells;
 }
 
-void GridPreconditioner::init_geometry(Level& l, int n, const std::array<Index, kMaxDims>& e,
-                                       const std::array<bool, kMaxDims>& per) {
-  GridLines g = GridLines::make(n, e, per);
-  l.n = n;
-  l.e = e;
-  l.per = per;
-  l.s = g.s;
-  l.cells = g.cells;
-  l.e0 = g.e0;
-  l.lines = g.lines;
-  // the wrap of an odd periodic axis (x included) joins one colour
-  l.red_black = !g.any_odd_seam && !(per[0] && e[0] > 2 && e[0] % 2 == 1);
-  l.lp = std::move(g.plus);
-  l.lm = std::move(g.minus);
-  l.lpar = std::move(g.parity);
-  l.w.assign(uz(n), std::vector<float>(uz(l.cells), 0.0f));
+void GridPreconditioner::clear_stencil(Level& l) {
+  l.w.assign(uz(l.n), std::vector<float>(uz(l.cells), 0.0f));
   l.clamp.assign(uz(l.cells), 0.0f);
   l.mass.assign(uz(l.cells), 0.0f);
 }
@@ -58,7 +51,8 @@ void GridPreconditioner::build(const Network& net, const std::vector<double>& g,
   std::array<bool, kMaxDims> per{};
   for (int a = 0; a < n; ++a) e[uz(a)] = shape.extent(a), per[uz(a)] = shape.periodic(a);
   Level f;
-  init_geometry(f, n, e, per);
+  f.init(n, e, per, multigrid::SeamOrder::WholeLevel);
+  clear_stencil(f);
   const auto& cp = net.col_ptr();
   const auto& ri = net.row_idx();
   const Index ns = net.states();
@@ -69,6 +63,8 @@ void GridPreconditioner::build(const Network& net, const std::vector<double>& g,
     cell_of_state_[uz(s)] = c;
     identity_map_ = identity_map_ && c == s;
     f.mass[uz(c)] = 1.0f;
+    std::array<Index, kMaxDims> xc{};
+    for (int a = 0; a < n; ++a) xc[uz(a)] = (c / f.s[uz(a)]) % e[uz(a)];
     double diag = 0.0, off = 0.0;
     for (std::int64_t k = cp[uz(s)]; k < cp[uz(s) + 1]; ++k) {
       const Index r = ri[uz(k)];
@@ -80,21 +76,9 @@ void GridPreconditioner::build(const Network& net, const std::vector<double>& g,
       off += wv;
       // Column s of the symmetric G is row s: the entry is the link to cell_of_state(r), stored at
       // the lower end as its +1 link (both halves at each end for a periodic axis of extent 2).
-      const Index delta = net.cell_of_state(r) - c;
-      bool matched = false;
-      for (int a = 0; a < n && !matched; ++a) {
-        const Index ea = e[uz(a)], sa = f.s[uz(a)], xa = (c / sa) % ea;
-        const Index none = shape.size();  // equals no cell difference
-        const Index plus = xa + 1 < ea ? sa : (per[uz(a)] && ea > 1 ? -(ea - 1) * sa : none);
-        const Index minus = xa >= 1 ? -sa : (per[uz(a)] && ea > 1 ? (ea - 1) * sa : none);
-        if (delta == plus) {
-          f.w[uz(a)][uz(c)] = static_cast<float>(wv / (plus == minus ? 2.0 : 1.0));
-          matched = true;
-        } else if (delta == minus) {
-          matched = true;
-        }
-      }
-      if (!matched) throw Error("multigrid preconditioner: the conductance matrix links non-neighbours");
+      const multigrid::LinkOf link = multigrid::link_of(f, xc, net.cell_of_state(r) - c);
+      if (link.axis < 0) throw Error("multigrid preconditioner: the conductance matrix links non-neighbours");
+      if (link.plus) f.w[uz(link.axis)][uz(c)] = static_cast<float>(wv / (link.twice ? 2.0 : 1.0));
     }
     f.clamp[uz(c)] = static_cast<float>(std::max(0.0, diag - off));
   }
@@ -146,60 +130,29 @@ void GridPreconditioner::mark_unsupplied(Level& f) {
 
 void GridPreconditioner::finish_level(Level& l) {
   l.gdiag.assign(uz(l.cells), 0.0f);
-  const std::size_t na = uz(std::max(l.n - 1, 0));
-  for (Index L = 0; L < l.lines; ++L) {
-    const Index base = L * l.e0;
+  for (Index L = 0; L < l.lines; ++L)
     for (Index i = 0; i < l.e0; ++i) {
-      const Index c = base + i;
-      double s = l.clamp[uz(c)];
-      s += l.w[0][uz(c)] + l.w[0][uz(i > 0 ? c - 1 : base + l.e0 - 1)];  // non-periodic ends carry 0
-      for (int a = 1; a < l.n; ++a) {
-        const Index mb = l.lm[uz(L) * na + uz(a - 1)];
-        s += l.w[uz(a)][uz(c)] + (mb == kNone ? 0.0f : l.w[uz(a)][uz(mb + i)]);
-      }
-      l.gdiag[uz(c)] = static_cast<float>(s);
+      const Index c = L * l.e0 + i;
+      const double links =
+          multigrid::incident_links(l, L, i, [&](int a, Index k) { return double(l.w[uz(a)][uz(k)]); });
+      l.gdiag[uz(c)] = static_cast<float>(l.clamp[uz(c)] + links);
     }
-  }
-  l.zeros.assign(uz(l.e0), 0.0f);
   for (auto* v : {&l.d, &l.dinv, &l.x, &l.b, &l.r, &l.xs, &l.bs}) v->assign(uz(l.cells), 0.0f);
 }
 
 void GridPreconditioner::coarsen(Level& f, Level& c) {
-  std::array<Index, kMaxDims> e{};
-  for (int a = 0; a < f.n; ++a) e[uz(a)] = (f.e[uz(a)] + 1) / 2;
-  init_geometry(c, f.n, e, f.per);
-  f.parent_base.assign(uz(f.lines), 0);
-  std::vector<Index> count(uz(c.lines) + 1, 0);
-  for (Index L = 0; L < f.lines; ++L) {
-    const Index base = L * f.e0;
-    Index pb = 0;
-    for (int a = 1; a < f.n; ++a) pb += ((base / f.s[uz(a)]) % f.e[uz(a)]) / 2 * c.s[uz(a)];
-    f.parent_base[uz(L)] = pb;
-    count[uz(pb / c.e0) + 1] += 1;
-  }
-  c.child_begin.assign(uz(c.lines) + 1, 0);
-  for (Index L = 0; L < c.lines; ++L) c.child_begin[uz(L) + 1] = c.child_begin[uz(L)] + count[uz(L) + 1];
-  c.child_lines.assign(uz(f.lines), 0);
-  std::vector<Index> fill(c.child_begin.begin(), c.child_begin.end() - 1);
-  for (Index L = 0; L < f.lines; ++L) c.child_lines[uz(fill[uz(f.parent_base[uz(L)] / c.e0)]++)] = L;
-  for (Index L = 0; L < f.lines; ++L) {
-    const Index base = L * f.e0;
-    for (Index i = 0; i < f.e0; ++i) {
-      const Index fc = base + i, pc = f.parent_base[uz(L)] + i / 2;
-      if (!f.keep.empty() && f.keep[uz(fc)] == 0.0f) continue;  // unsupplied: not on the coarse levels
-      c.clamp[uz(pc)] += f.clamp[uz(fc)];
-      c.mass[uz(pc)] += f.mass[uz(fc)];
-      for (int a = 0; a < f.n; ++a) {
-        const float wv = f.w[uz(a)][uz(fc)];
-        if (wv == 0.0f) continue;
-        // The +1 neighbour along a (wrapping: wv > 0 means it exists); inside the box when both
-        // coordinates halve to the same coarse coordinate.
-        const Index ea = f.e[uz(a)], xa = (fc / f.s[uz(a)]) % ea, xn = (xa + 1) % ea;
-        if (xa / 2 == xn / 2) continue;
-        c.w[uz(a)][uz(pc)] += wv;  // the coarse +1 link of the parent (or its wrap)
-      }
-    }
-  }
+  multigrid::coarsen_lines(f, c, multigrid::SeamOrder::WholeLevel);
+  clear_stencil(c);
+  std::array<float*, kMaxDims> cw{};
+  for (int a = 0; a < c.n; ++a) cw[uz(a)] = c.w[uz(a)].data();
+  multigrid::aggregate_links(
+      f, c, threads_, [&](Index fc) { return f.keep.empty() || f.keep[uz(fc)] != 0.0f; },  // unsupplied: off
+      [&](int a, Index fc) { return f.w[uz(a)][uz(fc)]; },
+      [&](Index fc, Index cc) {
+        c.clamp[uz(cc)] += f.clamp[uz(fc)];
+        c.mass[uz(cc)] += f.mass[uz(fc)];
+      },
+      cw);
 }
 
 void GridPreconditioner::setup(double alpha, double mass_scale) {
@@ -212,130 +165,54 @@ void GridPreconditioner::setup(double alpha, double mass_scale) {
       l.dinv[uz(i)] = 1.0f / l.d[uz(i)];
     });
   }
-  // The coarsest level's matrix, assembled from its stencil.
-  Level& c = lv_.back();
-  const Index n = c.cells;
-  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n, n);
-  for (Index i = 0; i < n; ++i) {
-    m(i, i) += c.d[uz(i)];
-    for (int a = 0; a < c.n; ++a) {
-      const double wv = c.w[uz(a)][uz(i)];
-      if (wv == 0.0) continue;
-      const Index ea = c.e[uz(a)], sa = c.s[uz(a)], xa = (i / sa) % ea;
-      const Index j = i + ((xa + 1) % ea - xa) * sa;
-      m(i, j) -= alpha * wv;
-      m(j, i) -= alpha * wv;
-    }
-  }
-  coarsest_.compute(m);
-  if (coarsest_.info() != Eigen::Success)
-    throw Error("multigrid preconditioner: coarsest level is not positive definite");
-  coarsest_rhs_.resize(n);
+  // The coarsest level's matrix, assembled from its stencil (every cell: d > 0).
+  const Level& c = lv_.back();
+  const bool ok = coarsest_.factor(
+      c, [&](Index i) { return double(c.d[uz(i)]); },
+      [&](int a, Index i) { return alpha * c.w[uz(a)][uz(i)]; });
+  if (!ok) throw Error("multigrid preconditioner: coarsest level is not positive definite");
 }
 
-void GridPreconditioner::relax(Level& l, int colour) {
-  const std::size_t na = uz(std::max(l.n - 1, 0));
-  const float a = static_cast<float>(alpha_);
-  float* x = l.x.data();
-  const float* b = l.b.data();
-  const float* dinv = l.dinv.data();
-  const float* w0 = l.w[0].data();
-  const Index e0 = l.e0;
-  auto line = [&](Index L, Index start, Index step, bool reverse) {
-    const Index base = L * e0;
-    std::array<const float*, kMaxDims> xp{}, xm{}, wp{}, wm{};
-    for (int ax = 1; ax < l.n; ++ax) {
-      const Index pb = l.lp[uz(L) * na + uz(ax - 1)], mb = l.lm[uz(L) * na + uz(ax - 1)];
-      xp[uz(ax)] = x + (pb == kNone ? base : pb);  // a missing + neighbour has weight 0
-      wp[uz(ax)] = l.w[uz(ax)].data() + base;
-      xm[uz(ax)] = x + (mb == kNone ? base : mb);
-      wm[uz(ax)] = mb == kNone ? l.zeros.data() : l.w[uz(ax)].data() + mb;
-    }
-    auto update = [&](Index i) {
-      const Index c = base + i;
-      const Index right = i + 1 < e0 ? c + 1 : base, left = i > 0 ? c - 1 : base + e0 - 1;
-      float t = w0[c] * x[right] + w0[left] * x[left];  // non-periodic ends carry weight 0
-      for (int ax = 1; ax < l.n; ++ax) t += wp[uz(ax)][i] * xp[uz(ax)][i] + wm[uz(ax)][i] * xm[uz(ax)][i];
-      x[c] = (b[c] + a * t) * dinv[c];
-    };
-    if (reverse)
-      for (Index i = e0 - 1 - start; i >= 0; i -= step) update(i);
-    else
-      for (Index i = start; i < e0; i += step) update(i);
-  };
-  if (colour >= 0) {
-    const bool par = parallel(l);
-    for_range(l.lines, threads_, par, [&](Index L) { line(L, (colour ^ l.lpar[uz(L)]) & 1, 2, false); });
-  } else if (colour == -1) {
-    for (Index L = 0; L < l.lines; ++L) line(L, 0, 1, false);
-  } else {
-    for (Index L = l.lines - 1; L >= 0; --L) line(L, 0, 1, true);
-  }
+void GridPreconditioner::smooth(Level& l, bool forward) {
+  NewtonStencil st{l.d.data(), l.dinv.data(), {}, static_cast<float>(alpha_)};
+  for (int a = 0; a < l.n; ++a) st.w[uz(a)] = l.w[uz(a)].data();
+  multigrid::gauss_seidel(l, st, threads_, l.b.data(), l.x.data(), forward, forward);
 }
 
 void GridPreconditioner::residual(Level& l, int colour) {
-  const std::size_t na = uz(std::max(l.n - 1, 0));
-  const float a = static_cast<float>(alpha_);
+  NewtonStencil st{l.d.data(), l.dinv.data(), {}, static_cast<float>(alpha_)};
+  for (int a = 0; a < l.n; ++a) st.w[uz(a)] = l.w[uz(a)].data();
   const float* x = l.x.data();
   const float* b = l.b.data();
-  const float* d = l.d.data();
-  const float* w0 = l.w[0].data();
   float* r = l.r.data();
   const Index e0 = l.e0;
-  const bool par = parallel(l);
-  for_range(l.lines, threads_, par, [&](Index L) {
+  for_range(l.lines, threads_, parallel(l), [&](Index L) {
     const Index base = L * e0;
-    std::array<const float*, kMaxDims> xp{}, xm{}, wp{}, wm{};
-    for (int ax = 1; ax < l.n; ++ax) {
-      const Index pb = l.lp[uz(L) * na + uz(ax - 1)], mb = l.lm[uz(L) * na + uz(ax - 1)];
-      xp[uz(ax)] = x + (pb == kNone ? base : pb);
-      wp[uz(ax)] = l.w[uz(ax)].data() + base;
-      xm[uz(ax)] = x + (mb == kNone ? base : mb);
-      wm[uz(ax)] = mb == kNone ? l.zeros.data() : l.w[uz(ax)].data() + mb;
-    }
+    float* tmp = multigrid::scratch<float>(e0);
+    multigrid::offaxis_sum<float>(l, st, L, x, tmp);
+    multigrid::add_axis0<float>(st, e0, base, x + base, tmp);
     Index start = 0, step = 1;
     if (colour >= 0) {
       // Only cells of `colour`: the other colour was relaxed last, its residual is 0.
-      start = (colour ^ l.lpar[uz(L)]) & 1;
+      start = (colour + l.line_colour[uz(L)]) & 1;
       step = 2;
       for (Index i = 1 - start; i < e0; i += 2) r[base + i] = 0.0f;
     }
-    for (Index i = start; i < e0; i += step) {
-      const Index c = base + i;
-      const Index right = i + 1 < e0 ? c + 1 : base, left = i > 0 ? c - 1 : base + e0 - 1;
-      float t = w0[c] * x[right] + w0[left] * x[left];
-      for (int ax = 1; ax < l.n; ++ax) t += wp[uz(ax)][i] * xp[uz(ax)][i] + wm[uz(ax)][i] * xm[uz(ax)][i];
-      r[c] = b[c] - (d[c] * x[c] - a * t);
-    }
+    for (Index i = start; i < e0; i += step)
+      r[base + i] = b[base + i] - (st.diag(base + i) * x[base + i] - tmp[i]);
   });
 }
 
 void GridPreconditioner::cycle(std::size_t k) {
   Level& l = lv_[k];
   if (k + 1 == lv_.size()) {
-    for (Index i = 0; i < l.cells; ++i) coarsest_rhs_[i] = l.b[uz(i)];
-    const Eigen::VectorXd x = coarsest_.solve(coarsest_rhs_);
-    for (Index i = 0; i < l.cells; ++i) l.x[uz(i)] = static_cast<float>(x[i]);
+    coarsest_.solve(l.b.data(), l.x.data());
     return;
   }
-  const bool par = parallel(l);
-  // Pre-smoothing from x = 0: red (whose neighbours are all black, still 0: x = b / d) then black.
-  if (l.red_black) {
-    const float* b = l.b.data();
-    const float* dinv = l.dinv.data();
-    float* x = l.x.data();
-    const Index e0 = l.e0;
-    for_range(l.lines, threads_, par, [&](Index L) {
-      const Index base = L * e0;
-      for (Index i = l.lpar[uz(L)] & 1; i < e0; i += 2) x[base + i] = b[base + i] * dinv[base + i];
-    });
-    relax(l, 1);
-    residual(l, 0);  // black was relaxed last: its residual is 0
-  } else {
-    std::fill(l.x.begin(), l.x.end(), 0.0f);
-    relax(l, -1);
-    residual(l, -1);
-  }
+  // Pre-smoothing from x = 0 (red, whose neighbours are all black, still 0: x = b / d; then
+  // black), and the residual: after a red-black sweep only on red, black was relaxed last.
+  smooth(l, true);
+  residual(l, l.seq_lines.empty() ? 0 : -1);
   Level& c = lv_[k + 1];
   {  // restriction: the sum of the fine residuals over each box
     const bool cpar = parallel(c);
@@ -368,25 +245,9 @@ void GridPreconditioner::cycle(std::size_t k) {
     for_range(c.cells, threads_, cpar, [&](Index i) { c.x[uz(i)] += c.xs[uz(i)]; });
     std::swap(c.b, c.bs);
   }
-  {  // prolongation: x += P x_c
-    const Index e0 = l.e0;
-    for_range(l.lines, threads_, par, [&](Index L) {
-      const float* cx = c.x.data() + l.parent_base[uz(L)];
-      float* x = l.x.data() + L * e0;
-      if (l.keep.empty()) {
-        for (Index i = 0; i < e0; ++i) x[i] += cx[i / 2];
-      } else {
-        const float* kp = l.keep.data() + L * e0;
-        for (Index i = 0; i < e0; ++i) x[i] += kp[i] * cx[i / 2];
-      }
-    });
-  }
-  if (l.red_black) {
-    relax(l, 1);  // black, then red: the reverse order of the pre-smoothing
-    relax(l, 0);
-  } else {
-    relax(l, -2);
-  }
+  // prolongation: x += P x_c (unsupplied cells: 0)
+  multigrid::prolong_add(l, threads_, c.x.data(), l.x.data(), l.keep.empty() ? nullptr : l.keep.data());
+  smooth(l, false);  // black, then red: the reverse order of the pre-smoothing
 }
 
 void GridPreconditioner::apply(const double* r, double* z) {

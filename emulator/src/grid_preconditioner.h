@@ -33,14 +33,35 @@
 //    (zero right-hand side) stays exactly at rest in CG and GMRES.
 // Everything is single precision (the preconditioner only has to be close to P^{-1}; CVODE's
 // Krylov tolerance is a few digits); lines of the large levels are processed with OpenMP.
+//
+// Shared with the core's multigrid solver (hfgrid/core/multigrid_parts.h), because the
+// mathematics is the same: the levels' lines and the 2^n-box maps between them, reading a link
+// off a matrix column (link_of) and summing a cell's links (incident_links), the Gauss-Seidel
+// smoother and its line kernels, the Galerkin aggregation of the links, the piecewise-constant
+// prolongation and the coarsest Cholesky solve. Not shared, and why:
+//  - the operator: the core solves one assembled Laplace matrix and rebuilds its hierarchy per
+//    solve (its fine level may be the two-byte unit form, its outer operator double precision);
+//    here one hierarchy of G serves every alpha, so the links stay those of G and are scaled by
+//    alpha where the kernels read them (NewtonStencil), the diagonals are re-formed per setup
+//    with the per-node capacitance term m, and the fine level is read off the network's CSC
+//    pattern by state node rather than off a LaplaceSystem by unknown;
+//  - the cycle: the core's K-cycle (Krylov steps on the coarse levels) is not a fixed linear
+//    operator and needs the core's flexible outer CG; PCG here needs the fixed W-cycle, and the
+//    smoother ordered by SeamOrder::WholeLevel, exactly symmetric where red-black breaks;
+//  - the floating components above (keep): the core's Laplace system has none (they are not
+//    unknowns), so its aggregation, restriction and prolongation have no mask;
+//  - the coarsening stops at 64 cells: the core's split-box test would stop it early on mazes
+//    and leave a large coarsest level, which the W-cycle visits 2^(levels-1) times;
+//  - the residual is its own kernel (it is needed alone on the coarse levels for the second W
+//    iteration, and on one colour only after the pre-smoothing); the core fuses it into the
+//    restriction.
 #pragma once
 
-#include <Eigen/Dense>
-#include <array>
 #include <cstdint>
 #include <vector>
 
 #include "hfgrid/core/grid.h"
+#include "hfgrid/core/multigrid_parts.h"
 #include "hfgrid/emulator/network.h"
 
 namespace hfgrid::emulator::detail {
@@ -58,32 +79,23 @@ class GridPreconditioner {
   int levels() const { return static_cast<int>(lv_.size()); }
 
  private:
-  struct Level {
-    int n = 1;
-    std::array<Index, kMaxDims> e{}, s{};
-    std::array<bool, kMaxDims> per{};
-    Index cells = 0, e0 = 1, lines = 0;
-    bool red_black = true;           // two colours are a valid colouring of the stencil
-    std::vector<Index> lp, lm;       // [L * (n-1) + a-1]: first cell of the +/- neighbour line, or -1
-    std::vector<std::uint8_t> lpar;  // parity of the coordinates of axes >= 1 of line L
-    std::vector<Index> parent_base;  // first cell of the coarse line that line L restricts to
-    std::vector<Index> child_begin, child_lines;  // finer lines restricting to line L (CSR)
-    std::vector<std::vector<float>> w;            // w[a][i]: weight of the link from i to its +1 neighbour
-    std::vector<float> zeros;                     // e0 zeros: weights of a missing - neighbour line
+  /// A level: its lines (multigrid_parts.h; colours by SeamOrder::WholeLevel) and the stencil of
+  /// G with the diagonal of P.
+  struct Level : multigrid::LevelLines {
+    std::vector<std::vector<float>> w;  // w[a][i]: weight of the link from i to its +1 neighbour
     std::vector<float> clamp, mass, gdiag, d, dinv;
     std::vector<float> keep;  // fine level: 1 for cells of supplied components, 0 else (empty: all 1)
     std::vector<float> x, b, r, xs, bs;  // work vectors
   };
-  void init_geometry(Level& l, int n, const std::array<Index, kMaxDims>& e,
-                     const std::array<bool, kMaxDims>& per);
+  /// Zero link, clamp and mass terms on the level's cells.
+  static void clear_stencil(Level& l);
   /// Sets f.keep: cells of components (of the link graph) without a supply term are kept off
   /// the coarse levels (see the header comment).
   void mark_unsupplied(Level& f);
   void finish_level(Level& l);
   void coarsen(Level& f, Level& c);
-  /// Gauss-Seidel on colour `colour` (0 red, 1 black) or, for -1 / -2, a lexicographic forward /
-  /// backward sweep (levels without a red-black colouring).
-  void relax(Level& l, int colour);
+  /// The smoother of multigrid_parts.h on P (forward: before the coarse correction, from x = 0).
+  void smooth(Level& l, bool forward);
   /// r = b - A x on every cell (colour -1) or on the cells of one colour, 0 on the other.
   void residual(Level& l, int colour);
   void cycle(std::size_t k);
@@ -94,8 +106,7 @@ class GridPreconditioner {
   bool identity_map_ = true;  // state s is cell s
   double alpha_ = 0.0;
   int threads_ = 1;
-  Eigen::LLT<Eigen::MatrixXd> coarsest_;
-  Eigen::VectorXd coarsest_rhs_;
+  multigrid::CoarsestSolve coarsest_;
 };
 
 }  // namespace hfgrid::emulator::detail

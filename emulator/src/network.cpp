@@ -302,6 +302,9 @@ bool conducts(const Network& net, const Channel& ch) {
 }
 }  // namespace
 
+// Not label_components (core/grid_algorithms.h): these components are over state nodes, not grid
+// cells, and a link is a conducting channel, decided per channel (an off channel conducts only by
+// leakage, a linear channel below threshold not at all), not by a property of the cells it joins.
 std::vector<Index> Network::components(Index* count) const {
   const Index ns = states();
   std::vector<Index> parent(uz(ns));

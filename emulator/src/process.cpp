@@ -39,9 +39,7 @@ ChannelModel parse_channel_model(const std::string& text, const std::string& wha
   throw InputError(what + ": unknown channel model '" + text + "' (expected linear|mosfet)");
 }
 
-const char* to_string(ChannelModel model) {
-  return model == ChannelModel::Linear ? "linear" : "mosfet";
-}
+const char* to_string(ChannelModel model) { return model == ChannelModel::Linear ? "linear" : "mosfet"; }
 
 std::vector<std::string> process_preset_names() { return {"2um", "65nm"}; }
 
@@ -128,6 +126,23 @@ void validate(const EmulatorParams& e) {
         " V leaves no overdrive at V_s = V_high/2 = " + fmt(0.5 * p.v_high_volt) + " V (Vt there is " +
         fmt(threshold_volt(p, e.body_effect, 0.5 * p.v_high_volt)) +
         " V): the channels are off over half the signal range; raise --v-gate or lower --v-high");
+}
+
+EmulatorParams::LinearSolver parse_linear_solver(const std::string& text, const std::string& what) {
+  using LS = EmulatorParams::LinearSolver;
+  if (text == "auto") return LS::Auto;
+  if (text == "klu") return LS::Klu;
+  if (text == "krylov") return LS::Krylov;
+  throw InputError(what + ": unknown '" + text + "' (expected auto|klu|krylov)");
+}
+
+const char* to_string(EmulatorParams::LinearSolver solver) {
+  switch (solver) {
+    case EmulatorParams::LinearSolver::Auto: return "auto";
+    case EmulatorParams::LinearSolver::Klu: return "klu";
+    case EmulatorParams::LinearSolver::Krylov: return "krylov";
+  }
+  return "?";
 }
 
 }  // namespace hfgrid::emulator

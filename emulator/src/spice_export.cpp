@@ -34,9 +34,9 @@ void write_spice_netlist(std::ostream& os, const Network& net, const std::vector
   const bool mos = p.model == ChannelModel::Mosfet;
   os << std::setprecision(12);
   os << "* " << o.title << "\n";
-  os << "* grid " << net.shape().to_string() << ", model " << to_string(p.model) << ", process "
-     << pr.name << (p.ideal_clamps ? ", ideal clamps" : ", clamp switches")
-     << (p.mismatch_seed ? ", mismatch" : "") << (p.leakage ? ", leakage" : "") << "\n";
+  os << "* grid " << net.shape().to_string() << ", model " << to_string(p.model) << ", process " << pr.name
+     << (p.ideal_clamps ? ", ideal clamps" : ", clamp switches") << (p.mismatch_seed ? ", mismatch" : "")
+     << (p.leakage ? ", leakage" : "") << "\n";
   os << "* written by hfgrid (emulator/src/spice_export.cpp); node n<cell> is cell x + W*(y + H*z...)\n";
   const std::vector<char> anchored = net.anchored();
   const bool floating = std::find(anchored.begin(), anchored.end(), 0) != anchored.end();

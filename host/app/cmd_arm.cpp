@@ -5,10 +5,10 @@
 #include <optional>
 
 #include "cli_common.h"
+#include "hfgrid/arm/problem.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/map_io.h"
 #include "hfgrid/core/npy.h"
-#include "hfgrid/arm/problem.h"
 
 namespace hfgrid::cli {
 
@@ -153,8 +153,8 @@ int run_arm(const ArmOptions& o, const CLI::App& cmd) {
   }
   const ArmSolution sol = solve_arm_problem(pb, [&o](const ArmCSpace& cs) {
     note("C-space " + cs.grid.shape().to_string() + ": " +
-         std::to_string(cs.grid.count(CellKind::DirichletObstacle)) + " of " + std::to_string(cs.grid.size()) +
-         " cells occupied, built in " + std::to_string(cs.seconds) + " s");
+         std::to_string(cs.grid.count(CellKind::DirichletObstacle)) + " of " +
+         std::to_string(cs.grid.size()) + " cells occupied, built in " + std::to_string(cs.seconds) + " s");
     if (!o.cspace_out.empty()) write_npy_grid(o.cspace_out, cs.grid);
   });
   const ArmCSpace& cs = sol.cspace;

@@ -76,14 +76,7 @@ int run_emulate(const EmulateOptions& o, const CLI::App& cmd) {
   p.init_volt = o.init;
   p.rtol = o.rtol;
   p.atol_volt = o.atol;
-  if (o.solver == "auto")
-    p.linear_solver = EmulatorParams::LinearSolver::Auto;
-  else if (o.solver == "klu")
-    p.linear_solver = EmulatorParams::LinearSolver::Klu;
-  else if (o.solver == "krylov")
-    p.linear_solver = EmulatorParams::LinearSolver::Krylov;
-  else
-    throw InputError("--solver: unknown '" + o.solver + "' (expected auto|klu|krylov)");
+  p.linear_solver = parse_linear_solver(o.solver, "--solver");
   if (!(o.settle_tol > 0.0 && std::isfinite(o.settle_tol))) throw InputError("--settle-tol: must be > 0 V");
   validate(p);
 

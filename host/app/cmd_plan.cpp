@@ -26,6 +26,19 @@ nlohmann::json query_json(const PlanResult& r, double field_s) {
           {"field_s", field_s},       {"query_s", r.query_s}};
 }
 
+nlohmann::json scenario_json(const Scenario& s) {
+  return {{"start", s.start}, {"goal", s.goal}, {"line", s.line}};
+}
+
+void add_validity(const ValidityReport& v, bool single_start, bool with_seconds, nlohmann::json& out) {
+  note("validity: " + std::to_string(v.percent) + "% of " + std::to_string(v.reachable_cells) +
+       " reachable free cells");
+  if (!single_start) return;
+  out["validity_percent"] = v.percent;
+  out["validity_reachable_cells"] = v.reachable_cells;
+  if (with_seconds) out["validity_s"] = v.seconds;
+}
+
 std::optional<std::size_t> sample(const PlanOptions& o, const CLI::App& cmd) {
   return cmd.count("--sample") ? std::optional<std::size_t>(o.sample) : std::nullopt;
 }
@@ -37,7 +50,8 @@ int run_scen(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
   if (!o.field.empty()) throw InputError("--field: not with --scen (each scenario has its own goal)");
   if (!o.start.empty() || !o.starts.empty()) throw InputError("--start/--starts: not with --scen");
   const Grid grid = load_grid(o.map);
-  const std::vector<Scenario> chosen = select_scenarios(read_scenarios(o.scen), sample(o, cmd), o.seed);
+  const std::vector<Scenario> chosen =
+      select_scenarios(read_scenarios_for(o.scen, o.map.path), sample(o, cmd), o.seed);
   auto runs = run_scenarios(grid, chosen, o.scen, mix, o.ks, {}, !o.png.empty() || o.verify);
   nlohmann::json out = nlohmann::json::array();
   bool failed = false;
@@ -45,22 +59,20 @@ int run_scen(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
     nlohmann::json results = nlohmann::json::array();
     const Index crossing_paths = o.verify ? check_crossings(grid, run) : 0;
     for (const auto& r : run.results) {
-      results.push_back({{"start", r.scenario.start},
-                         {"goal", r.scenario.goal},
-                         {"line", r.scenario.line},
-                         {"reachable", r.reachable},
-                         {"reached", r.reached},
-                         {"escapes", r.escapes},
-                         {"length", r.length_cells},
-                         {"optimal_length", r.scenario.optimal_length}});
+      nlohmann::json j = scenario_json(r.scenario);
+      j.update({{"reachable", r.reachable},
+                {"reached", r.reached},
+                {"escapes", r.escapes},
+                {"length", r.length_cells},
+                {"optimal_length", r.scenario.optimal_length}});
+      results.push_back(std::move(j));
       if (o.verify) results.back()["blocked_crossings"] = r.blocked_crossings;
     }
     failed |= run.failures > 0 || crossing_paths > 0;
-    note("plan --scen " + o.scen + " (" + std::string(to_string(mix)) +
-         ", k = " + std::to_string(run.k) + "): " + std::to_string(run.reached) + "/" +
-         std::to_string(run.results.size()) + " reached, " + std::to_string(run.failures) +
-         " failures, mean length ratio " + std::to_string(run.mean_length_ratio) + ", escapes " +
-         std::to_string(run.escapes));
+    note("plan --scen " + o.scen + " (" + std::string(to_string(mix)) + ", k = " + std::to_string(run.k) +
+         "): " + std::to_string(run.reached) + "/" + std::to_string(run.results.size()) + " reached, " +
+         std::to_string(run.failures) + " failures, mean length ratio " +
+         std::to_string(run.mean_length_ratio) + ", escapes " + std::to_string(run.escapes));
     out.push_back({{"queries", run.results.size()},
                    {"reached", run.reached},
                    {"failures", run.failures},
@@ -130,16 +142,7 @@ int run_plan(const PlanOptions& o, const CLI::App& cmd) {
     arr.push_back(query_json(r, res.field_s));
   }
   nlohmann::json out = o.start.empty() ? arr : arr[0];
-  if (res.validity) {
-    const ValidityReport& v = *res.validity;
-    note("validity: " + std::to_string(v.percent) + "% of " + std::to_string(v.reachable_cells) +
-         " reachable free cells");
-    if (!o.start.empty()) {
-      out["validity_percent"] = v.percent;
-      out["validity_reachable_cells"] = v.reachable_cells;
-      out["validity_s"] = v.seconds;
-    }
-  }
+  if (res.validity) add_validity(*res.validity, !o.start.empty(), true, out);
   if (!o.png.empty()) {
     std::vector<Polyline> paths;
     for (const auto& r : res.results) paths.push_back(to_polyline(r.path));

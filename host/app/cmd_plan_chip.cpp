@@ -20,19 +20,19 @@ namespace {
 
 nlohmann::json chip_run_json(const ChipScenarioRun& run, const ChipScenarioReport& rep, BoundaryMix mix) {
   nlohmann::json results = nlohmann::json::array();
-  for (const auto& r : run.results)
-    results.push_back({{"start", r.scenario.start},
-                       {"goal", r.scenario.goal},
-                       {"line", r.scenario.line},
-                       {"scaled_start", r.start},
-                       {"scaled_goal", r.goal},
-                       {"reached", r.reached},
-                       {"field_guided", r.field_guided},
-                       {"saturated", r.saturated},
-                       {"top_plateau_cells", r.top_plateau_cells},
-                       {"reason", r.reason},
-                       {"escapes", r.escapes},
-                       {"length", r.length_cells}});
+  for (const auto& r : run.results) {
+    nlohmann::json j = scenario_json(r.scenario);
+    j.update({{"scaled_start", r.start},
+              {"scaled_goal", r.goal},
+              {"reached", r.reached},
+              {"field_guided", r.field_guided},
+              {"saturated", r.saturated},
+              {"top_plateau_cells", r.top_plateau_cells},
+              {"reason", r.reason},
+              {"escapes", r.escapes},
+              {"length", r.length_cells}});
+    results.push_back(std::move(j));
+  }
   nlohmann::json reasons = nlohmann::json::object();
   for (const auto& [why, n] : run.failure_reasons) reasons[why] = n;
   nlohmann::json skipped = nlohmann::json::object();
@@ -75,7 +75,8 @@ int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
   if (!o.scen.empty()) {
     if (!o.goals.empty() || !o.start.empty() || !o.starts.empty())
       throw InputError("--goal/--start/--starts: not with --scen");
-    const std::vector<Scenario> chosen = select_scenarios(read_scenarios(o.scen), sample(o, cmd), o.seed);
+    const std::vector<Scenario> chosen =
+        select_scenarios(read_scenarios_for(o.scen, o.map.path), sample(o, cmd), o.seed);
     // check sizes before opening the chip
     const Grid coarse = downscale_any_blocked(fine, o.scale);
     check_fits_array(coarse, o.chip.array, o.chip.array, "--map " + o.map.path);
@@ -86,11 +87,11 @@ int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
     bool failed = false;
     for (const auto& run : rep.runs) {
       failed |= run.field_guided < run.planned;
-      note("plan --backend chip --scen " + o.scen + " (" + std::string(to_string(mix)) +
-           ", k = " + std::to_string(run.k) + ", " + to_string(mode) + "): " +
-           std::to_string(run.field_guided) + "/" + std::to_string(run.planned) + " reached by the field (" +
-           std::to_string(run.reached) + " reached), " + std::to_string(rep.not_scalable) + " of " +
-           std::to_string(rep.scenarios) + " not scalable, escapes " + std::to_string(run.escapes));
+      note("plan --backend chip --scen " + o.scen + " (" + std::string(to_string(mix)) + ", k = " +
+           std::to_string(run.k) + ", " + to_string(mode) + "): " + std::to_string(run.field_guided) + "/" +
+           std::to_string(run.planned) + " reached by the field (" + std::to_string(run.reached) +
+           " reached), " + std::to_string(rep.not_scalable) + " of " + std::to_string(rep.scenarios) +
+           " not scalable, escapes " + std::to_string(run.escapes));
       out.push_back(chip_run_json(run, rep, mix));
       out.back()["chip_path"] = to_string(mode);
       out.back()["adc_bits"] = s.driver().info().adc_bits;
@@ -139,15 +140,7 @@ int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
     out["cycles"] = s.chip_cycles();
     out["settle_cycles"] = res.settle_cycles;
   }
-  if (res.validity) {
-    const ValidityReport& v = *res.validity;
-    note("validity: " + std::to_string(v.percent) + "% of " + std::to_string(v.reachable_cells) +
-         " reachable free cells");
-    if (!o.start.empty()) {
-      out["validity_percent"] = v.percent;
-      out["validity_reachable_cells"] = v.reachable_cells;
-    }
-  }
+  if (res.validity) add_validity(*res.validity, !o.start.empty(), false, out);
   if (!o.png.empty()) {
     std::vector<Polyline> paths;
     for (const auto& q : res.queries) paths.push_back(to_polyline(q.result.path));

@@ -5,10 +5,10 @@
 
 #include "cli_chip.h"
 #include "cli_common.h"
-#include "hfgrid/core/error.h"
-#include "hfgrid/core/npy.h"
 #include "hfgrid/chip/array_map.h"
 #include "hfgrid/chip/react_field.h"
+#include "hfgrid/core/error.h"
+#include "hfgrid/core/npy.h"
 #include "hfgrid/react/render.h"
 #include "hfgrid/react/scenarios.h"
 #include "hfgrid/react/simulation.h"
@@ -96,7 +96,7 @@ std::pair<std::uint64_t, long> parse_random(const std::string& text) {
   return {std::stoull(first), std::stol(count)};
 }
 
-/// --random FIRST[:COUNT]: the seeded family of react_scenarios.h, every episode on one field backend
+/// --random FIRST[:COUNT]: the seeded family of react/scenarios.h, every episode on one field backend
 /// (one chip for all of them: the driver rewrites only the CELL_DATA words that differ).
 int run_family(const ReactOptions& o, ReactParams p, const ReactChipParams& cp) {
   const auto [first, count] = parse_random(o.random);
@@ -111,9 +111,10 @@ int run_family(const ReactOptions& o, ReactParams p, const ReactChipParams& cp) 
     session = std::make_unique<ChipSession>(o.chip);
     p.field = chip_react_field(session->source(), cp, &st);
   }
-  const ReactFamilyResult fam = run_react_family(first, count, o.random_size, p, [](const ReactFamilyEpisode& e) {
-    note("react --random seed " + std::to_string(e.seed) + ": " + e.result.reason);
-  });
+  const ReactFamilyResult fam =
+      run_react_family(first, count, o.random_size, p, [](const ReactFamilyEpisode& e) {
+        note("react --random seed " + std::to_string(e.seed) + ": " + e.result.reason);
+      });
   nlohmann::json episodes = nlohmann::json::array();
   for (const ReactFamilyEpisode& e : fam.episodes) {
     nlohmann::json j = episode_json(e.result, e.scenario.known);
@@ -127,8 +128,7 @@ int run_family(const ReactOptions& o, ReactParams p, const ReactChipParams& cp) 
        std::to_string(count) + " reached, " + std::to_string(fam.entered_obstacle) +
        " entered a true obstacle, worst stall " + std::to_string(fam.worst_stall_steps) + " steps, " +
        std::to_string(fam.fallback_directions) + " of " + std::to_string(fam.steps) +
-       " directions from the wide field" +
-       (chip ? "; chip: " + chip_note(st, *session) : std::string()));
+       " directions from the wide field" + (chip ? "; chip: " + chip_note(st, *session) : std::string()));
   if (o.json)
     print_json({{"backend", o.backend},
                 {"runs", count},

@@ -17,7 +17,8 @@ namespace hfgrid::cli {
 
 namespace {
 
-// The JSON object of `hfgrid solve --json` (its keys are part of the CLI's contract; the MPI path adds its own).
+// The JSON object of `hfgrid solve --json` (its keys are part of the CLI's contract; the MPI path adds its
+// own).
 nlohmann::json solve_json(const SolveReport& rep, BoundaryMix mix, Index cells, Index free_cells) {
   return {{"method", rep.method},
           {"bc", to_string(mix)},

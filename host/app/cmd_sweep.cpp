@@ -81,7 +81,9 @@ int run_sweep_cmd(const SweepOptions& o) {
                                                : std::filesystem::read_symlink("/proc/self/exe", ec).string();
     child.config_path = o.config;
     child.omp_threads = omp_threads;
-    d.cosim_run = [child](const RunSpec& r, const SweepSettings& st) { return run_cosim_child(child, r, st); };
+    d.cosim_run = [child](const RunSpec& r, const SweepSettings& st) {
+      return run_cosim_child(child, r, st);
+    };
     const DriverSummary s = run_sweep(cfg, d);
     note("sweep: " + out + ": " + std::to_string(s.ran) + " runs done now, " + std::to_string(s.skipped) +
          " already present, " + std::to_string(s.not_settled) + " not settled by t_max_s, " +

@@ -10,6 +10,7 @@
 
 #include "cli_common.h"
 #include "hfgrid/chip/emulated_session.h"
+#include "hfgrid/core/map_io.h"
 #include "hfgrid/planner/planner.h"
 
 namespace hfgrid::cli {
@@ -33,10 +34,14 @@ struct PlanOptions {
 
 /// The JSON object of one query (reachable, reached, reason, escapes, path, length, times).
 nlohmann::json query_json(const PlanResult& r, double field_s);
+/// The keys naming a MovingAI scenario: start, goal and the line of the .scen file.
+nlohmann::json scenario_json(const Scenario& s);
+/// Notes the validity score and, for a single --start, adds its keys to `out` (validity_percent,
+/// validity_reachable_cells, and validity_s when `with_seconds`).
+void add_validity(const ValidityReport& v, bool single_start, bool with_seconds, nlohmann::json& out);
 /// --sample N when given.
 std::optional<std::size_t> sample(const PlanOptions& o, const CLI::App& cmd);
 /// `hfgrid plan --backend chip` (cmd_plan_chip.cpp).
 int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix);
-
 
 }  // namespace hfgrid::cli

@@ -20,8 +20,13 @@ hfgrid_add_library(core
     src/solver.cpp
     src/cholmod_solver.cpp
     src/relaxation_solver.cpp
-    # multigrid
+    # multigrid (the outer solve; the hierarchy and the cycle in src/multigrid/, the parts shared
+    # with the emulator's W-cycle in multigrid_parts.h)
     src/grid_lines.cpp
+    src/multigrid_parts.cpp
+    src/multigrid/fine_level.cpp
+    src/multigrid/hierarchy.cpp
+    src/multigrid/cycle.cpp
     src/multigrid_solver.cpp
     # map formats, field I/O and pictures
     src/io_util.cpp

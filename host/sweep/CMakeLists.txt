@@ -4,6 +4,10 @@
 hfgrid_add_library(sweep
   SOURCES
     src/sweep_config.cpp
+    src/sweep_json.cpp
+    src/sweep_keys.cpp
+    src/sweep_maps.cpp
+    src/sweep_sections.cpp
     src/sweep_run.cpp
     src/sweep_csv.cpp
     src/sweep_driver.cpp

@@ -122,6 +122,20 @@ TEST(Cli, MapGeneratorWritesWhatSolveReads) {
     EXPECT_EQ(r.code, 2);
 }
 
+// A file name is bytes, not text: an output path that is not valid UTF-8 is written as given and
+// printed in the JSON with its bad byte replaced by U+FFFD (JSON is UTF-8 by definition, RFC 8259 §8.1).
+TEST(Cli, NonUtf8OutputPathIsWrittenAndPrintedReplaced) {
+  const std::string name = std::string("bad") + static_cast<char>(0xff) + ".npy";
+  const auto path = temp_dir() / name;
+  const auto r = run_cli("map --empty --size 4,3 --out '" + path.string() + "' --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(path));
+  const auto j = nlohmann::json::parse(r.out);
+  const std::string out = j.at("out").get<std::string>();
+  EXPECT_NE(out.find("bad\xEF\xBF\xBD.npy"), std::string::npos) << out;
+  EXPECT_EQ(j.at("cells").get<long>(), 12);
+}
+
 TEST(Cli, MapEditClearsAndBlocksBoxesOfACopy) {
   const auto dir = temp_dir();
   const auto in = (dir / "in.npy").string(), out = (dir / "out.npy").string();

@@ -11,7 +11,9 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "cli_runner.h"
 #include "hfgrid/emulator/emulator.h"
@@ -45,6 +47,123 @@ std::vector<std::string> comparable_rows(const std::filesystem::path& p) {
   return rows;
 }
 
+/// Starts `hfgrid ARGS...` without waiting (stdout and stderr to /dev/null).
+pid_t start_cli(const std::vector<std::string>& args) {
+  std::vector<char*> argv = {const_cast<char*>(HFGRID_BIN)};
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, 1);
+    ::dup2(devnull, 2);
+    ::execv(HFGRID_BIN, argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+TEST(CliSweep, OutThatIsNotACsvOfThisSweepIsLeftAsItIs) {
+  // A config without a final newline: the old resume cut its only line and wrote the CSV over it.
+  const std::string text = R"({"sweep": {"n": [8]}})";
+  const auto cfg = write_config("self.json", text);
+  const auto sub = temp_dir() / "sub";
+  std::filesystem::create_directories(sub);
+  std::filesystem::remove(temp_dir() / "self-link.json");
+  std::filesystem::create_symlink(cfg, temp_dir() / "self-link.json");
+  for (const std::string& out :
+       {cfg, (sub / ".." / "self.json").string(), (temp_dir() / "self-link.json").string()}) {
+    SCOPED_TRACE(out);
+    const CliResult r = run_cli("sweep " + cfg + " --out " + out);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find(out + ": --out is the config file"), std::string::npos) << r.err;
+    EXPECT_EQ(slurp(cfg), text);
+  }
+  // A file without a final newline and another header: refused before its last line is cut.
+  const auto x = temp_dir() / "x.csv";
+  std::ofstream(x, std::ios::binary | std::ios::trunc) << "a\nb";
+  const CliResult r = run_cli("sweep " + cfg + " --out " + x.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(x.string() + ":1: not a sweep CSV"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("left as it is"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(x), "a\nb");
+}
+
+TEST(CliSweep, PlotTextCannotRunGnuplotCommands) {
+  const auto marker = temp_dir() / "TOUCHED";
+  std::filesystem::remove(marker);
+  // A newline in the title would end gnuplot's string; the next line would be a command.
+  const std::string grid =
+      R"({"sweep": {"n": [8, 12]}, "plots": [{"kind": "settling_vs_n", "file": "s.png", )";
+  const auto evil =
+      write_config("evil.json", grid + R"("title": "x\nsystem \"touch )" + marker.string() + R"(\"\n"}]})");
+  const auto csv = temp_dir() / "evil.csv", dir = temp_dir() / "evil-plots";
+  const CliResult r = run_cli("sweep " + evil + " --out " + csv.string() + " --plots " + dir.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(evil + ": plots[0].title: "), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(marker));
+  EXPECT_FALSE(std::filesystem::exists(csv));
+  // Quotes, backslashes and a `command`: printable, accepted, and only text in the script.
+  const auto odd = write_config("odd.json", grid + R"("title": "it's \"q\" C:\\dir\\ `touch )" +
+                                                marker.string() + R"(` '' end"},
+      {"kind": "validity_vs_bits", "file": "b.png", "title": "`touch )" +
+                                                marker.string() + R"(` C:\\x \"q\""}]})");
+  const CliResult ok = run_cli("sweep " + odd + " --out " + csv.string() + " --plots " + dir.string());
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  EXPECT_FALSE(std::filesystem::exists(marker));
+  // The title in gnuplot's double quotes (it has a single quote), \\, \" and \` escaped.
+  const std::string title = R"(set title "it's \"q\" C:\\dir\\ \`touch )" + marker.string() + R"(\` '' end")";
+  EXPECT_NE(slurp(dir / "s.gp").find(title + "\n"), std::string::npos) << slurp(dir / "s.gp");
+  // Without one: in single quotes, where nothing is special.
+  EXPECT_NE(slurp(dir / "b.gp").find("set title '`touch " + marker.string() + R"(` C:\x "q"')" + "\n"),
+            std::string::npos)
+      << slurp(dir / "b.gp");
+  EXPECT_GT(std::filesystem::file_size(dir / "s.png"), 1000u);
+  EXPECT_GT(std::filesystem::file_size(dir / "b.png"), 1000u);
+}
+
+TEST(CliSweep, NumberOutsideTheRangeOfADoubleIsBadInput) {
+  const auto cfg = write_config("huge.json", R"({"sweep": {"n": [8]}, "settings": {"t_max_s": 1e400}})");
+  const auto csv = temp_dir() / "huge.csv";
+  const CliResult r = run_cli("sweep " + cfg + " --out " + csv.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(cfg + ": settings.t_max_s: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("1e400"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(csv));
+}
+
+TEST(CliSweep, ASecondSweepOnTheSameCsvIsRefused) {
+  // One run of several seconds (a 256 x 256 MOSFET array), then a second sweep on its CSV.
+  const auto slow = write_config("slow.json", R"({"sweep": {"n": [256], "boundary": ["neumann"],
+      "model": ["mosfet"], "map": [{"family": "random", "density": 0.15, "seed": 4}]}})");
+  const auto csv = temp_dir() / "shared.csv";
+  std::filesystem::remove(csv);
+  const pid_t first = start_cli({"sweep", slow, "--out", csv.string(), "--jobs", "1"});
+  ASSERT_GT(first, 0);
+  // The header is written under the lock.
+  const auto t0 = std::chrono::steady_clock::now();
+  while (count_lines(csv) < 1 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10))
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  const std::string before = slurp(csv);
+  const auto t1 = std::chrono::steady_clock::now();
+  const CliResult second = run_cli("sweep " + slow + " --out " + csv.string() + " --jobs 1");
+  const double second_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  int status = 0;
+  const bool first_running = ::waitpid(first, &status, WNOHANG) == 0;
+  ::kill(first, SIGKILL);
+  if (first_running) ::waitpid(first, &status, 0);
+  EXPECT_TRUE(first_running) << "the first sweep ended before the second started";
+  EXPECT_EQ(second.code, 2) << second.err;
+  EXPECT_NE(second.err.find(csv.string() + ": the CSV is in use by another sweep"), std::string::npos)
+      << second.err;
+  EXPECT_LT(second_s, 3.0);
+  EXPECT_EQ(slurp(csv), before);
+  // The lock went with the killed process: a sweep can take the CSV over.
+  const auto quick = write_config("quick-shared.json", R"({"sweep": {"n": [8]}})");
+  const CliResult third = run_cli("sweep " + quick + " --out " + csv.string());
+  EXPECT_EQ(third.code, 0) << third.err;
+}
+
 TEST(CliSweep, BadConfigExitsTwoAndRunsNothing) {
   const auto cfg = write_config(
       "bad.json", R"({"sweep": {"n": [8, 16], "map": [{"family": "maze", "corridor_widht": 2}]}})");
@@ -73,16 +192,8 @@ TEST(CliSweep, ResumeAfterSigkillEqualsAnUninterruptedRun) {
   ASSERT_EQ(count_lines(full), 13u);
 
   // Start the same sweep on one worker and kill it once some rows are written.
-  const pid_t pid = ::fork();
+  const pid_t pid = start_cli({"sweep", cfg, "--out", part.string(), "--jobs", "1"});
   ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const int devnull = ::open("/dev/null", O_WRONLY);
-    ::dup2(devnull, 1);
-    ::dup2(devnull, 2);
-    ::execl(HFGRID_BIN, HFGRID_BIN, "sweep", cfg.c_str(), "--out", part.c_str(), "--jobs", "1",
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
   const auto t0 = std::chrono::steady_clock::now();
   while (count_lines(part) < 4 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
@@ -205,8 +316,8 @@ TEST(CliSweep, CosimValidityWithinTheNoiseBoundOfTheIdealQuantiser) {
         sweep::guaranteed_validity_percent(g, dc.dc_voltages(), lsb, lsb / 2 + 5 * sigma);
     const double va = std::stod((*a)[t.column("validity_percent")]),
                  vb = std::stod((*b)[t.column("validity_percent")]);
-    const std::string what = run.process + " " + to_string(run.boundary).data() + " " +
-                             run.map.label() + " B=" + std::to_string(run.adc_bits);
+    const std::string what = run.process + " " + to_string(run.boundary).data() + " " + run.map.label() +
+                             " B=" + std::to_string(run.adc_bits);
     EXPECT_GE(va, guaranteed - 1e-9) << what;
     EXPECT_GE(vb, guaranteed - 1e-9) << what;
     EXPECT_LE(std::abs(va - vb), 100.0 - guaranteed + 1e-9) << what;

@@ -55,4 +55,17 @@ inline std::string read_bytes(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
+/// Writes `bytes` to DIR/NAME and expects `read(path)` to throw an InputError whose message
+/// names the file and contains every one of `parts`.
+inline void expect_file_error(const TempDir& dir, const std::string& name, const std::string& bytes,
+                              const std::function<void(const std::string&)>& read,
+                              std::initializer_list<std::string> parts) {
+  const auto path = dir.file(name);
+  write_bytes(path, bytes);
+  std::vector<std::string> all{path};
+  all.insert(all.end(), parts.begin(), parts.end());
+  SCOPED_TRACE(name);
+  expect_input_error([&] { read(path); }, all);
+}
+
 }  // namespace hfgrid::test

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <vector>
 
-#include "hfgrid/core/map_io.h"
 #include "hfgrid/arm/cspace.h"
+#include "hfgrid/core/map_io.h"
 
 namespace hfgrid::test {
 

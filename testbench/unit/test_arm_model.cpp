@@ -5,10 +5,10 @@
 #include <limits>
 #include <random>
 
-#include "hfgrid/core/error.h"
-#include "hfgrid/arm/cspace.h"
-#include "test_arm_helpers.h"
 #include "expect_error.h"
+#include "hfgrid/arm/cspace.h"
+#include "hfgrid/core/error.h"
+#include "test_arm_helpers.h"
 
 namespace hfgrid {
 namespace {

@@ -2,8 +2,8 @@
 // ends at a goal configuration, a route only through theta = +-pi, and "no path".
 #include <gtest/gtest.h>
 
-#include "hfgrid/core/error.h"
 #include "hfgrid/arm/plan.h"
+#include "hfgrid/core/error.h"
 #include "test_arm_helpers.h"
 
 namespace hfgrid {

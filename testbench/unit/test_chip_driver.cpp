@@ -16,13 +16,13 @@
 #include <iostream>
 #include <random>
 
+#include "hfgrid/chip/array_map.h"
+#include "hfgrid/chip/driver.h"
+#include "hfgrid/chip/field_source.h"
+#include "hfgrid/chip/scenarios.h"
 #include "hfgrid/core/field.h"
 #include "hfgrid/core/map_io.h"
 #include "hfgrid/cosim/emulated_chip.h"
-#include "hfgrid/chip/driver.h"
-#include "hfgrid/chip/field_source.h"
-#include "hfgrid/chip/array_map.h"
-#include "hfgrid/chip/scenarios.h"
 #include "hfgrid/planner/planner.h"
 #include "hfgrid/planner/scenario_runner.h"
 #include "hfgrid/rtl/register_map.h"
@@ -306,9 +306,9 @@ TEST(ChipDriver, SettleBoundIsNeverEarlyOnAStreetMapDirichlet) {
   check_settle_not_early(m, free_near(m, 2, 2), free_near(m, 40, 40), CellKind::DirichletObstacle, false);
 }
 
-// Acceptance sample of planning through the chip (docs/chip-driver.md): linear model, 12-bit ADC, k = 0, the four street maps scaled to
-// 64x64; a seeded sample of scenarios per map. Every scalable query reaches the goal, and the
-// chip's field guides it (field_guided: no top-code plateau of more than 64 cells at the start)
+// Acceptance sample of planning through the chip (docs/chip-driver.md): linear model, 12-bit ADC, k = 0, the
+// four street maps scaled to 64x64; a seeded sample of scenarios per map. Every scalable query reaches the
+// goal, and the chip's field guides it (field_guided: no top-code plateau of more than 64 cells at the start)
 // wherever the exact field resolves the start: where the digital wide-exponent field has
 // 1 - phi_N >= 2 LSB at the start. A query the field does not guide must be one the digital
 // field says an LSB cannot resolve (1 - phi_N < 2 LSB): a failure explained by resolution only.

@@ -9,18 +9,18 @@
 #include <numbers>
 #include <random>
 
+#include "hfgrid/chip/array_map.h"
+#include "hfgrid/chip/settle.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/field.h"
 #include "hfgrid/core/map_io.h"
-#include "hfgrid/chip/array_map.h"
-#include "hfgrid/chip/settle.h"
 
 namespace hfgrid {
 namespace {
 
 // The smallest eigenvalue of the network's Laplacian (units 1/R) by a dense eigensolver, built
 // here from the rule "a channel is on unless an end is Neumann; the ring is held; clamped cells
-// are held (ideal) or tied through g_switch": written independently of chip_settle.cpp.
+// are held (ideal) or tied through g_switch": written independently of host/chip/src/settle.cpp.
 double dense_lambda_min(const std::vector<CellKind>& cells, int w, int h, double g_switch) {
   const bool ideal = g_switch == 0.0;
   std::vector<int> id(cells.size(), -1);

@@ -10,6 +10,7 @@
 #include <string>
 #include <thread>
 
+#include "expect_error.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/laplace_system.h"
 #include "hfgrid/core/map_generator.h"
@@ -17,7 +18,6 @@
 #include "hfgrid/emulator/emulator.h"
 #include "hfgrid/emulator/spice_export.h"
 #include "test_util.h"
-#include "expect_error.h"
 
 namespace hfgrid::emulator {
 namespace {

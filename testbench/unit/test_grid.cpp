@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
+#include "expect_error.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/grid.h"
-#include "expect_error.h"
 
 namespace hfgrid {
 namespace {

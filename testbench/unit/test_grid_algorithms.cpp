@@ -1,9 +1,11 @@
 // Grid algorithms of the core (grid_algorithms.h, hash.h) against independent references: a
-// union-find over explicit neighbour pairs for components, the components for reachability, the
-// rules' definitions evaluated cell by cell in floating point for the downscalers, and the
-// published FNV-1a 64 test vectors.
+// union-find over explicit neighbour pairs for components, the components for reachability,
+// relaxation to a fixed point for distances and the nearest target, the rules' definitions
+// evaluated cell by cell in floating point for the downscalers, and the published FNV-1a 64 test
+// vectors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <numeric>
 #include <random>
 
@@ -22,7 +24,9 @@ std::vector<Index> union_find_roots(const Grid& g) {
   std::vector<Index> parent(static_cast<std::size_t>(g.size()));
   std::iota(parent.begin(), parent.end(), Index{0});
   auto find = [&](Index a) {
-    while (parent[static_cast<std::size_t>(a)] != a) a = parent[static_cast<std::size_t>(a)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(a)])];
+    while (parent[static_cast<std::size_t>(a)] != a)
+      a = parent[static_cast<std::size_t>(a)] =
+          parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(a)])];
     return a;
   };
   for (Index c = 0; c < g.size(); ++c) {
@@ -89,7 +93,8 @@ TEST(GridAlgorithms, ReachableFromSeedsIsTheUnionOfTheSeedsComponents) {
     if (!is_blocked(g[c])) seeds.push_back(c);
   ASSERT_FALSE(seeds.empty());
   std::vector<Index> order;
-  const std::vector<char> reach = reachable_from(g.shape(), seeds, [&](Index c) { return !is_blocked(g[c]); }, &order);
+  const std::vector<char> reach = reachable_from(
+      g.shape(), seeds, [&](Index c) { return !is_blocked(g[c]); }, &order);
   for (Index c = 0; c < g.size(); ++c) {
     bool in = false;
     for (Index s : seeds) in |= lab.of(c) >= 0 && lab.of(c) == lab.of(s);
@@ -98,6 +103,127 @@ TEST(GridAlgorithms, ReachableFromSeedsIsTheUnionOfTheSeedsComponents) {
   EXPECT_EQ(order.front(), seeds.front());
   EXPECT_EQ(static_cast<Index>(order.size()), std::count(reach.begin(), reach.end(), 1));
   EXPECT_EQ(reachable_from(g, seeds), reach);
+}
+
+// The 2n face neighbours of `c`, written from the coordinates (periodic axes wrapped by hand).
+std::vector<Index> hand_neighbours(const GridShape& s, Index c) {
+  std::vector<Index> out;
+  for (int axis = 0; axis < s.dims(); ++axis)
+    for (Index step : {Index{-1}, Index{1}}) {
+      Coord x = s.coord(c);
+      Index& v = x[static_cast<std::size_t>(axis)];
+      v += step;
+      if (v < 0 || v == s.extent(axis)) {
+        if (!s.periodic(axis)) continue;
+        v = (v + s.extent(axis)) % s.extent(axis);
+      }
+      out.push_back(s.index(x));
+    }
+  return out;
+}
+
+// Distances by relaxation until nothing changes (Bellman-Ford, no queue): 0 at the seeds, and a
+// passable cell one more than its nearest reached neighbour.
+template <class Passable>
+std::vector<Index> relaxed_distances(const GridShape& s, const std::vector<Index>& seeds, Passable passable) {
+  std::vector<Index> dist(static_cast<std::size_t>(s.size()), -1);
+  for (Index c : seeds) dist[static_cast<std::size_t>(c)] = 0;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (Index c = 0; c < s.size(); ++c) {
+      Index& d = dist[static_cast<std::size_t>(c)];
+      if (d == 0 || !passable(c)) continue;
+      for (Index nb : hand_neighbours(s, c)) {
+        const Index dn = dist[static_cast<std::size_t>(nb)];
+        if (dn >= 0 && (d < 0 || dn + 1 < d)) {
+          d = dn + 1;
+          changed = true;
+        }
+      }
+    }
+  }
+  return dist;
+}
+
+TEST(GridAlgorithms, DistancesFromSeedsMatchRelaxation) {
+  Grid g2 = generate_random({27, 19}, 0.3, 5);
+  g2.shape().set_periodic(1, true);
+  Grid g3 = generate_random({8, 7, 6}, 0.3, 2);
+  g3.shape().set_periodic(0, true);
+  for (const Grid* g : {&g2, &g3}) {
+    auto open = [g](Index c) { return !is_blocked((*g)[c]); };
+    std::vector<Index> seeds;
+    for (Index c = 0; c < g->size() && seeds.size() < 2; c += 53)
+      if (open(c)) seeds.push_back(c);
+    for (Index c = 0; c < g->size(); ++c)
+      if (!open(c)) {
+        seeds.push_back(c);  // a blocked seed: the search steps out of it all the same
+        break;
+      }
+    ASSERT_EQ(seeds.size(), 3u);
+    EXPECT_EQ(distances_from(g->shape(), seeds, open), relaxed_distances(g->shape(), seeds, open));
+  }
+}
+
+TEST(GridAlgorithms, NearestTargetTakesAShortestRoute) {
+  Grid g = generate_random({33, 21}, 0.3, 11);
+  g.shape().set_periodic(0, true);
+  for (Index c = 5; c < g.size(); c += 61) g[c] = CellKind::Goal;
+  auto passable = [&](Index c) { return g[c] == CellKind::Free; };
+  auto target = [&](Index c) { return g[c] == CellKind::Goal; };
+  Index checked = 0;
+  for (Index seed = 0; seed < g.size(); seed += 37) {
+    if (!passable(seed)) continue;
+    // the route's length: one step past the nearest passable cell (or the seed) next to a target
+    const std::vector<Index> dist = relaxed_distances(g.shape(), {seed}, passable);
+    Index want = -1;
+    for (Index t = 0; t < g.size(); ++t) {
+      if (!target(t)) continue;
+      for (Index nb : hand_neighbours(g.shape(), t)) {
+        const Index d = dist[static_cast<std::size_t>(nb)];
+        if (d >= 0 && (want < 0 || d + 1 < want)) want = d + 1;
+      }
+    }
+    const NearestTarget r = nearest_target(g.shape(), seed, passable, target, g.size());
+    if (want < 0) {
+      EXPECT_EQ(r.cell, -1) << seed;
+      EXPECT_TRUE(r.route.empty());
+      EXPECT_EQ(r.expanded, std::count_if(dist.begin(), dist.end(), [](Index d) { return d >= 0; }));
+      continue;
+    }
+    ++checked;
+    ASSERT_GE(r.cell, 0) << seed;
+    EXPECT_TRUE(target(r.cell));
+    ASSERT_EQ(static_cast<Index>(r.route.size()), want) << seed;
+    EXPECT_EQ(r.route.back(), r.cell);
+    Index prev = seed;
+    for (std::size_t i = 0; i < r.route.size(); ++i) {
+      const std::vector<Index> nbs = hand_neighbours(g.shape(), prev);
+      EXPECT_NE(std::find(nbs.begin(), nbs.end(), r.route[i]), nbs.end()) << seed << " step " << i;
+      if (i + 1 < r.route.size()) {
+        EXPECT_TRUE(passable(r.route[i]));
+      }
+      prev = r.route[i];
+    }
+  }
+  EXPECT_GT(checked, 5);
+}
+
+TEST(GridAlgorithms, NearestTargetKeepsItsBudget) {
+  // A corridor 0 .. 11 with the target at 7: the seed and the six cells between are expanded.
+  Grid g(GridShape({12, 1}));
+  g[7] = CellKind::Goal;
+  auto passable = [&](Index c) { return g[c] == CellKind::Free; };
+  auto target = [&](Index c) { return g[c] == CellKind::Goal; };
+  const NearestTarget hit = nearest_target(g.shape(), 0, passable, target, 7);
+  EXPECT_EQ(hit.cell, 7);
+  EXPECT_EQ(hit.expanded, 7);
+  EXPECT_EQ(hit.route, (std::vector<Index>{1, 2, 3, 4, 5, 6, 7}));
+  const NearestTarget miss = nearest_target(g.shape(), 0, passable, target, 6);
+  EXPECT_EQ(miss.cell, -1);
+  EXPECT_EQ(miss.expanded, 6);
+  EXPECT_TRUE(miss.route.empty());
+  EXPECT_EQ(nearest_target(g.shape(), 0, passable, target, 0).expanded, 0);
 }
 
 TEST(GridAlgorithms, DownscaleAnyBlockedFollowsItsDefinition) {
@@ -118,7 +244,9 @@ TEST(GridAlgorithms, DownscaleAnyBlockedFollowsItsDefinition) {
             any |= is_blocked(k);
             dirichlet |= k == CellKind::DirichletObstacle;
           }
-        const CellKind want = !any ? CellKind::Free : dirichlet ? CellKind::DirichletObstacle : CellKind::NeumannObstacle;
+        const CellKind want = !any        ? CellKind::Free
+                              : dirichlet ? CellKind::DirichletObstacle
+                                          : CellKind::NeumannObstacle;
         EXPECT_EQ(c.at(Coord{x, y}), want) << f << " " << x << "," << y;
       }
   }
@@ -134,20 +262,25 @@ TEST(GridAlgorithms, ResampleMajorityFollowsTheAreaRule) {
     for (Index y = 0; y < h; ++y)
       for (Index x = 0; x < w; ++x) {
         // blocked area of the box [x 50/w, (x+1) 50/w) x [y 30/h, (y+1) 30/h) in source cells
-        const double x0 = 50.0 * static_cast<double>(x) / static_cast<double>(w), x1 = 50.0 * static_cast<double>(x + 1) / static_cast<double>(w);
-        const double y0 = 30.0 * static_cast<double>(y) / static_cast<double>(h), y1 = 30.0 * static_cast<double>(y + 1) / static_cast<double>(h);
+        const double x0 = 50.0 * static_cast<double>(x) / static_cast<double>(w),
+                     x1 = 50.0 * static_cast<double>(x + 1) / static_cast<double>(w);
+        const double y0 = 30.0 * static_cast<double>(y) / static_cast<double>(h),
+                     y1 = 30.0 * static_cast<double>(y + 1) / static_cast<double>(h);
         double blocked = 0.0;
         for (Index sy = 0; sy < 30; ++sy)
           for (Index sx = 0; sx < 50; ++sx) {
             if (g.at(Coord{sx, sy}) == CellKind::Free) continue;
-            const double ox = std::max(0.0, std::min(x1, static_cast<double>(sx + 1)) - std::max(x0, static_cast<double>(sx)));
-            const double oy = std::max(0.0, std::min(y1, static_cast<double>(sy + 1)) - std::max(y0, static_cast<double>(sy)));
+            const double ox = std::max(
+                0.0, std::min(x1, static_cast<double>(sx + 1)) - std::max(x0, static_cast<double>(sx)));
+            const double oy = std::max(
+                0.0, std::min(y1, static_cast<double>(sy + 1)) - std::max(y0, static_cast<double>(sy)));
             blocked += ox * oy;
           }
         const double area = (x1 - x0) * (y1 - y0);
         // the exact integer rule and the float area agree away from the tie (within rounding)
         if (std::abs(blocked - 0.5 * area) < 1e-9 * area) continue;
-        EXPECT_EQ(c.at(Coord{x, y}) == CellKind::DirichletObstacle, blocked > 0.5 * area) << w << "x" << h << " " << x << "," << y;
+        EXPECT_EQ(c.at(Coord{x, y}) == CellKind::DirichletObstacle, blocked > 0.5 * area)
+            << w << "x" << h << " " << x << "," << y;
       }
   }
   EXPECT_EQ(resample_majority(g, 50, 30).count(CellKind::DirichletObstacle),

@@ -17,6 +17,7 @@
 namespace hfgrid {
 namespace {
 
+using test::expect_file_error;
 using test::expect_input_error;
 using test::TempDir;
 using test::write_bytes;
@@ -53,12 +54,8 @@ TEST(MovingAiMap, BadInputNamesFileAndLine) {
   TempDir dir;
   auto check = [&](const std::string& name, const std::string& text,
                    std::initializer_list<std::string> parts) {
-    const auto path = dir.file(name);
-    write_bytes(path, text);
-    std::vector<std::string> all{path};
-    all.insert(all.end(), parts.begin(), parts.end());
-    SCOPED_TRACE(name);
-    expect_input_error([&] { (void)read_movingai_map(path); }, all);
+    expect_file_error(
+        dir, name, text, [](const std::string& path) { (void)read_movingai_map(path); }, parts);
   };
   expect_input_error([&] { (void)read_movingai_map(dir.file("missing.map")); },
                      {dir.file("missing.map"), "cannot open"});
@@ -100,6 +97,16 @@ TEST(MovingAiMap, WriteReadRoundTrip) {
   expect_input_error([&] { write_movingai_map(dir.file("x.map"), g); }, {"x.map", "cell 1,1 is a goal"});
 }
 
+TEST(MovingAiScen, ScenariosOfAnotherMapAreRefused) {
+  TempDir dir;
+  const auto path = dir.file("s.scen");
+  write_bytes(path, "version 1\n0\tm.map\t5\t3\t0\t0\t4\t2\t4.82842712\n1\tother.map\t5\t3\t4\t0\t0\t0\t4\n");
+  expect_input_error([&] { (void)read_scenarios_for(path, "/some/dir/m.map"); },
+                     {path + ":3:", "'other.map'", "/some/dir/m.map"});
+  write_bytes(path, "version 1\n0\tm.map\t5\t3\t0\t0\t4\t2\t4.82842712\n");
+  EXPECT_EQ(read_scenarios_for(path, "elsewhere/m.map").size(), 1u);  // same file name, other directory
+}
+
 TEST(MovingAiScen, ReadsRowsAndChecksThem) {
   TempDir dir;
   const auto path = dir.file("s.scen");
@@ -139,12 +146,8 @@ TEST(MovingAiScen, BadRowsNameTheirLine) {
   TempDir dir;
   auto check = [&](const std::string& name, const std::string& text,
                    std::initializer_list<std::string> parts) {
-    const auto path = dir.file(name);
-    write_bytes(path, text);
-    std::vector<std::string> all{path};
-    all.insert(all.end(), parts.begin(), parts.end());
-    SCOPED_TRACE(name);
-    expect_input_error([&] { (void)read_scenarios(path); }, all);
+    expect_file_error(
+        dir, name, text, [](const std::string& path) { (void)read_scenarios(path); }, parts);
   };
   const std::string ok = "0\tm.map\t5\t3\t0\t0\t4\t2\t4.8\n";
   expect_input_error([&] { (void)read_scenarios(dir.file("none.scen")); },
@@ -341,17 +344,8 @@ TEST(RosMap, BadYamlNamesKeyAndLine) {
       "free_thresh: 0.196\n";
   auto check = [&](const std::string& name, const std::string& text,
                    std::initializer_list<std::string> parts) {
-    const auto path = dir.file(name);
-    write_bytes(path, text);
-    std::vector<std::string> all{path};
-    all.insert(all.end(), parts.begin(), parts.end());
-    try {
-      (void)load_map(path);
-      ADD_FAILURE() << name << ": no error";
-    } catch (const InputError& e) {
-      for (const auto& p : all)
-        EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << " lacks " << p;
-    }
+    expect_file_error(
+        dir, name, text, [](const std::string& path) { (void)load_map(path); }, parts);
   };
   auto replace = [&](const std::string& key, const std::string& line) {
     std::string s = base;

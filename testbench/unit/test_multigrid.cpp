@@ -1,13 +1,16 @@
 // Tests of the multigrid solver: every solution against CHOLMOD (Eigen's CholmodSupernodalLLT on
 // the assembled matrix, independent of hfgrid's solvers), iteration bounds (h-independence), warm
-// starts, and the reporting of non-convergence and bad input.
+// starts, and the reporting of non-convergence and bad input; and of the parts it shares with the
+// emulator's W-cycle (multigrid_parts.h) against dense matrices built from cell coordinates.
 #include "hfgrid/core/multigrid_solver.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/multigrid_parts.h"
 #include "test_util.h"
 
 namespace hfgrid {
@@ -395,6 +398,169 @@ TEST(Multigrid, BadParametersAndSystemsAreRejected) {
   LaplaceSystem bad = assemble_laplace(g);
   bad.b.resize(3);
   EXPECT_THROW(mg.solve(bad, u), InputError);
+}
+
+// ---- the parts shared with the emulator's W-cycle (multigrid_parts.h) ----
+
+using multigrid::uz;
+
+/// A weighted stencil on a level: link weights in [0.5, 1.5] where the +1 neighbour exists, a
+/// clamp term in [0, 0.2], d = clamp + the incident links.
+struct TestStencil {
+  std::vector<std::vector<float>> w;
+  std::vector<float> clamp, d, dinv;
+  multigrid::WeightStencil view() const {
+    multigrid::WeightStencil st{d.data(), dinv.data(), {}};
+    for (std::size_t a = 0; a < w.size(); ++a) st.w[a] = w[a].data();
+    return st;
+  }
+};
+
+/// The +1 neighbour of cell c along a (wrapping on a periodic axis), or -1.
+Index plus_neighbour(const multigrid::LevelLines& lv, Index c, int a) {
+  const Index ea = lv.e[uz(a)], sa = lv.s[uz(a)], xa = (c / sa) % ea;
+  if (xa + 1 < ea) return c + sa;
+  return lv.per[uz(a)] && ea > 1 ? c - (ea - 1) * sa : -1;
+}
+
+/// Sets d = clamp + the weights of the links at each cell (from the cell coordinates) and dinv.
+void finish_stencil(const multigrid::LevelLines& lv, TestStencil& t) {
+  std::vector<double> d(t.clamp.begin(), t.clamp.end());
+  for (Index c = 0; c < lv.cells; ++c)
+    for (int a = 0; a < lv.n; ++a) {
+      const Index nb = plus_neighbour(lv, c, a);
+      if (nb < 0) continue;
+      d[uz(c)] += t.w[uz(a)][uz(c)];
+      d[uz(nb)] += t.w[uz(a)][uz(c)];
+    }
+  t.d.assign(d.begin(), d.end());
+  t.dinv.resize(t.d.size());
+  for (std::size_t k = 0; k < t.d.size(); ++k) t.dinv[k] = 1.0f / t.d[k];
+}
+
+TestStencil random_stencil(const multigrid::LevelLines& lv, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> weight(0.5f, 1.5f), clamp(0.0f, 0.2f);
+  TestStencil t;
+  t.w.assign(uz(lv.n), std::vector<float>(uz(lv.cells), 0.0f));
+  t.clamp.resize(uz(lv.cells));
+  for (Index c = 0; c < lv.cells; ++c) {
+    t.clamp[uz(c)] = clamp(rng);
+    for (int a = 0; a < lv.n; ++a)
+      if (plus_neighbour(lv, c, a) >= 0) t.w[uz(a)][uz(c)] = weight(rng);
+  }
+  finish_stencil(lv, t);
+  return t;
+}
+
+/// The matrix of a stencil, with the neighbours from the cell coordinates.
+Eigen::MatrixXd dense_of(const multigrid::LevelLines& lv, const TestStencil& t) {
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(lv.cells, lv.cells);
+  for (Index c = 0; c < lv.cells; ++c) {
+    m(c, c) += t.d[uz(c)];
+    for (int a = 0; a < lv.n; ++a) {
+      const Index nb = plus_neighbour(lv, c, a);
+      if (nb < 0) continue;
+      m(c, nb) -= t.w[uz(a)][uz(c)];
+      m(nb, c) -= t.w[uz(a)][uz(c)];
+    }
+  }
+  return m;
+}
+
+struct PartsCase {
+  std::vector<Index> e;
+  std::vector<bool> per;
+};
+const PartsCase kPartsCases[] = {{{8, 6}, {false, false}},
+                                 {{7, 6}, {true, false}},  // odd periodic x: no red-black colouring
+                                 {{6, 5}, {false, true}},  // odd periodic y: a seam line
+                                 {{5, 4, 3}, {false, true, true}},
+                                 {{4, 2}, {true, true}}};  // extent-2 periodic: two links per pair
+
+multigrid::LevelLines lines_of(const PartsCase& pc, multigrid::SeamOrder order) {
+  std::array<Index, kMaxDims> e{};
+  std::array<bool, kMaxDims> per{};
+  for (std::size_t a = 0; a < pc.e.size(); ++a) e[a] = pc.e[a], per[a] = pc.per[a];
+  multigrid::LevelLines lv;
+  lv.init(static_cast<int>(pc.e.size()), e, per, order);
+  return lv;
+}
+
+// The aggregated coarse stencil is P^T A P for piecewise-constant P over the 2^n boxes (Galerkin),
+// and the coarsest solve inverts its matrix.
+TEST(MultigridParts, AggregationIsGalerkinAndTheCoarsestSolveInverts) {
+  unsigned seed = 1;
+  for (const PartsCase& pc : kPartsCases) {
+    multigrid::LevelLines f = lines_of(pc, multigrid::SeamOrder::SeamLines), c;
+    multigrid::coarsen_lines(f, c, multigrid::SeamOrder::SeamLines);
+    const TestStencil tf = random_stencil(f, seed++);
+    TestStencil tc;
+    tc.w.assign(uz(c.n), std::vector<float>(uz(c.cells), 0.0f));
+    tc.clamp.assign(uz(c.cells), 0.0f);
+    std::array<float*, kMaxDims> cw{};
+    for (int a = 0; a < c.n; ++a) cw[uz(a)] = tc.w[uz(a)].data();
+    multigrid::aggregate_links(
+        f, c, 1, [](Index) { return true; }, [&](int a, Index fc) { return tf.w[uz(a)][uz(fc)]; },
+        [&](Index fc, Index cc) { tc.clamp[uz(cc)] += tf.clamp[uz(fc)]; }, cw);
+    finish_stencil(c, tc);
+
+    Eigen::MatrixXd p = Eigen::MatrixXd::Zero(f.cells, c.cells);
+    for (Index fc = 0; fc < f.cells; ++fc) {
+      Index cc = 0;
+      for (int a = 0; a < f.n; ++a) cc += (fc / f.s[uz(a)]) % f.e[uz(a)] / 2 * c.s[uz(a)];
+      p(fc, cc) = 1.0;
+      EXPECT_EQ(f.parent_base[uz(fc / f.e0)] + fc % f.e0 / 2, cc);  // the line maps agree
+    }
+    const Eigen::MatrixXd galerkin = p.transpose() * dense_of(f, tf) * p, coarse = dense_of(c, tc);
+    EXPECT_LE((galerkin - coarse).cwiseAbs().maxCoeff(), 1e-5 * galerkin.cwiseAbs().maxCoeff())
+        << f.cells << " fine cells";
+
+    multigrid::CoarsestSolve solve;
+    ASSERT_TRUE(solve.factor(
+        c, [&](Index k) { return double(tc.d[uz(k)]); },
+        [&](int a, Index k) { return double(tc.w[uz(a)][uz(k)]); }));
+    std::vector<float> b(uz(c.cells)), x(uz(c.cells));
+    for (Index k = 0; k < c.cells; ++k) b[uz(k)] = static_cast<float>(k % 3) - 1.0f;
+    solve.solve(b.data(), x.data());
+    const Eigen::VectorXd r = coarse * Eigen::Map<Eigen::VectorXf>(x.data(), c.cells).cast<double>() -
+                              Eigen::Map<Eigen::VectorXf>(b.data(), c.cells).cast<double>();
+    EXPECT_LE(r.cwiseAbs().maxCoeff(), 1e-5);
+  }
+}
+
+/// B u: the smoother forward from x = 0, then backward (multigrid_parts.h, gauss_seidel).
+std::vector<float> smoother(const multigrid::LevelLines& lv, const TestStencil& t,
+                            const std::vector<float>& u) {
+  std::vector<float> x(u.size(), 0.0f);
+  multigrid::gauss_seidel(lv, t.view(), 1, u.data(), x.data(), true, true);
+  multigrid::gauss_seidel(lv, t.view(), 1, u.data(), x.data(), false, false);
+  return x;
+}
+
+double dot(const std::vector<float>& a, const std::vector<float>& b) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += double(a[i]) * double(b[i]);
+  return s;
+}
+
+// The backward sweep is the adjoint of the forward one, so the smoother pair is a symmetric
+// operator (<B u, v> = <u, B v>), which the emulator's PCG needs: always with
+// SeamOrder::WholeLevel, and with SeamLines wherever x is not an odd periodic axis.
+TEST(MultigridParts, SmootherPairIsSymmetric) {
+  unsigned seed = 11;
+  for (const PartsCase& pc : kPartsCases)
+    for (multigrid::SeamOrder order : {multigrid::SeamOrder::WholeLevel, multigrid::SeamOrder::SeamLines}) {
+      if (order == multigrid::SeamOrder::SeamLines && pc.per[0] && pc.e[0] % 2 == 1) continue;
+      const multigrid::LevelLines lv = lines_of(pc, order);
+      const TestStencil t = random_stencil(lv, seed++);
+      std::mt19937_64 rng(seed++);
+      std::uniform_real_distribution<float> val(-1.0f, 1.0f);
+      std::vector<float> u(uz(lv.cells)), v(uz(lv.cells));
+      for (Index k = 0; k < lv.cells; ++k) u[uz(k)] = val(rng), v[uz(k)] = val(rng);
+      const double buv = dot(smoother(lv, t, u), v), ubv = dot(u, smoother(lv, t, v));
+      EXPECT_NEAR(buv, ubv, 1e-5 * (std::fabs(buv) + std::fabs(ubv))) << lv.cells << " cells";
+    }
 }
 
 }  // namespace

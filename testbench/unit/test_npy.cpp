@@ -11,6 +11,7 @@
 namespace hfgrid {
 namespace {
 
+using test::expect_file_error;
 using test::expect_input_error;
 using test::TempDir;
 using test::write_bytes;
@@ -162,12 +163,8 @@ TEST(Npy, RejectsBadFiles) {
   const std::string four = bytes_of({0, 1, 0, 0});
   auto check = [&](const std::string& name, const std::string& bytes,
                    std::initializer_list<std::string> parts) {
-    const auto path = dir.file(name);
-    write_bytes(path, bytes);
-    std::vector<std::string> all{path};
-    all.insert(all.end(), parts.begin(), parts.end());
-    SCOPED_TRACE(name);
-    expect_input_error([&] { (void)read_npy_grid(path); }, all);
+    expect_file_error(
+        dir, name, bytes, [](const std::string& path) { (void)read_npy_grid(path); }, parts);
   };
   check("magic.npy", "PK\x03\x04 not numpy at all", {"magic"});
   check("empty.npy", "", {"magic"});

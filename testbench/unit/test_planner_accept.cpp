@@ -1,5 +1,5 @@
-// The planner's acceptance (docs/planner.md) in the suite: a seeded sample of the MovingAI street-map scenarios for
-// k = 0, 0.5 and 1 (the full sets run as `make accept`), and serpentine mazes at 100% validity
+// The planner's acceptance (docs/planner.md) in the suite: a seeded sample of the MovingAI street-map
+// scenarios for k = 0, 0.5 and 1 (the full sets run as `make accept`), and serpentine mazes at 100% validity
 // for pure Dirichlet fields.
 #include <gtest/gtest.h>
 

@@ -6,12 +6,12 @@
 #include <filesystem>
 #include <random>
 
+#include "expect_error.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/map_generator.h"
 #include "hfgrid/core/npy.h"
 #include "hfgrid/planner/planner.h"
 #include "test_planner_helpers.h"
-#include "expect_error.h"
 
 namespace hfgrid {
 namespace {

@@ -17,6 +17,7 @@
 namespace hfgrid {
 namespace {
 
+using test::expect_file_error;
 using test::expect_input_error;
 using test::TempDir;
 using test::write_bytes;
@@ -230,17 +231,8 @@ TEST(Pgm, RejectsBadPgms) {
   TempDir dir;
   auto check = [&](const std::string& name, const std::string& bytes,
                    std::initializer_list<std::string> parts) {
-    const auto path = dir.file(name);
-    write_bytes(path, bytes);
-    std::vector<std::string> all{path};
-    all.insert(all.end(), parts.begin(), parts.end());
-    try {
-      (void)read_pgm(path);
-      ADD_FAILURE() << name << ": no error";
-    } catch (const InputError& e) {
-      for (const auto& p : all)
-        EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what() << " lacks " << p;
-    }
+    expect_file_error(
+        dir, name, bytes, [](const std::string& path) { (void)read_pgm(path); }, parts);
   };
   check("p6.pgm", "P6\n1 1\n255\nabc", {"P5 or P2", "'P6'"});
   check("width.pgm", "P5\nx 2\n255\n", {":2:", "width 'x'"});

@@ -1,5 +1,5 @@
-// Reactive planning (§4 of the paper, docs/reactive.md): the admittance term, contact, field updates, the paper's Fig. 7
-// and Fig. 8 scenarios, a seeded random family checked against BFS, and bad input.
+// Reactive planning (§4 of the paper, docs/reactive.md): the admittance term, contact, field updates, the
+// paper's Fig. 7 and Fig. 8 scenarios, a seeded random family checked against BFS, and bad input.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -12,8 +12,8 @@ using test::cholmod_reference;
 using test::max_rel_diff;
 using test::random_grid;
 
-const Method kAll[] = {Method::Cholmod, Method::Jacobi, Method::GaussSeidel, Method::Sor, Method::RedBlackSor,
-                       Method::Multigrid};
+const Method kAll[] = {Method::Cholmod, Method::Jacobi,      Method::GaussSeidel,
+                       Method::Sor,     Method::RedBlackSor, Method::Multigrid};
 
 class EverySolver : public ::testing::TestWithParam<Method> {};
 
@@ -45,7 +45,8 @@ TEST_P(EverySolver, MatchesCholmodOnRandomMaps2D) {
 TEST_P(EverySolver, MatchesCholmodOnRandomMaps3D) {
   for (unsigned seed : {4u, 5u}) {
     expect_matches_reference(random_grid({10, 9, 8}, {false, false, true}, 0.2, seed), GetParam());
-    expect_matches_reference(random_grid({9, 9, 7}, {true, false, true}, 0.2, seed + 3), GetParam());  // odd periodic
+    expect_matches_reference(random_grid({9, 9, 7}, {true, false, true}, 0.2, seed + 3),
+                             GetParam());  // odd periodic
   }
 }
 
@@ -123,8 +124,8 @@ TEST_P(IterativeSolver, RoundOffFloorEndsTheSolveEarly) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Solvers, IterativeSolver,
-                         ::testing::Values(Method::Jacobi, Method::GaussSeidel, Method::Sor, Method::RedBlackSor,
-                                           Method::Multigrid),
+                         ::testing::Values(Method::Jacobi, Method::GaussSeidel, Method::Sor,
+                                           Method::RedBlackSor, Method::Multigrid),
                          [](const auto& p) { return std::string(to_string(p.param)); });
 
 TEST(Solvers, ExactChainSolution) {

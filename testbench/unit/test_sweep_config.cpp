@@ -7,8 +7,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 
+#include "expect_error.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/map_generator.h"
 #include "hfgrid/sweep/sweep_config.h"
@@ -22,15 +24,8 @@ SweepConfig parse(const std::string& text) { return parse_sweep_config(text, "cf
 
 /// Expects an InputError whose message contains every fragment.
 void expect_error(const std::string& text, const std::vector<std::string>& fragments) {
-  try {
-    parse(text);
-    ADD_FAILURE() << "no error for " << text;
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    for (const auto& f : fragments)
-      EXPECT_NE(msg.find(f), std::string::npos) << "'" << f << "' not in: " << msg;
-    EXPECT_EQ(msg.rfind("cfg.json", 0), 0u) << msg;  // names the file first
-  }
+  SCOPED_TRACE(text);
+  test::expect_input_error([&] { parse(text); }, fragments, "cfg.json");  // names the file first
 }
 
 TEST(SweepConfig, ExpandsTheCartesianProductWithoutDuplicates) {
@@ -46,6 +41,20 @@ TEST(SweepConfig, ExpandsTheCartesianProductWithoutDuplicates) {
   // Presets resolved: 2um by default.
   EXPECT_DOUBLE_EQ(cfg.runs[0].v_gate_volt, 5.0);
   EXPECT_DOUBLE_EQ(cfg.runs[0].c_node_farad, 50e-15);
+}
+
+TEST(SweepConfig, RunKeysStayTheKeysOfStoredCsvs) {
+  // A CSV resumes by run key, so a run's canonical text and its hash must never change. The keys
+  // here were computed from the text by an independent FNV-1a 64 (offset 0xcbf29ce484222325,
+  // prime 0x100000001b3, over the text's bytes) outside hfgrid.
+  const auto cfg = parse(R"({"sweep": {"n": [8]}})");
+  const std::string text =
+      "n=8;bc=dirichlet;map=empty;goal=center;process=2um;model=linear;v_gate=5;c_node=5.0000000000000002e-"
+      "14;"
+      "bits=10;a_vt=0;leakage=0;t_max=0.01;noise=1;ideal_clamps=0;solver=0";
+  EXPECT_EQ(canonical_text(cfg.runs.at(0), cfg.settings), text);
+  EXPECT_EQ(run_key(cfg.runs.at(0), cfg.settings), "abf06d0e67321e45");
+  EXPECT_EQ(group_key(cfg.runs.at(0), cfg.settings), "97edf8f7b3484b9d");
 }
 
 TEST(SweepConfig, RunKeyDependsOnEveryParameter) {
@@ -108,6 +117,29 @@ TEST(SweepConfig, BadConfigsNameTheKeyAndPath) {
     "leakage": [true, false], "model": ["linear", "mosfet"], "process": ["2um", "65nm"],
     "c_node_farad": ["preset", 1e-15]}})",
       {"sweep", "limit"});
+}
+
+TEST(SweepConfig, NumbersOutsideTheRangeOfADoubleNameTheKey) {
+  // nlohmann's parser refuses them (out_of_range 406) before any key is read: the path is the
+  // one the parser was at.
+  expect_error(R"({"sweep": {"n": [8]}, "settings": {"t_max_s": 1e400}})",
+               {"cfg.json: settings.t_max_s: ", "1e400", "outside the range of a double"});
+  expect_error(R"({"sweep": {"n": [8], "v_gate_volt": [1.0, -1e400]}})", {"sweep.v_gate_volt[1]", "-1e400"});
+  expect_error(R"({"sweep": {"n": [8], "map": [{"family": "random", "density": [0.1, 2e308]}]}})",
+               {"sweep.map[0].density[1]", "2e308"});
+  expect_error(R"({"sweep": {"n": [8]}, "plots": [{"kind": "settling_vs_n", "file": "a.png",
+               "where": {"n": [8, {"x": [1e999]}]}}]})",
+               {"plots[0].where.n[1].x[0]", "1e999"});
+  expect_error("1e400", {"(top level)", "1e400"});
+}
+
+TEST(SweepConfig, StreetMapNamesMustBePrintableText) {
+  // The file's name becomes the map label, which plots print in their keys and data files.
+  expect_error("{\"sweep\": {\"n\": [8], \"map\": [{\"family\": \"street\", \"file\": \"a\\nb.map\"}]}}",
+               {"cfg.json: sweep.map[0].file: ", "control character"});
+  expect_error(
+      "{\"sweep\": {\"n\": [8], \"map\": [{\"family\": \"street\", \"file\": [\"x.map\", \"\xff.map\"]}]}}",
+      {"cfg.json:1: sweep.map[0].file[1]: not valid JSON", "ill-formed UTF-8"});
 }
 
 TEST(SweepConfig, StreetMapResolvedAgainstTheConfigFolder) {
@@ -236,9 +268,20 @@ TEST(SweepCsv, QuotingRoundTrips) {
   EXPECT_EQ(csv_split(line), f);
 }
 
+/// The bytes of a file.
+std::string file_bytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+/// A CSV path in the temporary folder, unique to this process: hfgrid_sweep_NAME_PID.csv.
+std::filesystem::path temp_csv(const std::string& name) {
+  return std::filesystem::temp_directory_path() /
+         ("hfgrid_sweep_" + name + "_" + std::to_string(::getpid()) + ".csv");
+}
+
 TEST(SweepCsv, ResumeTruncatesAPartialLastLineAndKnowsTheKeys) {
-  const auto path =
-      std::filesystem::temp_directory_path() / ("hfgrid_sweep_csv_" + std::to_string(::getpid()) + ".csv");
+  const auto path = temp_csv("csv");
   std::filesystem::remove(path);
   std::vector<std::string> row(csv_columns().size(), "1");
   {
@@ -272,9 +315,73 @@ TEST(SweepCsv, ResumeTruncatesAPartialLastLineAndKnowsTheKeys) {
   std::filesystem::remove(path);
 }
 
+TEST(SweepCsv, AFileThatIsNotACsvOfThisSweepIsNeverModified) {
+  const auto path = temp_csv("foreign");
+  const std::string header = csv_line(csv_columns());
+  const std::string row = csv_line(std::vector<std::string>(csv_columns().size(), "1"));
+  const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
+      // Not ending in a newline: the last line is not cut before the header is refused.
+      {"a\nb", {":1: ", "header differs"}},
+      // One line without a newline that is not the start of the header (a JSON config).
+      {"{\"sweep\": {\"n\": [8]}}", {":1: ", "not the start of a sweep CSV header"}},
+      // The header, then a complete row with too few fields, then a partial line.
+      {header + row + "k2,1,1\n" + "k3,1", {":3: ", "3 fields, expected"}},
+      // The header and a partial line with more fields than a row has.
+      {header + std::string(csv_columns().size() + 2, ','), {":2: ", "partial last line", "fields"}},
+  };
+  for (const auto& [content, fragments] : cases) {
+    SCOPED_TRACE(content.substr(0, 60));
+    {
+      std::ofstream o(path, std::ios::binary | std::ios::trunc);
+      o << content;
+    }
+    std::vector<std::string> parts = fragments;
+    parts.push_back("left as it is");
+    test::expect_input_error([&] { CsvSink s(path.string()); }, parts, path.string());
+    EXPECT_EQ(file_bytes(path), content);
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(SweepCsv, ATornHeaderIsCutLikeATornRow) {
+  // The process died inside the write of the header: the file holds a prefix of it.
+  const auto path = temp_csv("torn");
+  const std::string header = csv_line(csv_columns());
+  {
+    std::ofstream o(path, std::ios::binary | std::ios::trunc);
+    o << header.substr(0, 20);
+  }
+  std::size_t cut = 0;
+  {
+    CsvSink s(path.string(), &cut);
+    EXPECT_EQ(cut, 20u);
+    EXPECT_TRUE(s.done().empty());
+  }
+  EXPECT_EQ(file_bytes(path), header);
+  std::filesystem::remove(path);
+}
+
+TEST(SweepCsv, ASecondSinkOnTheSameFileIsRefused) {
+  const auto path = temp_csv("lock");
+  std::filesystem::remove(path);
+  std::vector<std::string> row(csv_columns().size(), "1");
+  {
+    CsvSink first(path.string());
+    first.append(row);
+    const std::string before = file_bytes(path);
+    // flock(2) locks belong to an open file: a second open in this process conflicts too.
+    test::expect_input_error([&] { CsvSink second(path.string()); }, {"in use by another sweep"},
+                             path.string());
+    EXPECT_EQ(file_bytes(path), before);
+  }
+  // Closed: the lock is gone with it.
+  CsvSink again(path.string());
+  EXPECT_EQ(again.done(), (std::set<std::string>{"1"}));
+  std::filesystem::remove(path);
+}
+
 TEST(SweepCsv, ACsvWithoutTheAdcColumnIsMigratedOnResume) {
-  const auto path =
-      std::filesystem::temp_directory_path() / ("hfgrid_sweep_legacy_" + std::to_string(::getpid()) + ".csv");
+  const auto path = temp_csv("legacy");
   std::vector<std::string> legacy = csv_columns();
   const auto at = static_cast<std::size_t>(std::find(legacy.begin(), legacy.end(), "adc") - legacy.begin());
   legacy.erase(legacy.begin() + static_cast<std::ptrdiff_t>(at));

@@ -24,8 +24,8 @@ RunSpec base_run(Index n) {
   return r;
 }
 
-/// The settling time of the empty n x n grid inside its ring from 0 V to eps (the
-/// derivation of docs/sweeps.md): modes sin(pi k x/(N+1)) sin(pi l y/(N+1)), slowest rate 8 sin^2(pi/2(N+1)) / RC;
+/// The settling time of the empty n x n grid inside its ring from 0 V to eps (the derivation of
+/// docs/sweeps.md): modes sin(pi k x/(N+1)) sin(pi l y/(N+1)), slowest rate 8 sin^2(pi/2(N+1)) / RC;
 /// the uniform start projects with a11 = (2/(N+1))^2 cot^2(pi/2(N+1)) and peaks at m^2.
 double analytic_settle_s(Index n, double rc_s, double v_high, double eps) {
   const double q = M_PI / (2.0 * static_cast<double>(n + 1));

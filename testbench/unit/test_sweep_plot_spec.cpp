@@ -2,10 +2,14 @@
 // before anything runs; the `where` filter selects exactly the rows counted by hand.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <tuple>
 
+#include "expect_error.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/sweep/plot_spec.h"
 #include "hfgrid/sweep/sweep_config.h"
@@ -25,15 +29,9 @@ SweepConfig parse_plots(const std::string& plots) {
 }
 
 void expect_error(const std::string& plots, const std::vector<std::string>& fragments) {
-  try {
-    parse_plots(plots);
-    ADD_FAILURE() << "no error for " << plots;
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    EXPECT_EQ(msg.rfind("cfg.json: ", 0), 0u) << msg;  // names the config file first
-    for (const auto& f : fragments)
-      EXPECT_NE(msg.find(f), std::string::npos) << "'" << f << "' not in: " << msg;
-  }
+  SCOPED_TRACE(plots);
+  test::expect_input_error([&] { parse_plots(plots); }, fragments,
+                           "cfg.json: ");  // names the config file first
 }
 
 /// The CSV table of the config's runs with an empty result (status ok): the parameter columns
@@ -162,13 +160,8 @@ TEST(SweepPlotSpec, EmptySelectionInTheCsvIsAnErrorBeforeAnyFileIsWritten) {
   std::erase_if(t.rows, [&](const auto& r) { return r[t.column("n")] == "16"; });
   const auto dir = std::filesystem::temp_directory_path() / "hfgrid_plot_spec_test";
   std::filesystem::remove_all(dir);
-  try {
-    write_plots(t, dir.string(), cfg.plots, "cfg.json", false);
-    ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    EXPECT_EQ(msg.rfind("cfg.json: plots[1].where: selects none of the 8 rows of results.csv", 0), 0u) << msg;
-  }
+  test::expect_input_error([&] { write_plots(t, dir.string(), cfg.plots, "cfg.json", false); }, {},
+                           "cfg.json: plots[1].where: selects none of the 8 rows of results.csv");
   EXPECT_FALSE(std::filesystem::exists(dir / "ok.gp"));
   // With every row the scripts are written under the specs' names (gnuplot not run).
   const auto pngs = write_plots(table_of(cfg), dir.string(), cfg.plots, "cfg.json", false);
@@ -176,6 +169,70 @@ TEST(SweepPlotSpec, EmptySelectionInTheCsvIsAnErrorBeforeAnyFileIsWritten) {
   EXPECT_EQ(pngs[1], (dir / "bits.png").string());
   EXPECT_TRUE(std::filesystem::exists(dir / "bits.gp"));
   EXPECT_TRUE(std::filesystem::exists(dir / "ok.dat"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SweepPlotSpec, PlotTextMustBePrintableUtf8OnOneLine) {
+  // A newline would end gnuplot's string and start a command (`system "..."` runs a shell).
+  const auto title = [](const std::string& t) {
+    return "[{\"kind\": \"settling_vs_n\", \"file\": \"a.png\", \"title\": \"" + t + "\"}]";
+  };
+  expect_error(title("x\\nsystem \\\"touch X\\\""), {"plots[0].title: ", "control character U+000A"});
+  expect_error(title("a\\tb"), {"plots[0].title", "U+0009"});
+  expect_error(title("a\\u007fb"), {"plots[0].title", "U+007F"});
+  expect_error(title("a\\u0085b"), {"plots[0].title", "U+0085"});  // C1 (NEL), valid UTF-8
+  expect_error(title("a\\u2028b"), {"plots[0].title", "line break U+2028"});
+  // Ill-formed UTF-8 is refused by the JSON parser, with the key it was reading.
+  for (const std::string bad : {"a\xff", "a\xc0\xaf" /* overlong '/' */, "a\xed\xa0\x80" /* a surrogate */,
+                                "a\xe2\x82" /* cut short */}) {
+    SCOPED_TRACE(bad);
+    test::expect_input_error([&] { parse_plots(title(bad)); },
+                             {"plots[0].title: not valid JSON", "ill-formed UTF-8"}, "cfg.json:");
+  }
+  // Printable text of any script is fine, quotes and backslashes included (escaped where written).
+  const SweepConfig ok = parse_plots(title("Einschwingzeit \xe2\x80\x93 \xc2\xb5s, \\\"q\\\" 'a' \\\\ `x`"));
+  EXPECT_EQ(ok.plots[0].title, "Einschwingzeit \xe2\x80\x93 \xc2\xb5s, \"q\" 'a' \\ `x`");
+}
+
+/// The lines of a file.
+std::vector<std::string> lines_of(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::vector<std::string> out;
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+TEST(SweepPlots, TextCannotEndAScriptStringOrADataLine) {
+  // The config's text is printable (checked at load); the CSV's may be anything, e.g. a process
+  // name with a newline in a file someone edited.
+  const SweepConfig cfg = parse_plots(R"([{"kind": "validity_vs_bits", "file": "v.png",
+      "title": "it's \"q\" C:\\dir\\ `touch NO` @x", "series": ["process"]}])");
+  CsvTable t = table_of(cfg);
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    auto& r = t.rows[i];
+    r[t.column("validity_percent")] = "100";
+    if (i % 2) r[t.column("process")] = "evil\nsystem \"touch NO\"\r\n`touch NO` \\";
+  }
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("hfgrid_plot_text_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  write_plots(t, dir.string(), cfg.plots, "cfg.json", false);
+  const auto gp = lines_of(dir / "v.gp");
+  std::string script;
+  for (const auto& l : gp) {
+    script += l + "\n";
+    EXPECT_EQ(l.rfind("system", 0), std::string::npos) << l;
+  }
+  // With a single quote: double-quoted, backslash, double quote and backquote escaped (gnuplot
+  // runs `command` in double quotes).
+  EXPECT_NE(std::find(gp.begin(), gp.end(), R"(set title "it's \"q\" C:\\dir\\ \`touch NO\` @x")"), gp.end())
+      << script;
+  // Without one: single-quoted, where nothing is special; the line breaks are gone.
+  EXPECT_NE(script.find(R"(title 'evil?system "touch NO"??`touch NO` \')"), std::string::npos) << script;
+  const auto dat = lines_of(dir / "v.dat");
+  EXPECT_NE(std::find(dat.begin(), dat.end(), R"(# evil?system "touch NO"??`touch NO` \)"), dat.end());
+  for (const auto& l : dat)
+    EXPECT_TRUE(l.empty() || l[0] == '#' || std::isdigit(static_cast<unsigned char>(l[0]))) << l;
   std::filesystem::remove_all(dir);
 }
 

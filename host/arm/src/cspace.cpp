@@ -1,4 +1,4 @@
-// Conservative C-space construction for planar and spatial arms (arm_cspace.h).
+// Conservative C-space construction for planar and spatial arms (arm/cspace.h).
 #include "hfgrid/arm/cspace.h"
 
 #include <omp.h>
@@ -20,7 +20,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Sphere tracing of one link (arm_cspace.h): the link's axis runs from p0 along the unit `dir`
+// Sphere tracing of one link (arm/cspace.h): the link's axis runs from p0 along the unit `dir`
 // for `len` metres; every point at arc s must have clearance > rad + sweep0 + slope s.
 template <class Clearance, class P>
 bool link_free(const Clearance& clearance, const P& p0, const P& dir, double len, double rad, double sweep0,
@@ -135,7 +135,7 @@ ArmCSpace build_planar_cspace(const PlanarArm& arm, const Workspace2D& ws, const
   const double min_step_m = params.min_step * ws.resolution_m();
   using P2 = std::array<double, 2>;
   auto clr = [&ws](const P2& p) { return ws.clearance_m(p[0], p[1]); };
-  // sweep_k(s) = sum_{j<=k} (c_jk + s) d_j (arm_cspace.h): sweep0 = sum c_jk d_j, slope = sum d_j.
+  // sweep_k(s) = sum_{j<=k} (c_jk + s) d_j (arm/cspace.h): sweep0 = sum c_jk d_j, slope = sum d_j.
   const double slope1 = d[0], slope2 = d[0] + d[1];
   const double sweep0_2 = L[0] * d[0];
   const Index n1 = cs.axes[0].cells, n2 = cs.axes[1].cells;
@@ -227,7 +227,7 @@ ArmCSpace build_spatial_cspace(const SpatialArm& arm, const Workspace3D& ws, con
   const Index n1 = cs.axes[0].cells, n2 = cs.axes[1].cells, n3 = cs.axes[2].cells;
   const Index n12 = n1 * n2;
   // Yaw and shoulder axes pass through the shoulder: the upper arm's sweep is s (d1 + d2), the
-  // forearm's (L2 + s)(d1 + d2) + s d3 (arm_cspace.h).
+  // forearm's (L2 + s)(d1 + d2) + s d3 (arm/cspace.h).
   const double slope2 = d[0] + d[1], slope3 = d[0] + d[1] + d[2], sweep0_3 = L2 * (d[0] + d[1]);
 #pragma omp parallel for schedule(dynamic, 16)
   for (Index c = 0; c < n12; ++c) {

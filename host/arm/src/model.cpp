@@ -1,4 +1,4 @@
-// Robot arms: forward kinematics and input parsing (arm_model.h).
+// Robot arms: forward kinematics and input parsing (arm/model.h).
 #include "hfgrid/arm/model.h"
 
 #include <cmath>
@@ -99,7 +99,7 @@ void SpatialArm::validate() const {
 }
 
 std::array<std::array<double, 3>, 4> SpatialArm::joint_positions(const std::array<double, 3>& q) const {
-  // Spong, Hutchinson & Vidyasagar §3.3.1 (elbow manipulator), see arm_model.h.
+  // Spong, Hutchinson & Vidyasagar §3.3.1 (elbow manipulator), see arm/model.h.
   const std::array<double, 3> s{base_m[0], base_m[1], base_m[2] + column_m};
   const double c1 = std::cos(q[0]), s1 = std::sin(q[0]);
   const double c2 = std::cos(q[1]), s2 = std::sin(q[1]);

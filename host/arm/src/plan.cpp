@@ -1,4 +1,4 @@
-// Arm planning on the C-space through the harmonic planner (arm_plan.h).
+// Arm planning on the C-space through the harmonic planner (arm/plan.h).
 #include "hfgrid/arm/plan.h"
 
 #include <algorithm>

@@ -14,8 +14,10 @@ ArmSolution solve_arm_problem(const ArmProblem& p, const std::function<void(cons
     throw InputError("arm problem: give exactly one of a planar and a spatial arm");
   const int goals = p.goal_joints_rad.has_value() + p.goal_xy_m.has_value() + p.goal_xyz_m.has_value();
   if (goals != 1) throw InputError("arm problem: give exactly one goal");
-  if (p.planar && p.goal_xyz_m) throw InputError("--goal-xyz: for the spatial arm; a planar arm takes --goal-xy");
-  if (p.spatial && p.goal_xy_m) throw InputError("--goal-xy: for a planar arm; a spatial arm takes --goal-xyz");
+  if (p.planar && p.goal_xyz_m)
+    throw InputError("--goal-xyz: for the spatial arm; a planar arm takes --goal-xy");
+  if (p.spatial && p.goal_xy_m)
+    throw InputError("--goal-xy: for a planar arm; a spatial arm takes --goal-xyz");
   ArmSolution s;
   s.cspace = p.planar ? build_planar_cspace(*p.planar, p.workspace_2d, p.cspace_cells)
                       : build_spatial_cspace(*p.spatial, p.workspace_3d, p.cspace_cells);
@@ -50,9 +52,11 @@ void write_arm_pictures(const std::string& prefix, const ArmProblem& p, const Ar
       cspace_scale > 0
           ? cspace_scale
           : static_cast<int>(std::max<Index>(1, 512 / std::max(cs.axes[0].cells, cs.axes[1].cells)));
-  write_png(prefix + "_cspace.png", render_arm_cspace(cs, r.grid, r.joint_path, cscale, r.dropped_goal_cells));
+  write_png(prefix + "_cspace.png",
+            render_arm_cspace(cs, r.grid, r.joint_path, cscale, r.dropped_goal_cells));
   if (p.planar) {
-    const Index ext = std::max(p.workspace_2d.grid().shape().extent(0), p.workspace_2d.grid().shape().extent(1));
+    const Index ext =
+        std::max(p.workspace_2d.grid().shape().extent(0), p.workspace_2d.grid().shape().extent(1));
     const int wscale = static_cast<int>(std::max<Index>(1, 640 / ext));
     write_png(prefix + "_workspace.png",
               render_planar_workspace(p.workspace_2d, *p.planar, r.joint_path, frames, wscale, p.goal_xy_m));

@@ -1,4 +1,4 @@
-// Pictures of arm plans (arm_render.h): a small RGB canvas with filled rectangles, discs and
+// Pictures of arm plans (arm/render.h): a small RGB canvas with filled rectangles, discs and
 // thick line segments (a pixel is painted when its centre lies within half the width of the
 // segment: the distance test of a capsule, no anti-aliasing).
 #include "hfgrid/arm/render.h"
@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hfgrid/core/error.h"
 #include "hfgrid/arm/plan.h"
+#include "hfgrid/core/error.h"
 
 namespace hfgrid {
 

@@ -1,4 +1,4 @@
-// Workspaces of arms: clearance bounds and exact obstacle tests (arm_workspace.h).
+// Workspaces of arms: clearance bounds and exact obstacle tests (arm/workspace.h).
 #include "hfgrid/arm/workspace.h"
 
 #include <algorithm>
@@ -138,7 +138,7 @@ double Workspace2D::clearance_m(double x_m, double y_m) const {
   const Index ix = std::clamp<Index>(static_cast<Index>(std::lround(c[0])), 0, w_ - 1);
   const Index iy = std::clamp<Index>(static_cast<Index>(std::lround(c[1])), 0, h_ - 1);
   const double ex = c[0] - static_cast<double>(ix), ey = c[1] - static_cast<double>(iy);
-  // clearance(p) >= r (D(c) - sqrt(2)/2) - |p - c| (arm_workspace.h).
+  // clearance(p) >= r (D(c) - sqrt(2)/2) - |p - c| (arm/workspace.h).
   const double dc = static_cast<double>(dist_cells_[static_cast<std::size_t>(ix + w_ * iy)]);
   const double bound = dc - 0.70710678118654757 - std::sqrt(ex * ex + ey * ey);
   return std::min(bound, border) * meta_.resolution_m;
@@ -236,7 +236,7 @@ double Workspace3D::clearance_m(const std::array<double, 3>& p) const {
     for (const auto& b : boxes_) d = std::min(d, box_distance(b, p));
     return d;
   }
-  // The same bound as in 2-D with sqrt(3)/2 (arm_workspace.h); voxel centres at integers.
+  // The same bound as in 2-D with sqrt(3)/2 (arm/workspace.h); voxel centres at integers.
   const auto& sh = voxels_.shape();
   double border = std::numeric_limits<double>::infinity();
   std::array<Index, 3> ic{};

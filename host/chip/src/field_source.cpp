@@ -1,10 +1,10 @@
 #include "hfgrid/chip/field_source.h"
 
 #include <cmath>
-#include <deque>
 
-#include "hfgrid/core/error.h"
 #include "hfgrid/chip/array_map.h"
+#include "hfgrid/core/error.h"
+#include "hfgrid/core/grid_algorithms.h"
 
 namespace hfgrid {
 
@@ -77,24 +77,10 @@ Index ChipFieldSource::top_plateau_cells(const Grid& grid, const std::vector<std
     return grid[c] != CellKind::Goal && codes[static_cast<std::size_t>(c)] >= top;
   };
   if (!at_top(cell)) return 0;
-  std::vector<char> seen(static_cast<std::size_t>(grid.size()), 0);
-  std::deque<Index> q{cell};
-  seen[static_cast<std::size_t>(cell)] = 1;
-  Index visited = 0;
-  while (!q.empty()) {
-    const Index a = q.front();
-    q.pop_front();
-    if (++visited > limit) return limit + 1;
-    for (int ax = 0; ax < 2; ++ax)
-      for (int d = -1; d <= 1; d += 2) {
-        const Index b = grid.shape().neighbor(a, ax, d);
-        if (b < 0 || is_blocked(grid[b]) || seen[static_cast<std::size_t>(b)]) continue;
-        if (!at_top(b)) return visited;
-        seen[static_cast<std::size_t>(b)] = 1;
-        q.push_back(b);
-      }
-  }
-  return limit + 1;
+  const NearestTarget r = nearest_target(
+      grid.shape(), cell, [&](Index c) { return !is_blocked(grid[c]) && at_top(c); },
+      [&](Index c) { return !is_blocked(grid[c]) && !at_top(c); }, limit);
+  return r.cell >= 0 ? r.expanded : limit + 1;
 }
 
 PlanningField ChipFieldSource::make_field(const Grid& grid, BoundaryMix mix, double k,
@@ -170,28 +156,14 @@ ChipDescentPath ChipFieldSource::follow_descent(const Grid& grid, const ChipRead
     const bool top_plateau = st.centre_code >= top;
     const Index limit = top_plateau ? params_.plateau_search_cells : grid.size();
     // neighbourhood search (paper §3): BFS over the plateau of the centre's code for a lower cell
+    // or a goal, expanding the start and at most `limit` plateau cells beyond it
     ++p.escapes;
     const std::uint32_t level = st.centre_code;
-    Index visited = 0;
-    std::vector<Index> from(static_cast<std::size_t>(grid.size()), -2);
-    std::deque<Index> q{cur};
-    from[static_cast<std::size_t>(cur)] = -1;
-    Index found = -1;
-    while (!q.empty() && found < 0 && visited <= limit) {
-      const Index a = q.front();
-      q.pop_front();
-      ++visited;
-      for (int ax = 0; ax < 2 && found < 0; ++ax)
-        for (int d = -1; d <= 1 && found < 0; d += 2) {
-          const Index b = grid.shape().neighbor(a, ax, d);
-          if (b < 0 || is_blocked(grid[b]) || from[static_cast<std::size_t>(b)] != -2) continue;
-          from[static_cast<std::size_t>(b)] = a;
-          if (grid[b] == CellKind::Goal || code(b) < level)
-            found = b;
-          else if (code(b) == level)
-            q.push_back(b);
-        }
-    }
+    const NearestTarget r = nearest_target(
+        grid.shape(), cur, [&](Index c) { return !is_blocked(grid[c]) && code(c) == level; },
+        [&](Index c) { return !is_blocked(grid[c]) && (grid[c] == CellKind::Goal || code(c) < level); },
+        limit + 1);
+    const Index found = r.cell;
     if (found < 0 && top_plateau) {
       p.saturated = true;
       p.reason = "1 - phi below one LSB at " + format_coord(grid.shape().coord(cur)) + " (top code " +
@@ -203,9 +175,7 @@ ChipDescentPath ChipFieldSource::follow_descent(const Grid& grid, const ChipRead
                  " has no lower cell around it";
       return p;
     }
-    std::vector<Index> route;
-    for (Index c = found; c != cur; c = from[static_cast<std::size_t>(c)]) route.push_back(c);
-    for (auto it = route.rbegin(); it != route.rend(); ++it) add(*it);
+    for (Index c : r.route) add(c);
     cur = found;
     if (grid[cur] == CellKind::Goal) {
       p.reached = true;

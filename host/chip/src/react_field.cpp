@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hfgrid/core/error.h"
 #include "hfgrid/chip/array_map.h"
 #include "hfgrid/chip/settle.h"
+#include "hfgrid/core/error.h"
 #include "hfgrid/planner/planning_field.h"
 
 namespace hfgrid {
@@ -14,7 +14,7 @@ namespace {
 
 std::size_t uz(Index i) { return static_cast<std::size_t>(i); }
 
-/// The read-out field of the chip (react_chip.h).
+/// The read-out field of the chip (chip/react_field.h).
 class ChipReactField final : public ReactField {
  public:
   ChipReactField(ChipFieldSource& source, const Grid& model, const ReactChipParams& params,

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 
-#include "hfgrid/core/error.h"
 #include "hfgrid/chip/array_map.h"
+#include "hfgrid/core/error.h"
 #include "hfgrid/planner/planner.h"
 
 namespace hfgrid {
@@ -14,9 +14,7 @@ ChipPathMode parse_chip_path_mode(const std::string& text, const std::string& wh
   throw InputError(what + ": expected streamline or descent, got '" + text + "'");
 }
 
-const char* to_string(ChipPathMode m) {
-  return m == ChipPathMode::Streamline ? "streamline" : "descent";
-}
+const char* to_string(ChipPathMode m) { return m == ChipPathMode::Streamline ? "streamline" : "descent"; }
 
 namespace {
 

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <numeric>
 #include <string>
 
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/grid_algorithms.h"
 
 namespace hfgrid {
 
@@ -44,51 +44,40 @@ SettleBound settle_bound(const std::vector<CellKind>& cells, unsigned width, uns
     out[2] = x + 1 < w ? c + 1 : -1;
     out[3] = y + 1 < h ? c + w : -1;
   };
-  // components of the state nodes (union-find over on channels); grounded = holds a clamp node,
-  // touches an ideal clamp, or touches the ring
-  std::vector<Index> parent(static_cast<std::size_t>(n));
-  std::iota(parent.begin(), parent.end(), Index{0});
-  auto find = [&](Index a) {
-    while (parent[static_cast<std::size_t>(a)] != a)
-      a = parent[static_cast<std::size_t>(a)] =
-          parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(a)])];
-    return a;
-  };
-  std::vector<char> grounds(static_cast<std::size_t>(n), 0);
-  for (Index c = 0; c < n; ++c) {
-    if (!is_node(c)) continue;
+  // components of the state nodes: an on channel joins two neighbouring state nodes, so they are
+  // the grid components of the state-node cells; grounded = holds a clamp node, touches an ideal
+  // clamp, or touches the ring
+  const ComponentLabels comps = label_components(GridShape({w, h}), is_node);
+  auto grounds = [&](Index c) {
+    if (!ideal && is_clamped(cells[static_cast<std::size_t>(c)])) return true;
     Index nb[4];
     neighbours(c, nb);
-    if (!ideal && is_clamped(cells[static_cast<std::size_t>(c)])) grounds[static_cast<std::size_t>(c)] = 1;
-    for (Index b : nb) {
-      if (b < 0) {
-        grounds[static_cast<std::size_t>(c)] = 1;
-      } else if (cells[static_cast<std::size_t>(b)] == CellKind::NeumannObstacle) {
-      } else if (!is_node(b)) {
-        grounds[static_cast<std::size_t>(c)] = 1;  // an ideally clamped neighbour
-      } else {
-        parent[static_cast<std::size_t>(find(c))] = find(b);
-      }
-    }
-  }
-  std::vector<char> comp_grounded(static_cast<std::size_t>(n), 0);
+    for (Index b : nb)
+      if (b < 0 || (cells[static_cast<std::size_t>(b)] != CellKind::NeumannObstacle && !is_node(b)))
+        return true;  // the ring, or an ideally clamped neighbour
+    return false;
+  };
+  std::vector<char> comp_grounded(static_cast<std::size_t>(comps.count()), 0);
   for (Index c = 0; c < n; ++c)
-    if (is_node(c) && grounds[static_cast<std::size_t>(c)])
-      comp_grounded[static_cast<std::size_t>(find(c))] = 1;
+    if (is_node(c) && grounds(c)) comp_grounded[static_cast<std::size_t>(comps.of(c))] = 1;
 
   SettleBound out;
   std::vector<Index> row(static_cast<std::size_t>(n), -1);
-  std::vector<Index> comp_of;  // per row: its component root
+  std::vector<Index> slot_of_comp(static_cast<std::size_t>(comps.count()), -1);
+  std::vector<std::size_t> slot;  // per row: its component's slot (the grounded components numbered)
+  std::size_t nc = 0;
   for (Index c = 0; c < n; ++c) {
     if (!is_node(c)) continue;
-    if (!comp_grounded[static_cast<std::size_t>(find(c))]) {
+    const auto comp = static_cast<std::size_t>(comps.of(c));
+    if (!comp_grounded[comp]) {
       out.floating += cells[static_cast<std::size_t>(c)] == CellKind::Free;
       continue;
     }
-    row[static_cast<std::size_t>(c)] = static_cast<Index>(comp_of.size());
-    comp_of.push_back(find(c));
+    if (slot_of_comp[comp] < 0) slot_of_comp[comp] = static_cast<Index>(nc++);
+    row[static_cast<std::size_t>(c)] = static_cast<Index>(slot.size());
+    slot.push_back(static_cast<std::size_t>(slot_of_comp[comp]));
   }
-  const auto m = static_cast<Index>(comp_of.size());
+  const auto m = static_cast<Index>(slot.size());
   out.nodes = m;
   const double ln_factor = std::log(std::sqrt(static_cast<double>(std::max<Index>(m, 1))) *
                                     std::ldexp(1.0, static_cast<int>(adc_bits)) / error_lsb);
@@ -119,16 +108,7 @@ SettleBound settle_bound(const std::vector<CellKind>& cells, unsigned width, uns
   if (llt.info() != Eigen::Success)
     throw Error("settle bound: the network's Laplacian is not positive definite");
 
-  // component slots for per-component normalisation (no underflow in slow-decaying components)
-  std::vector<Index> roots = comp_of;
-  std::sort(roots.begin(), roots.end());
-  roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
-  std::vector<std::size_t> slot(static_cast<std::size_t>(m));
-  for (Index i = 0; i < m; ++i)
-    slot[static_cast<std::size_t>(i)] = static_cast<std::size_t>(
-        std::lower_bound(roots.begin(), roots.end(), comp_of[static_cast<std::size_t>(i)]) - roots.begin());
-  const std::size_t nc = roots.size();
-
+  // per-component normalisation (slot): no underflow in slow-decaying components
   Eigen::VectorXd x = Eigen::VectorXd::Ones(m);
   double best_rho = std::numeric_limits<double>::infinity();  // upper bound of rho(L^-1) = 1/lambda_min
   double rho_ray = 0.0;                                       // lower estimate of it

@@ -55,7 +55,8 @@ std::size_t place_goals(Grid& grid, const std::vector<Coord>& goals, std::vector
 namespace {
 
 // Solves with every obstacle of kind `obstacle` (Free: leave the grid's kinds as they are).
-Field solve_one(const Grid& grid, CellKind obstacle, Method method, const SolverParams& params, SolveReport& total) {
+Field solve_one(const Grid& grid, CellKind obstacle, Method method, const SolverParams& params,
+                SolveReport& total) {
   Grid g = grid;
   if (obstacle != CellKind::Free) g.set_obstacle_kind(obstacle);
   const LaplaceSystem sys = assemble_laplace(g);
@@ -75,7 +76,8 @@ Field solve_one(const Grid& grid, CellKind obstacle, Method method, const Solver
 
 }  // namespace
 
-FieldResult compute_field(const Grid& grid, BoundaryMix mix, double k, Method method, const SolverParams& params) {
+FieldResult compute_field(const Grid& grid, BoundaryMix mix, double k, Method method,
+                          const SolverParams& params) {
   if (!(k >= 0.0 && k <= 1.0)) throw InputError("--k: must lie in [0, 1], got " + std::to_string(k));
   FieldResult res;
   res.free_cells = grid.count(CellKind::Free);
@@ -93,9 +95,7 @@ FieldResult compute_field(const Grid& grid, BoundaryMix mix, double k, Method me
       res.field = superpose(d, n, k);
       break;
     }
-    case BoundaryMix::Given:
-      res.field = solve_one(grid, CellKind::Free, method, params, res.report);
-      break;
+    case BoundaryMix::Given: res.field = solve_one(grid, CellKind::Free, method, params, res.report); break;
   }
   return res;
 }

@@ -124,4 +124,25 @@ std::string quote(std::string_view s) {
   return out + "'";
 }
 
+Image two_level_image(const std::string& path, const Grid& grid, std::uint8_t free_value,
+                      const std::string& format) {
+  if (grid.dims() != 2)
+    throw InputError(where(
+        path, 0, format + " holds a 2-D grid, this one is " + std::to_string(grid.dims()) + "-D (use .npy)"));
+  Image img;
+  img.width = grid.shape().extent(0);
+  img.height = grid.shape().extent(1);
+  img.samples.resize(static_cast<std::size_t>(grid.size()));
+  for (Index i = 0; i < grid.size(); ++i) {
+    const CellKind k = grid[i];
+    if (k != CellKind::Free && k != CellKind::DirichletObstacle)
+      throw InputError(where(path, 0,
+                             "cell " + format_coord(grid.shape().coord(i)) + " is a " +
+                                 std::string(to_string(k)) + ", which " + format +
+                                 " cannot hold (use .npy)"));
+    img.samples[static_cast<std::size_t>(i)] = k == CellKind::Free ? free_value : 0;
+  }
+  return img;
+}
+
 }  // namespace hfgrid::io

@@ -7,6 +7,9 @@
 #include <string_view>
 #include <vector>
 
+#include "hfgrid/core/grid.h"
+#include "hfgrid/core/image.h"
+
 namespace hfgrid::io {
 
 /// The whole file as bytes; InputError "PATH: cannot open: REASON" when it cannot be read.
@@ -36,5 +39,11 @@ std::optional<double> parse_double(std::string_view s);
 
 /// Quotes a possibly unprintable piece of text for an error message ("'@x'", "byte 0x07").
 std::string quote(std::string_view s);
+
+/// A 2-D grid of Free and DirichletObstacle cells as an 8-bit image: Free -> `free_value`,
+/// obstacle -> 0. InputError naming `path` for another dimension or another cell kind, which
+/// `format` ("an image map", "a ROS map") cannot hold.
+Image two_level_image(const std::string& path, const Grid& grid, std::uint8_t free_value,
+                      const std::string& format);
 
 }  // namespace hfgrid::io

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/grid_algorithms.h"
 
 namespace hfgrid {
 
@@ -13,35 +14,19 @@ namespace {
 // the ghost ring. Other free cells carry no flow (paper §3.2).
 std::vector<char> flowing_free_cells(const Grid& grid) {
   const auto& shape = grid.shape();
-  const Index n = grid.size();
-  std::vector<char> flowing(static_cast<std::size_t>(n), 0);
-  std::vector<Index> stack;
-  for (Index c = 0; c < n; ++c) {
-    if (grid[c] != CellKind::Free) continue;
+  auto is_free = [&grid](Index c) { return grid[c] == CellKind::Free; };
+  std::vector<Index> seeds;
+  for (Index c = 0; c < grid.size(); ++c) {
+    if (!is_free(c)) continue;
     bool seed = false;
     for (int a = 0; a < shape.dims() && !seed; ++a)
       for (int d = -1; d <= 1 && !seed; d += 2) {
         const Index nb = shape.neighbor(c, a, d);
         seed = nb < 0 || is_clamped(grid[nb]);
       }
-    if (seed && !flowing[static_cast<std::size_t>(c)]) {
-      flowing[static_cast<std::size_t>(c)] = 1;
-      stack.push_back(c);
-      while (!stack.empty()) {
-        const Index cur = stack.back();
-        stack.pop_back();
-        for (int a = 0; a < shape.dims(); ++a)
-          for (int d = -1; d <= 1; d += 2) {
-            const Index nb = shape.neighbor(cur, a, d);
-            if (nb >= 0 && grid[nb] == CellKind::Free && !flowing[static_cast<std::size_t>(nb)]) {
-              flowing[static_cast<std::size_t>(nb)] = 1;
-              stack.push_back(nb);
-            }
-          }
-      }
-    }
+    if (seed) seeds.push_back(c);
   }
-  return flowing;
+  return reachable_from(shape, seeds, is_free);
 }
 
 }  // namespace
@@ -92,7 +77,10 @@ LaplaceSystem assemble_laplace(const Grid& grid) {
             sys.a.coeffRef(static_cast<int>(sys.unknown_of_cell[static_cast<std::size_t>(nb)]),
                            static_cast<int>(i)) -= 1.0;
             break;
-          case CellKind::Goal: diag += 1.0; rhs += 1.0; break;  // u = 1 at a goal
+          case CellKind::Goal:  // u = 1 at a goal
+            diag += 1.0;
+            rhs += 1.0;
+            break;
           case CellKind::DirichletObstacle:
           case CellKind::Source: diag += 1.0; break;  // u = 0
         }

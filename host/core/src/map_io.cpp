@@ -80,23 +80,7 @@ Grid load_map(const std::string& path, const MapLoadOptions& opts, MapMetadata* 
 namespace {
 
 Image binary_image(const std::string& path, const Grid& grid) {
-  if (grid.dims() != 2)
-    throw InputError(where(
-        path, 0, "an image holds a 2-D grid, this one is " + std::to_string(grid.dims()) + "-D (use .npy)"));
-  Image img;
-  img.width = grid.shape().extent(0);
-  img.height = grid.shape().extent(1);
-  img.samples.resize(static_cast<std::size_t>(grid.size()));
-  for (Index i = 0; i < grid.size(); ++i) {
-    const CellKind k = grid[i];
-    if (k != CellKind::Free && k != CellKind::DirichletObstacle)
-      throw InputError(where(path, 0,
-                             "cell " + format_coord(grid.shape().coord(i)) + " is a " +
-                                 std::string(to_string(k)) +
-                                 ", which an image map cannot hold (use .npy)"));
-    img.samples[static_cast<std::size_t>(i)] = k == CellKind::Free ? 255 : 0;
-  }
-  return img;
+  return io::two_level_image(path, grid, 255, "an image map");
 }
 
 }  // namespace

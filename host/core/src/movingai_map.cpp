@@ -1,6 +1,7 @@
 // MovingAI benchmark formats (N. Sturtevant, "Benchmarks for Grid-Based Pathfinding", IEEE
 // Trans. Comput. Intell. AI Games 4(2), 2012; movingai.com/benchmarks/formats.html).
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 
@@ -135,8 +136,7 @@ void write_movingai_map(const std::string& path, const Grid& grid) {
       if (k != CellKind::Free && k != CellKind::DirichletObstacle)
         throw InputError(where(path, 0,
                                "cell " + std::to_string(x) + "," + std::to_string(y) + " is a " +
-                                   std::string(to_string(k)) +
-                                   ", which a .map file cannot hold (use .npy)"));
+                                   std::string(to_string(k)) + ", which a .map file cannot hold (use .npy)"));
       out += k == CellKind::Free ? '.' : '@';
     }
     out += '\n';
@@ -216,6 +216,17 @@ std::vector<Scenario> read_scenarios(const std::string& path) {
     out.push_back(std::move(s));
   }
   return out;
+}
+
+std::vector<Scenario> read_scenarios_for(const std::string& scen_path, const std::string& map_path) {
+  std::vector<Scenario> all = read_scenarios(scen_path);
+  const std::string want = std::filesystem::path(map_path).filename().string();
+  for (const Scenario& sc : all)
+    if (std::filesystem::path(sc.map).filename().string() != want)
+      throw InputError(
+          where(scen_path, sc.line,
+                "the scenario is for map '" + sc.map + "', not for --map " + map_path + " ('" + want + "')"));
+  return all;
 }
 
 void check_scenario(const Scenario& s, const Grid& grid, const std::string& scen_path) {

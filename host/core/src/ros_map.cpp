@@ -243,20 +243,8 @@ void write_ros_map(const std::string& yaml_path, const Grid& grid, const MapMeta
         where(yaml_path, 0, "resolution " + std::to_string(meta.resolution_m) + " is not positive"));
   if (!(meta.free_thresh >= 0 && meta.free_thresh <= meta.occupied_thresh && meta.occupied_thresh < 1))
     throw InputError(where(yaml_path, 0, "thresholds must satisfy 0 <= free_thresh <= occupied_thresh < 1"));
-  Image img;
-  img.width = grid.shape().extent(0);
-  img.height = grid.shape().extent(1);
-  img.samples.resize(static_cast<std::size_t>(grid.size()));
-  for (Index i = 0; i < grid.size(); ++i) {
-    const CellKind k = grid[i];
-    if (k != CellKind::Free && k != CellKind::DirichletObstacle)
-      throw InputError(where(yaml_path, 0,
-                             "cell " + format_coord(grid.shape().coord(i)) + " is a " +
-                                 std::string(to_string(k)) +
-                                 ", which a ROS map cannot hold (use .npy)"));
-    // map_saver: free 254 (p = 0.004), occupied 0 (p = 1).
-    img.samples[static_cast<std::size_t>(i)] = k == CellKind::Free ? 254 : 0;
-  }
+  // map_saver: free 254 (p = 0.004), occupied 0 (p = 1).
+  const Image img = io::two_level_image(yaml_path, grid, 254, "a ROS map");
   const std::filesystem::path yaml(yaml_path);
   const std::filesystem::path image = yaml.parent_path() / (yaml.stem().string() + ".pgm");
   write_pgm(image.string(), img);

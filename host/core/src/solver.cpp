@@ -23,8 +23,8 @@ struct MethodName {
   Method method;
   std::string_view name;
 };
-constexpr MethodName kMethods[] = {{Method::Cholmod, "cholmod"}, {Method::Jacobi, "jacobi"},
-                                   {Method::GaussSeidel, "gs"},  {Method::Sor, "sor"},
+constexpr MethodName kMethods[] = {{Method::Cholmod, "cholmod"},   {Method::Jacobi, "jacobi"},
+                                   {Method::GaussSeidel, "gs"},    {Method::Sor, "sor"},
                                    {Method::RedBlackSor, "rbsor"}, {Method::Multigrid, "mg"}};
 }  // namespace
 

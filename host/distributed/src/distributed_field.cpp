@@ -6,8 +6,10 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/hash.h"
 #include "hfgrid/distributed/consensus.h"
 #include "hfgrid/distributed/distributed_system.h"
 #include "hfgrid/distributed/halo_exchange.h"
@@ -18,14 +20,15 @@ namespace hfgrid::distributed {
 
 namespace {
 
-// FNV-1a (Fowler, Noll, Vo) over the grid's shape, periodicity and cell codes.
+// FNV-1a 64 (core/hash.h) over the grid's shape, periodicity and cell codes: each 64-bit value as
+// its 8 bytes little-endian, then one byte per cell. Only compared between the ranks of one run
+// (load_grid_everywhere), never stored.
 std::uint64_t grid_hash(const Grid& grid) {
-  std::uint64_t h = 1469598103934665603ull;
+  std::uint64_t h = kFnv64Offset;
   auto mix = [&h](std::uint64_t v) {
-    for (int i = 0; i < 8; ++i) {
-      h ^= (v >> (8 * i)) & 0xff;
-      h *= 1099511628211ull;
-    }
+    char bytes[8];
+    for (int i = 0; i < 8; ++i) bytes[i] = static_cast<char>((v >> (8 * i)) & 0xff);
+    h = fnv1a64(std::string_view(bytes, sizeof bytes), h);
   };
   mix(static_cast<std::uint64_t>(grid.dims()));
   for (int a = 0; a < grid.dims(); ++a) {
@@ -33,8 +36,8 @@ std::uint64_t grid_hash(const Grid& grid) {
     mix(grid.shape().periodic(a) ? 1 : 0);
   }
   for (CellKind c : grid.cells()) {
-    h ^= cell_kind_code(c);
-    h *= 1099511628211ull;
+    const char code = static_cast<char>(cell_kind_code(c));
+    h = fnv1a64(std::string_view(&code, 1), h);
   }
   return h;
 }

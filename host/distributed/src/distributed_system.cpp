@@ -4,15 +4,12 @@
 #include <unordered_map>
 
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/grid_algorithms.h"
 #include "hfgrid/distributed/mpi_session.h"
 
 namespace hfgrid::distributed {
 
 namespace {
-
-constexpr std::int64_t kNotFree = -1;
-constexpr std::int64_t kUnlabelled = -2;
-constexpr std::int64_t kGhost = -3;
 
 bool is_free(std::uint8_t code) { return code == cell_kind_code(CellKind::Free); }
 
@@ -63,34 +60,23 @@ std::vector<T> allgatherv(MPI_Comm comm, const std::vector<T>& mine, MPI_Datatyp
 DistributedSystem build_distributed_system(MPI_Comm comm, const LocalBlock& block, const HaloExchange& halo) {
   const int dims = block.shape().dims();
   const auto& own = block.own_cells();
-  std::vector<std::int64_t> label(static_cast<std::size_t>(block.padded_size()), kNotFree);
-  for (Index p : block.halo_cells()) label[static_cast<std::size_t>(p)] = kGhost;
+  std::vector<char> own_free(static_cast<std::size_t>(block.padded_size()), 0);
   for (Index p : own)
-    if (is_free(block.code(p))) label[static_cast<std::size_t>(p)] = kUnlabelled;
+    if (is_free(block.code(p))) own_free[static_cast<std::size_t>(p)] = 1;
 
-  // 1-2. Components of the own free cells through links inside the box, and their flow seeds.
-  std::vector<char> flowing;
-  std::vector<Index> stack;
-  std::int64_t components = 0;
+  // 1. Components of the own free cells through links inside the box.
+  const ComponentLabels local = label_components(
+      block.padded_shape(), [&own_free](Index p) { return own_free[static_cast<std::size_t>(p)] != 0; });
+  std::int64_t components = local.count();
+
+  // 2. Their flow seeds.
+  std::vector<char> flowing(static_cast<std::size_t>(components), 0);
   for (Index p : own) {
-    if (label[static_cast<std::size_t>(p)] != kUnlabelled) continue;
-    const std::int64_t c = components++;
-    flowing.push_back(0);
-    label[static_cast<std::size_t>(p)] = c;
-    stack.push_back(p);
-    while (!stack.empty()) {
-      const Index cur = stack.back();
-      stack.pop_back();
-      for (int a = 0; a < dims; ++a)
-        for (int d = -1; d <= 1; d += 2) {
-          const Index nb = cur + d * block.padded_stride(a);
-          if (is_seed(block.code(nb))) flowing[static_cast<std::size_t>(c)] = 1;
-          if (label[static_cast<std::size_t>(nb)] == kUnlabelled) {
-            label[static_cast<std::size_t>(nb)] = c;
-            stack.push_back(nb);
-          }
-        }
-    }
+    if (local.of(p) < 0) continue;
+    for (int a = 0; a < dims; ++a)
+      for (int d = -1; d <= 1; d += 2)
+        if (is_seed(block.code(p + d * block.padded_stride(a))))
+          flowing[static_cast<std::size_t>(local.of(p))] = 1;
   }
 
   // 3. Global labels, and the free-free links that leave the box (to another rank or, across a
@@ -98,10 +84,9 @@ DistributedSystem build_distributed_system(MPI_Comm comm, const LocalBlock& bloc
   std::int64_t label_offset = 0;
   MPI_Exscan(&components, &label_offset, 1, MPI_INT64_T, MPI_SUM, comm);
   if (comm_rank(comm) == 0) label_offset = 0;  // MPI_Exscan leaves rank 0's result undefined
-  std::vector<std::int64_t> global(label.size(), -1);
+  std::vector<std::int64_t> global(static_cast<std::size_t>(block.padded_size()), -1);
   for (Index p : own)
-    if (label[static_cast<std::size_t>(p)] >= 0)
-      global[static_cast<std::size_t>(p)] = label_offset + label[static_cast<std::size_t>(p)];
+    if (local.of(p) >= 0) global[static_cast<std::size_t>(p)] = label_offset + local.of(p);
   halo.exchange(global);
   std::vector<std::pair<std::int64_t, std::int64_t>> links;
   for (Index p : own) {
@@ -110,7 +95,8 @@ DistributedSystem build_distributed_system(MPI_Comm comm, const LocalBlock& bloc
     for (int a = 0; a < dims; ++a)
       for (int d = -1; d <= 1; d += 2) {
         const Index nb = p + d * block.padded_stride(a);
-        if (label[static_cast<std::size_t>(nb)] == kGhost && global[static_cast<std::size_t>(nb)] >= 0)
+        // nb a ghost holding a free cell's label (of another box, or of this one across a wrap)
+        if (local.of(nb) < 0 && global[static_cast<std::size_t>(nb)] >= 0)
           links.emplace_back(mine, global[static_cast<std::size_t>(nb)]);
       }
   }
@@ -143,7 +129,7 @@ DistributedSystem build_distributed_system(MPI_Comm comm, const LocalBlock& bloc
   // Number the unknowns rank by rank, in box order inside a rank.
   DistributedSystem sys;
   for (Index p : own) {
-    const std::int64_t c = label[static_cast<std::size_t>(p)];
+    const Index c = local.of(p);
     if (c < 0) continue;
     if (flowing[static_cast<std::size_t>(c)])
       sys.cell_of_unknown.push_back(p);
@@ -159,7 +145,7 @@ DistributedSystem build_distributed_system(MPI_Comm comm, const LocalBlock& bloc
   sys.first_unknown = first;
   sys.global_unknowns = total;
   sys.global_floating = all_floating;
-  sys.unknown_id.assign(label.size(), -1);
+  sys.unknown_id.assign(static_cast<std::size_t>(block.padded_size()), -1);
   for (std::size_t i = 0; i < sys.cell_of_unknown.size(); ++i)
     sys.unknown_id[static_cast<std::size_t>(sys.cell_of_unknown[i])] = first + static_cast<std::int64_t>(i);
   halo.exchange(sys.unknown_id);

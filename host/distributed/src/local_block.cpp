@@ -56,6 +56,12 @@ LocalBlock::LocalBlock(const BlockPartition& partition, int rank, const Grid& gr
   }
 }
 
+GridShape LocalBlock::padded_shape() const {
+  std::vector<Index> extents;
+  for (int a = 0; a < box_.dims(); ++a) extents.push_back(box_.extent(a) + 2);
+  return GridShape(std::move(extents));
+}
+
 void LocalBlock::set_obstacle_kind(CellKind obstacle) {
   const auto d = cell_kind_code(CellKind::DirichletObstacle), n = cell_kind_code(CellKind::NeumannObstacle);
   for (auto& c : codes_)

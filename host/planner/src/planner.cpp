@@ -20,7 +20,7 @@ void Planner::set_grid(Grid grid) {
   base_ = std::move(grid);
   grid_ = base_;
   field_ = {};
-  label_components();
+  update_components();
 }
 
 std::vector<std::string> Planner::set_goals(const std::vector<Coord>& goals) {
@@ -32,7 +32,7 @@ std::vector<std::string> Planner::set_goals(const std::vector<Coord>& goals) {
   place_goals(g, goals, warnings);
   grid_ = std::move(g);
   field_ = {};
-  label_components();
+  update_components();
   return warnings;
 }
 
@@ -99,38 +99,15 @@ void Planner::load_field(const std::string& path, FieldFileForm form) {
   stats_.seconds = seconds_since(t0);
 }
 
-void Planner::label_components() {
-  const auto& shape = grid_.shape();
-  const Index n = grid_.size();
-  component_.assign(static_cast<std::size_t>(n), -1);
-  component_goal_.clear();
-  component_size_.clear();
-  std::vector<Index> stack;
-  for (Index s = 0; s < n; ++s) {
-    if (is_blocked(grid_[s]) || component_[static_cast<std::size_t>(s)] >= 0) continue;
-    const auto id = static_cast<Index>(component_goal_.size());
-    component_goal_.push_back(0);
-    component_size_.push_back(0);
-    component_[static_cast<std::size_t>(s)] = id;
-    stack.push_back(s);
-    while (!stack.empty()) {
-      const Index c = stack.back();
-      stack.pop_back();
-      ++component_size_.back();
-      if (grid_[c] == CellKind::Goal) component_goal_.back() = 1;
-      for (int a = 0; a < shape.dims(); ++a)
-        for (int d = -1; d <= 1; d += 2) {
-          const Index nb = shape.neighbor(c, a, d);
-          if (nb < 0 || is_blocked(grid_[nb]) || component_[static_cast<std::size_t>(nb)] >= 0) continue;
-          component_[static_cast<std::size_t>(nb)] = id;
-          stack.push_back(nb);
-        }
-    }
-  }
+void Planner::update_components() {
+  components_ = free_components(grid_);
+  component_goal_.assign(static_cast<std::size_t>(components_.count()), 0);
+  for (Index c = 0; c < grid_.size(); ++c)
+    if (grid_[c] == CellKind::Goal) component_goal_[static_cast<std::size_t>(components_.of(c))] = 1;
 }
 
 bool Planner::reachable(Index cell) const {
-  const Index id = component_[static_cast<std::size_t>(cell)];
+  const Index id = components_.of(cell);
   return id >= 0 && component_goal_[static_cast<std::size_t>(id)] != 0;
 }
 
@@ -143,16 +120,16 @@ PlanResult Planner::plan(const Coord& start) const {
     throw InputError("--start " + format_coord(start) + ": outside the grid " + grid_.shape().to_string());
   const Index cell = grid_.shape().index(start);
   if (is_blocked(grid_[cell]))
-    throw InputError("--start " + format_coord(start) + ": lies in a " +
-                     std::string(to_string(grid_[cell])) + " cell");
+    throw InputError("--start " + format_coord(start) + ": lies in a " + std::string(to_string(grid_[cell])) +
+                     " cell");
   PlanResult r;
   r.path.dims = grid_.dims();
   for (Index x : start) r.path.points.push_back(static_cast<double>(x));
-  const Index id = component_[static_cast<std::size_t>(cell)];
+  const Index id = components_.of(cell);
   r.reachable = component_goal_[static_cast<std::size_t>(id)] != 0;
   if (!r.reachable) {
     r.reason = "no path: the start's free region (" +
-               std::to_string(component_size_[static_cast<std::size_t>(id)]) + " cells) holds no goal";
+               std::to_string(components_.size[static_cast<std::size_t>(id)]) + " cells) holds no goal";
   } else if (grid_[cell] == CellKind::Goal) {
     r.reached = true;
     r.reason = "the start is a goal";

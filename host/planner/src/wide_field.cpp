@@ -2,14 +2,13 @@
 
 #include <chrono>
 #include <cmath>
-#include <deque>
 #include <exception>
 #include <future>
 #include <limits>
 #include <thread>
 
 #include "hfgrid/core/error.h"
-
+#include "hfgrid/core/grid_algorithms.h"
 #include "hfgrid/core/laplace_system.h"
 
 namespace hfgrid {
@@ -27,26 +26,8 @@ std::vector<double> WideField::phi_values() const {
 }
 
 std::vector<Index> goal_distance(const Grid& grid) {
-  const auto& shape = grid.shape();
-  std::vector<Index> dist(static_cast<std::size_t>(grid.size()), -1);
-  std::vector<Index> queue;
-  queue.reserve(static_cast<std::size_t>(grid.size()));
-  for (Index c = 0; c < grid.size(); ++c)
-    if (grid[c] == CellKind::Goal) {
-      dist[static_cast<std::size_t>(c)] = 0;
-      queue.push_back(c);
-    }
-  for (std::size_t head = 0; head < queue.size(); ++head) {
-    const Index c = queue[head];
-    for (int a = 0; a < shape.dims(); ++a)
-      for (int d = -1; d <= 1; d += 2) {
-        const Index nb = shape.neighbor(c, a, d);
-        if (nb < 0 || is_blocked(grid[nb]) || dist[static_cast<std::size_t>(nb)] >= 0) continue;
-        dist[static_cast<std::size_t>(nb)] = dist[static_cast<std::size_t>(c)] + 1;
-        queue.push_back(nb);
-      }
-  }
-  return dist;
+  return distances_from(grid.shape(), cells_of_kind(grid, CellKind::Goal),
+                        [&grid](Index c) { return !is_blocked(grid[c]); });
 }
 
 Index elimination_band_cells(int dims) {

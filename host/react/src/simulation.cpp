@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <deque>
 
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/field.h"
+#include "hfgrid/core/grid_algorithms.h"
 #include "hfgrid/core/laplace_system.h"
 #include "hfgrid/core/solver.h"
 #include "hfgrid/planner/planning_field.h"
@@ -32,24 +32,8 @@ std::string_view to_string(ReactStatus status) {
 }
 
 bool grid_connected(const Grid& grid, Index from, Index to) {
-  const GridShape& s = grid.shape();
   if (is_blocked(grid[from]) || is_blocked(grid[to])) return false;
-  std::vector<char> seen(static_cast<std::size_t>(grid.size()), 0);
-  std::deque<Index> q{from};
-  seen[static_cast<std::size_t>(from)] = 1;
-  while (!q.empty()) {
-    const Index c = q.front();
-    q.pop_front();
-    if (c == to) return true;
-    for (int a = 0; a < s.dims(); ++a)
-      for (int d = -1; d <= 1; d += 2) {
-        const Index nb = s.neighbor(c, a, d);
-        if (nb < 0 || seen[static_cast<std::size_t>(nb)] || is_blocked(grid[nb])) continue;
-        seen[static_cast<std::size_t>(nb)] = 1;
-        q.push_back(nb);
-      }
-  }
-  return false;
+  return reachable_from(grid, std::span<const Index>(&from, 1))[static_cast<std::size_t>(to)] != 0;
 }
 
 namespace {

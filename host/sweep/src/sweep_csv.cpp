@@ -2,6 +2,8 @@
 #include "hfgrid/sweep/sweep_csv.h"
 
 #include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -28,25 +30,157 @@ std::string num(double x) {
 
 std::string integer(Index x) { return std::to_string(x); }
 
-/// A CSV written before the `adc` column existed (the same columns without it): inserts the
-/// column, "ideal" in every row (the only path then), in place. False for any other header.
-bool migrate_legacy(std::string& content) {
-  std::vector<std::string> legacy = csv_columns();
-  const auto at = std::find(legacy.begin(), legacy.end(), "adc");
-  const auto col = static_cast<std::size_t>(at - legacy.begin());
-  legacy.erase(at);
-  const std::string legacy_header = csv_line(legacy);
-  if (content.compare(0, legacy_header.size(), legacy_header) != 0) return false;
-  std::istringstream lines(content.substr(legacy_header.size()));
-  std::string out = csv_line(csv_columns()), line;
+/// The columns of a CSV written before the `adc` column existed, and the index it was inserted at.
+std::vector<std::string> legacy_columns(std::size_t* adc_at) {
+  std::vector<std::string> cols = csv_columns();
+  const auto at = std::find(cols.begin(), cols.end(), "adc");
+  *adc_at = static_cast<std::size_t>(at - cols.begin());
+  cols.erase(at);
+  return cols;
+}
+
+/// What an existing file holds, checked whole before anything in it changes.
+struct Existing {
+  std::size_t complete = 0;  ///< bytes of complete lines; a partial last line follows them
+  bool legacy = false;       ///< written before the `adc` column existed
+  std::set<std::string> keys;
+};
+
+/// Checks `content` (the file at `path`, not empty) as a sweep CSV: the header of this version
+/// or the legacy one, every complete row with the header's number of fields, and a partial last
+/// line that can be the start of a row (at most that many fields) or, alone in the file, the
+/// start of the header. Throws InputError otherwise; the file is not touched.
+Existing check_existing(const std::string& content, const std::string& path) {
+  const auto refuse = [&](long line, const std::string& what) {
+    throw InputError(where(path, line, what + "; the file is left as it is (use another --out)"));
+  };
+  const std::string header = csv_line(csv_columns());
+  std::size_t adc_at = 0;
+  const std::string legacy_header = csv_line(legacy_columns(&adc_at));
+  Existing e;
+  const std::size_t last_nl = content.rfind('\n');
+  e.complete = last_nl == std::string::npos ? 0 : last_nl + 1;
+  if (e.complete == 0) {
+    // One partial line: a header cut inside its write, or some other file.
+    if (header.compare(0, content.size(), content) != 0)
+      refuse(1, "one line without a final newline that is not the start of a sweep CSV header");
+    return e;
+  }
+  const std::size_t header_end = content.find('\n') + 1;
+  const std::string first = content.substr(0, header_end);
+  e.legacy = first == legacy_header;
+  if (first != header && !e.legacy) refuse(1, "not a sweep CSV of this version (its header differs)");
+  const std::size_t ncol = csv_columns().size() - (e.legacy ? 1 : 0);
+  long lineno = 1;
+  for (std::size_t pos = header_end; pos < e.complete;) {
+    const std::size_t end = content.find('\n', pos);
+    const auto f = csv_split(content.substr(pos, end - pos));
+    ++lineno;
+    if (f.size() != ncol)
+      refuse(lineno, std::to_string(f.size()) + " fields, expected " + std::to_string(ncol));
+    e.keys.insert(f[0]);
+    pos = end + 1;
+  }
+  if (e.complete < content.size()) {
+    const auto f = csv_split(content.substr(e.complete));
+    if (f.size() > ncol)
+      refuse(lineno + 1, "a partial last line of " + std::to_string(f.size()) +
+                             " fields, more than a row has (" + std::to_string(ncol) + ")");
+  }
+  return e;
+}
+
+/// The complete lines of a legacy CSV with the `adc` column inserted, "ideal" in every row (the
+/// only path then).
+std::string migrated_content(const std::string& complete) {
+  std::size_t adc_at = 0;
+  legacy_columns(&adc_at);
+  std::istringstream lines(complete);
+  std::string line, out = csv_line(csv_columns());
+  std::getline(lines, line);  // the legacy header
   while (std::getline(lines, line)) {
     auto f = csv_split(line);
-    if (f.size() != legacy.size()) return false;  // reported by the caller as a foreign header
-    f.insert(f.begin() + static_cast<std::ptrdiff_t>(col), "ideal");
+    f.insert(f.begin() + static_cast<std::ptrdiff_t>(adc_at), "ideal");
     out += csv_line(f);
   }
-  content = std::move(out);
-  return true;
+  return out;
+}
+
+/// Writes all of `data` at the end of `fd` (O_APPEND), finishing short writes.
+void write_all(int fd, const std::string& data, const std::string& path, const char* what) {
+  std::size_t off = 0;
+  while (off < data.size()) {
+    const ssize_t n = ::write(fd, data.data() + off, data.size() - off);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw Error(path + ": cannot write " + what + ": " + std::strerror(errno));
+    }
+    off += static_cast<std::size_t>(n);
+  }
+}
+
+/// The whole file behind `fd`.
+std::string read_all(int fd, const std::string& path) {
+  std::string content;
+  char buf[1 << 16];
+  for (off_t off = 0;;) {
+    const ssize_t n = ::pread(fd, buf, sizeof buf, off);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw InputError(
+          where(path, 0, std::string("cannot read the CSV to resume it: ") + std::strerror(errno)));
+    }
+    if (n == 0) return content;
+    content.append(buf, static_cast<std::size_t>(n));
+    off += n;
+  }
+}
+
+void sync_fd(int fd, const std::string& path) {
+  if (::fsync(fd) != 0) throw Error(path + ": cannot sync the CSV to the disk: " + std::strerror(errno));
+}
+
+/// Syncs the folder of `path`, so that a file created or renamed there survives a power cut.
+void sync_folder(const std::string& path) {
+  std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  if (dir.empty()) dir = ".";
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;  // the rows are synced; only the entry's durability is at stake
+  ::fsync(fd);
+  ::close(fd);
+}
+
+/// Opens `path` for appending (created when missing) and takes its lock: flock(2), exclusive,
+/// advisory, held by the open file until it is closed (also when the process dies). Another
+/// sweep holding it is an InputError. Retries when the name was renamed onto another file
+/// between the open and the lock (a migration by another sweep), so the lock is always the
+/// lock of the file the name now denotes.
+int open_locked(const std::string& path) {
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (fd < 0)
+      throw InputError(where(path, 0, std::string("cannot open for writing: ") + std::strerror(errno)));
+    int rc = 0;
+    do {
+      rc = ::flock(fd, LOCK_EX | LOCK_NB);
+    } while (rc != 0 && errno == EINTR);
+    if (rc != 0) {
+      const int err = errno;
+      ::close(fd);
+      if (err == EWOULDBLOCK)
+        throw InputError(where(path, 0,
+                               "the CSV is in use by another sweep (it holds the file's lock); wait for it "
+                               "to end or use another --out"));
+      throw InputError(where(path, 0, std::string("cannot lock the CSV: ") + std::strerror(err)));
+    }
+    struct stat held;
+    struct stat named;
+    if (::fstat(fd, &held) == 0 && ::stat(path.c_str(), &named) == 0 && held.st_dev == named.st_dev &&
+        held.st_ino == named.st_ino)
+      return fd;
+    ::close(fd);
+  }
+  throw InputError(where(path, 0, "the CSV keeps being replaced while this sweep opens it"));
 }
 
 }  // namespace
@@ -212,72 +346,72 @@ CsvTable read_csv(const std::string& path) {
 
 CsvSink::CsvSink(const std::string& path, std::size_t* truncated_bytes) : path_(path) {
   if (truncated_bytes) *truncated_bytes = 0;
-  const std::string header = csv_line(csv_columns());
-  std::error_code ec;
-  const bool exists = std::filesystem::exists(path, ec);
-  std::uintmax_t size = exists ? std::filesystem::file_size(path, ec) : 0;
-  if (exists && size > 0) {
-    std::string content;
-    {
-      std::ifstream in(path, std::ios::binary);
-      if (!in) throw InputError(where(path, 0, "cannot read the CSV to resume it"));
-      std::stringstream ss;
-      ss << in.rdbuf();
-      content = ss.str();
-    }
-    // A partial last line: the process died between the start and the end of its write.
-    const std::size_t last_nl = content.rfind('\n');
-    const std::size_t keep = last_nl == std::string::npos ? 0 : last_nl + 1;
-    if (keep < content.size()) {
-      std::filesystem::resize_file(path, keep, ec);
-      if (ec) throw InputError(where(path, 0, "cannot truncate its partial last line: " + ec.message()));
-      if (truncated_bytes) *truncated_bytes = content.size() - keep;
-      content.resize(keep);
-    }
-    size = keep;
-    if (!content.empty() && content.compare(0, header.size(), header) != 0 && migrate_legacy(content)) {
-      // Rewritten whole into a temporary file and renamed over the old one: a kill leaves either.
-      const std::string tmp = path + ".migrating";
-      {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out << content;
-        if (!out.flush()) throw InputError(where(tmp, 0, "cannot write the migrated CSV"));
-      }
-      std::filesystem::rename(tmp, path, ec);
-      if (ec) throw InputError(where(path, 0, "cannot replace it with the migrated CSV: " + ec.message()));
-      migrated_ = true;
-      size = content.size();
-    }
+  // The lock first: nothing is read or changed before this sweep owns the file.
+  fd_ = open_locked(path);
+  try {
+    const std::string content = read_all(fd_, path);
+    std::size_t size = content.size();
     if (!content.empty()) {
-      if (content.compare(0, header.size(), header) != 0)
-        throw InputError(
-            where(path, 1, "not a sweep CSV of this version (its header differs); use another --out"));
-      std::istringstream lines(content.substr(header.size()));
-      std::string line;
-      long lineno = 1;
-      const std::size_t ncol = csv_columns().size();
-      while (std::getline(lines, line)) {
-        ++lineno;
-        const auto f = csv_split(line);
-        if (f.size() != ncol)
+      // Everything is checked before anything changes: a file that is not a CSV of this sweep
+      // stays byte for byte as it was.
+      Existing e = check_existing(content, path);
+      done_ = std::move(e.keys);
+      if (e.complete < content.size()) {
+        // A partial last line: the process died between the start and the end of its write.
+        if (::ftruncate(fd_, static_cast<off_t>(e.complete)) != 0)
           throw InputError(
-              where(path, lineno, std::to_string(f.size()) + " fields, expected " + std::to_string(ncol)));
-        done_.insert(f[0]);
+              where(path, 0, std::string("cannot truncate its partial last line: ") + std::strerror(errno)));
+        sync_fd(fd_, path);
+        if (truncated_bytes) *truncated_bytes = content.size() - e.complete;
+        size = e.complete;
+      }
+      if (e.legacy) {
+        // Rewritten whole into a temporary file and renamed over the old one: a kill leaves
+        // either. The temporary is locked before it gets the name, so the lock never lapses.
+        const std::string tmp = path + ".migrating";
+        const int tfd = ::open(tmp.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC, 0644);
+        if (tfd < 0 || ::flock(tfd, LOCK_EX | LOCK_NB) != 0) {
+          if (tfd >= 0) ::close(tfd);
+          throw InputError(
+              where(tmp, 0, std::string("cannot write the migrated CSV: ") + std::strerror(errno)));
+        }
+        try {
+          write_all(tfd, migrated_content(content.substr(0, e.complete)), tmp, "the migrated CSV");
+          sync_fd(tfd, tmp);
+        } catch (...) {
+          ::close(tfd);
+          throw;
+        }
+        if (::rename(tmp.c_str(), path.c_str()) != 0) {
+          const int err = errno;
+          ::close(tfd);
+          throw InputError(
+              where(path, 0, std::string("cannot replace it with the migrated CSV: ") + std::strerror(err)));
+        }
+        ::close(fd_);
+        fd_ = tfd;
+        sync_folder(path);
+        migrated_ = true;
       }
     }
-  }
-  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (fd_ < 0)
-    throw InputError(where(path, 0, std::string("cannot open for writing: ") + std::strerror(errno)));
-  if (size == 0) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const ssize_t n = ::write(fd_, header.data(), header.size());
-    if (n != static_cast<ssize_t>(header.size())) throw Error(path + ": cannot write the CSV header");
+    if (size == 0) {
+      // A new file, an empty one, or one that held only a header cut inside its write.
+      std::lock_guard<std::mutex> lock(mutex_);
+      write_all(fd_, csv_line(csv_columns()), path, "the CSV header");
+      sync_fd(fd_, path);
+      sync_folder(path);
+    }
+  } catch (...) {
+    ::close(fd_);
+    fd_ = -1;
+    throw;
   }
 }
 
 CsvSink::~CsvSink() {
-  if (fd_ >= 0) ::close(fd_);
+  if (fd_ < 0) return;
+  ::fsync(fd_);  // sync() reports a failure; here the rows of a failed sweep are kept if possible
+  ::close(fd_);
 }
 
 bool CsvSink::has(const std::string& key) {
@@ -290,16 +424,13 @@ void CsvSink::append(const std::vector<std::string>& fields) {
   std::lock_guard<std::mutex> lock(mutex_);
   // One write of the whole line (O_APPEND): a kill can cut it only at its end, which the next
   // open truncates. A short write (disk full) is finished or reported.
-  std::size_t off = 0;
-  while (off < line.size()) {
-    const ssize_t n = ::write(fd_, line.data() + off, line.size() - off);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw Error(path_ + ": cannot append a row: " + std::strerror(errno));
-    }
-    off += static_cast<std::size_t>(n);
-  }
+  write_all(fd_, line, path_, "a row");
   done_.insert(fields[0]);
+}
+
+void CsvSink::sync() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  sync_fd(fd_, path_);
 }
 
 }  // namespace hfgrid::sweep

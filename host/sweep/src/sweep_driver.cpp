@@ -8,11 +8,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <mutex>
 #include <thread>
 
+#include "hfgrid/core/error.h"
 #include "hfgrid/sweep/sweep_csv.h"
 #include "hfgrid/sweep/sweep_run.h"
 
@@ -31,11 +33,33 @@ std::string format_duration(double s) {
   return buf;
 }
 
+namespace {
+
+/// Whether paths `a` and `b` name one file: the same file when both exist (hard and symbolic
+/// links included), else the same absolute path once `.`, `..` and symbolic links are resolved.
+bool same_file(const std::string& a, const std::string& b) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec);
+  const auto canon = [](const std::string& p) {
+    std::error_code e;
+    const fs::path c = fs::weakly_canonical(p, e);
+    return e ? fs::absolute(p, e).lexically_normal() : c;
+  };
+  return canon(a) == canon(b);
+}
+
+}  // namespace
+
 DriverSummary run_sweep(const SweepConfig& cfg, const DriverOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   auto log = opt.log ? opt.log : [](const std::string& s) { std::cerr << s << std::flush; };
   DriverSummary sum;
   sum.total = cfg.runs.size();
+  if (!cfg.path.empty() && same_file(opt.out, cfg.path))
+    throw InputError(where(opt.out, 0,
+                           "--out is the config file (" + cfg.path +
+                               "); the sweep would write its CSV over it: use another --out"));
   CsvSink sink(opt.out, &sum.truncated_bytes);
   if (sum.truncated_bytes > 0)
     log("sweep: " + opt.out + ": cut a partially written last line (" + std::to_string(sum.truncated_bytes) +
@@ -145,18 +169,19 @@ DriverSummary run_sweep(const SweepConfig& cfg, const DriverOptions& opt) {
       }
       std::size_t missing = 0;
       for (const RunSpec* r : g) missing += !sink.has(run_key(*r, cfg.settings));
-      for (std::size_t i = 0; i < g.size(); ++i) {
-        if (sink.has(run_key(specs[i], cfg.settings))) continue;
-        try {
+      try {
+        for (std::size_t i = 0; i < g.size(); ++i) {
+          if (sink.has(run_key(specs[i], cfg.settings))) continue;
           sink.append(csv_row(specs[i], cfg.settings, results[i]));
-        } catch (...) {
           std::lock_guard<std::mutex> lock(mu);
-          if (!failure) failure = std::current_exception();
-          next = todo_groups.size();  // stop handing out runs
-          return;
+          report(specs[i], results[i], cost(&g) / static_cast<double>(missing));
         }
+        sink.sync();  // the group's rows survive a power cut (docs/sweeps.md, "Bad input and limits")
+      } catch (...) {
         std::lock_guard<std::mutex> lock(mu);
-        report(specs[i], results[i], cost(&g) / static_cast<double>(missing));
+        if (!failure) failure = std::current_exception();
+        next = todo_groups.size();  // stop handing out runs
+        return;
       }
     }
   };
@@ -164,6 +189,7 @@ DriverSummary run_sweep(const SweepConfig& cfg, const DriverOptions& opt) {
   for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
+  sink.sync();
   sum.ran = done;
   sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;

@@ -1,16 +1,24 @@
 // Plots and growth exponents from a sweep CSV (see sweep_plots.h).
 #include "hfgrid/sweep/sweep_plots.h"
 
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
 
 #include "hfgrid/core/error.h"
+
+extern char** environ;
 
 namespace hfgrid::sweep {
 
@@ -64,10 +72,65 @@ struct Plot {
   bool geometric = false;
 };
 
+/// `s` with every control character (C0 and DEL: newline, carriage return, ...) replaced by '?':
+/// text for one line of a script or data file. The config's text is printable already
+/// (get_text); a CSV's fields may hold anything.
+std::string one_line(const std::string& s) {
+  std::string o = s;
+  for (char& c : o)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return o;
+}
+
+/// A gnuplot string literal of `s`, on one line (one_line: a line break would end the string and
+/// start a command). Without a single quote in `s`: single-quoted, where nothing is special.
+/// Otherwise double-quoted with backslash, double quote and backquote escaped: gnuplot runs
+/// `command` inside any but single quotes (gnuplot 5.4 manual, "Substitution of system commands
+/// in backquotes"), and its 5.4 scanner misreads the doubled '' of single quotes at a string's
+/// start or twice in a row ('''' and '''a' are not strings to it).
 std::string gp_quote(const std::string& s) {
-  std::string o = "'";
-  for (char c : s) o += c == '\'' ? std::string("''") : std::string(1, c);
-  return o + "'";
+  const std::string text = one_line(s);
+  if (text.find('\'') == std::string::npos) return "'" + text + "'";
+  std::string o = "\"";
+  for (char c : text) {
+    if (c == '\\' || c == '"' || c == '`') o += '\\';
+    o += c;
+  }
+  return o + "\"";
+}
+
+/// Runs `gnuplot SCRIPT` in the folder `dir`, without a shell: the script's name is one argument
+/// (posix_spawnp searches PATH for gnuplot). Its output goes to this process's stderr.
+void run_gnuplot(const std::string& dir, const std::string& script, const std::string& gp_path) {
+  std::string program = "gnuplot", arg = script;
+  char* argv[] = {program.data(), arg.data(), nullptr};
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  int rc = posix_spawn_file_actions_addchdir_np(&fa, dir.c_str());
+  if (rc == 0) rc = posix_spawn_file_actions_adddup2(&fa, STDERR_FILENO, STDOUT_FILENO);
+  pid_t pid = -1;
+  if (rc == 0) rc = ::posix_spawnp(&pid, program.c_str(), &fa, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&fa);
+  const std::string hint = "; is Debian's gnuplot-nox installed? scripts/debian-packages.txt lists it";
+  if (rc != 0) throw Error("cannot start gnuplot on " + gp_path + ": " + std::strerror(rc) + hint);
+  int status = 0;
+  pid_t w = -1;
+  do {
+    w = ::waitpid(pid, &status, 0);
+  } while (w < 0 && errno == EINTR);
+  if (w < 0) throw Error("gnuplot on " + gp_path + " could not be waited for: " + std::strerror(errno));
+  if (WIFSIGNALED(status))
+    throw Error("gnuplot on " + gp_path + " was killed by signal " + std::to_string(WTERMSIG(status)));
+  if (WEXITSTATUS(status) != 0)
+    throw Error("gnuplot failed on " + gp_path + " (exit status " + std::to_string(WEXITSTATUS(status)) +
+                hint + ")");
+}
+
+/// A CSV field in quotes (as these files have always been written), its quotes doubled.
+std::string quoted_field(const std::string& s) {
+  std::string o = "\"";
+  for (char c : one_line(s)) o += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return o + "\"";
 }
 
 double average(const std::vector<double>& ys, bool geometric) {
@@ -85,7 +148,7 @@ std::string write_plot(const Plot& p, const std::string& dir, bool run) {
   std::ofstream script(gp);
   if (!data || !script) throw Error("cannot write plot files in " + dir);
   data << "# x y (mean over the rows of the series; written by hfgrid sweep)\n";
-  script << "# written by hfgrid sweep; run with: cd " << dir << " && gnuplot " << p.name << ".gp\n"
+  script << "# written by hfgrid sweep; run with: cd " << one_line(dir) << " && gnuplot " << p.name << ".gp\n"
          << "set terminal pngcairo size 1100,720 noenhanced font 'sans,10'\n"
          << "set output " << gp_quote(png) << "\n"
          << "set title " << gp_quote(p.title) << "\n"
@@ -97,7 +160,7 @@ std::string write_plot(const Plot& p, const std::string& dir, bool run) {
   int block = 0;
   auto emit = [&](const Series& s, const std::string& style) {
     if (s.points.empty()) return;
-    data << "# " << s.title << "\n";
+    data << "# " << one_line(s.title) << "\n";
     for (const auto& [x, ys] : s.points) data << x << " " << average(ys, p.geometric) << "\n";
     data << "\n\n";
     plots.push_back(gp_quote(p.name + ".dat") + " index " + std::to_string(block++) + " " + style +
@@ -121,13 +184,8 @@ std::string write_plot(const Plot& p, const std::string& dir, bool run) {
   }
   script.close();
   data.close();
-  if (run) {
-    const std::string cmd = "cd " + gp_quote(dir) + " && gnuplot " + gp_quote(p.name + ".gp") + " 2>&1";
-    const int rc = std::system(cmd.c_str());
-    if (rc != 0)
-      throw Error("gnuplot failed on " + gp + " (exit status " + std::to_string(rc) +
-                  "; is Debian's gnuplot-nox installed? scripts/debian-packages.txt lists it)");
-  }
+  if (!data || !script) throw Error("cannot write " + dat + " or " + gp);
+  if (run) run_gnuplot(dir, p.name + ".gp", gp);
   return (d / png).string();
 }
 
@@ -408,13 +466,13 @@ std::vector<std::string> write_plots(const CsvTable& t, const std::string& dir,
   std::ofstream ex((std::filesystem::path(dir) / "sweep_exponents.csv").string());
   ex << "series,points,n_min,n_max,exponent,theory_exponent,r2,group_key\n";
   for (const auto& f : fits)
-    ex << '"' << f.label << "\"," << f.points << "," << f.n_min << "," << f.n_max << "," << f.exponent << ","
-       << f.theory_exponent << "," << f.r2 << "," << f.group_key << "\n";
+    ex << quoted_field(f.label) << "," << f.points << "," << f.n_min << "," << f.n_max << "," << f.exponent
+       << "," << f.theory_exponent << "," << f.r2 << "," << f.group_key << "\n";
   std::ofstream sl((std::filesystem::path(dir) / "sweep_size_limits.csv").string());
   sl << "series,n_limit_validity_ge_99,validity_at_limit,n_first_below,n_max_tested\n";
   for (const auto& l : size_limits(t))
-    sl << '"' << l.label << "\"," << l.n_limit << "," << l.validity_at_limit << "," << l.n_first_fail << ","
-       << l.n_max_tested << "\n";
+    sl << quoted_field(l.label) << "," << l.n_limit << "," << l.validity_at_limit << "," << l.n_first_fail
+       << "," << l.n_max_tested << "\n";
   return pngs;
 }
 

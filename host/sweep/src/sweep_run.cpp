@@ -9,6 +9,8 @@
 #include <memory>
 
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/grid_algorithms.h"
+#include "hfgrid/core/hash.h"
 #include "hfgrid/emulator/emulator.h"
 
 namespace hfgrid::sweep {
@@ -56,23 +58,10 @@ std::vector<double> quantise(const std::vector<double>& v, double v_high_volt, i
 }
 
 std::vector<char> reachable_from_goals(const Grid& g) {
-  std::vector<char> reach(uz(g.size()), 0);
-  std::vector<Index> queue;
-  for (Index c = 0; c < g.size(); ++c)
-    if (g[c] == CellKind::Goal) queue.push_back(c);
-  std::vector<char> seen(uz(g.size()), 0);
-  for (Index c : queue) seen[uz(c)] = 1;
-  for (std::size_t head = 0; head < queue.size(); ++head) {
-    const Index c = queue[head];
-    for (int axis = 0; axis < g.dims(); ++axis)
-      for (int dir : {-1, 1}) {
-        const Index nb = g.shape().neighbor(c, axis, dir);
-        if (nb < 0 || seen[uz(nb)] || g[nb] != CellKind::Free) continue;
-        seen[uz(nb)] = 1;
-        reach[uz(nb)] = 1;
-        queue.push_back(nb);
-      }
-  }
+  const std::vector<Index> goals = cells_of_kind(g, CellKind::Goal);
+  std::vector<char> reach =
+      reachable_from(g.shape(), goals, [&g](Index c) { return g[c] == CellKind::Free; });
+  for (Index c : goals) reach[uz(c)] = 0;  // the goals themselves are not counted
   return reach;
 }
 

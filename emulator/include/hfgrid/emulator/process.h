@@ -83,4 +83,9 @@ double mid_overdrive_volt(const ProcessParams& p, bool body_effect, double v_gat
 /// conductance at Vds = 0 is KP (W/L) V_ov (Shichman & Hodges 1968), so W = L / (KP R_on V_ov).
 double channel_w_um(const ProcessParams& p, bool body_effect);
 
+/// "auto" | "klu" | "krylov"; InputError "WHAT: unknown 'TEXT' (expected auto|klu|krylov)".
+EmulatorParams::LinearSolver parse_linear_solver(const std::string& text,
+                                                 const std::string& what = "--solver");
+const char* to_string(EmulatorParams::LinearSolver solver);
+
 }  // namespace hfgrid::emulator

@@ -27,7 +27,8 @@ std::vector<double> reference_phi(const std::vector<CellKind>& cells, unsigned w
 CosimReport run_cosim(ChipSession& s, const CosimRequest& req) {
   const Grid& map = req.map;
   if (map.dims() != 2) throw InputError("--map: the chip's maps are 2-D");
-  if (!(req.k >= 0.0 && req.k <= 1.0)) throw InputError("--k: must lie in [0, 1], got " + std::to_string(req.k));
+  if (!(req.k >= 0.0 && req.k <= 1.0))
+    throw InputError("--k: must lie in [0, 1], got " + std::to_string(req.k));
   if (req.mix == BoundaryMix::Given) throw InputError("--bc: dirichlet, neumann or mixed");
   ChipDriver& drv = s.driver();
   CosimReport rep;

@@ -6,22 +6,22 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "hfgrid/chip/array_map.h"
 #include "hfgrid/chip/emulated_session.h"
+#include "hfgrid/chip/settle.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/cosim/emulated_chip.h"
 #include "hfgrid/emulator/emulator.h"
-#include "hfgrid/chip/array_map.h"
-#include "hfgrid/chip/settle.h"
 
 extern char** environ;
 

@@ -145,10 +145,10 @@ class DescentUnit : public sc_module {
         res.range(regmap::desc::kNextLsb + G::kNodeBits - 1, regmap::desc::kNextLsb) = have ? best : ctr;
         res.range(regmap::desc::kDirLsb + regmap::desc::kDirBits - 1, regmap::desc::kDirLsb) =
             have ? bdir : sc_uint<2>(0);
-        res[24] = have && bcode < ccode;  // LOWER
-        res[25] = !have;                  // NONE
-        res[26] = goal;                   // AT_GOAL
-        res[31] = true;                   // VALID
+        res[regmap::desc::kLowerBit] = have && bcode < ccode;
+        res[regmap::desc::kNoneBit] = !have;
+        res[regmap::desc::kAtGoalBit] = goal;
+        res[regmap::desc::kValidBit] = true;
         cds = 0;
         cds.range(regmap::desc::kCentreCodeLsb + B - 1, regmap::desc::kCentreCodeLsb) = ccode;
         cds.range(regmap::desc::kBestCodeLsb + B - 1, regmap::desc::kBestCodeLsb) = have ? bcode : Code(0);

@@ -80,16 +80,24 @@ inline constexpr std::uint32_t kSettleCyclesReset = 1024;
 constexpr std::uint32_t field_mask(unsigned lsb, unsigned width) {
   return (width >= 32 ? 0xFFFFFFFFu : ((1u << width) - 1u)) << lsb;
 }
+/// Mask of the one-bit field at `bit`.
+constexpr std::uint32_t bit_mask(unsigned bit) { return 1u << bit; }
 
 // ---- fields (bit positions) ----
+// Every bit position is written once, as a k...Bit or k...Lsb constant: the masks below and the
+// kFields table are built from it (and the checks at the end of this file tie the two together).
 namespace caps {
 inline constexpr unsigned kWidthLsb = 0, kWidthBits = 16, kHeightLsb = 16, kHeightBits = 16;
 inline constexpr unsigned kAdcBitsLsb = 0, kSampleCyclesLsb = 8, kFifoDepthLsb = 16, kCellsPerWordLsb = 24;
 inline constexpr unsigned kDimsLsb = 0;
-inline constexpr std::uint32_t kFeatNeumann = 1u << 8;     ///< Neumann obstacle cells supported
-inline constexpr std::uint32_t kFeatBurst = 1u << 9;       ///< burst readout through the FIFO
-inline constexpr std::uint32_t kFeatDescent = 1u << 10;    ///< descent step unit
-inline constexpr std::uint32_t kFeatFixedRing = 1u << 11;  ///< border ring hard-wired to V_high
+inline constexpr unsigned kFeatNeumannBit = 8, kFeatBurstBit = 9, kFeatDescentBit = 10,
+                          kFeatFixedRingBit = 11;
+/// Neumann obstacle cells supported
+inline constexpr std::uint32_t kFeatNeumann = bit_mask(kFeatNeumannBit);
+inline constexpr std::uint32_t kFeatBurst = bit_mask(kFeatBurstBit);      ///< burst readout through the FIFO
+inline constexpr std::uint32_t kFeatDescent = bit_mask(kFeatDescentBit);  ///< descent step unit
+/// Border ring hard-wired to V_high
+inline constexpr std::uint32_t kFeatFixedRing = bit_mask(kFeatFixedRingBit);
 inline constexpr unsigned kGateDacBitsLsb = 16, kClampDacBitsLsb = 24;
 inline constexpr std::uint32_t kFeaturesValue =
     (kDims << kDimsLsb) | kFeatNeumann | kFeatBurst | kFeatDescent | kFeatFixedRing |
@@ -97,46 +105,56 @@ inline constexpr std::uint32_t kFeaturesValue =
 }  // namespace caps
 
 namespace ctrl {
-inline constexpr std::uint32_t kClear = 1u << 0;   ///< reset the array: every cell becomes free
-inline constexpr std::uint32_t kSettle = 1u << 1;  ///< start a settle (needs a goal cell)
-inline constexpr std::uint32_t kBurst = 1u << 2;   ///< start a burst readout of the rectangle
+inline constexpr unsigned kClearBit = 0, kSettleBit = 1, kBurstBit = 2;
+inline constexpr std::uint32_t kClear = bit_mask(kClearBit);    ///< reset the array: every cell becomes free
+inline constexpr std::uint32_t kSettle = bit_mask(kSettleBit);  ///< start a settle (needs a goal cell)
+inline constexpr std::uint32_t kBurst = bit_mask(kBurstBit);    ///< start a burst readout of the rectangle
 inline constexpr std::uint32_t kMask = kClear | kSettle | kBurst;
 }  // namespace ctrl
 
 namespace status {
-inline constexpr std::uint32_t kBusy = 1u << 0;
-inline constexpr std::uint32_t kSettling = 1u << 1;
-inline constexpr std::uint32_t kSettled = 1u << 2;
-inline constexpr std::uint32_t kAdcBusy = 1u << 3;
-inline constexpr std::uint32_t kBurstActive = 1u << 4;
-inline constexpr std::uint32_t kDescentBusy = 1u << 5;
-inline constexpr std::uint32_t kGoalPresent = 1u << 6;
-inline constexpr std::uint32_t kError = 1u << 7;
-inline constexpr std::uint32_t kFifoEmpty = 1u << 8;
-inline constexpr std::uint32_t kFifoFull = 1u << 9;
+inline constexpr unsigned kBusyBit = 0, kSettlingBit = 1, kSettledBit = 2, kAdcBusyBit = 3,
+                          kBurstActiveBit = 4, kDescentBusyBit = 5, kGoalPresentBit = 6, kErrorBit = 7,
+                          kFifoEmptyBit = 8, kFifoFullBit = 9;
+inline constexpr std::uint32_t kBusy = bit_mask(kBusyBit);
+inline constexpr std::uint32_t kSettling = bit_mask(kSettlingBit);
+inline constexpr std::uint32_t kSettled = bit_mask(kSettledBit);
+inline constexpr std::uint32_t kAdcBusy = bit_mask(kAdcBusyBit);
+inline constexpr std::uint32_t kBurstActive = bit_mask(kBurstActiveBit);
+inline constexpr std::uint32_t kDescentBusy = bit_mask(kDescentBusyBit);
+inline constexpr std::uint32_t kGoalPresent = bit_mask(kGoalPresentBit);
+inline constexpr std::uint32_t kError = bit_mask(kErrorBit);
+inline constexpr std::uint32_t kFifoEmpty = bit_mask(kFifoEmptyBit);
+inline constexpr std::uint32_t kFifoFull = bit_mask(kFifoFullBit);
 inline constexpr unsigned kFifoLevelLsb = 16, kFifoLevelBits = 8;
 inline constexpr std::uint32_t kReset = kFifoEmpty;
 }  // namespace status
 
 /// Sticky error flags (ERROR register), one per PSLVERR cause.
 namespace error {
-inline constexpr std::uint32_t kAddr = 1u << 0;      ///< unmapped or unaligned address
-inline constexpr std::uint32_t kReadOnly = 1u << 1;  ///< write to a read-only register
-inline constexpr std::uint32_t kCode = 1u << 2;    ///< invalid value: reserved bits, cell kind, DAC code, ...
-inline constexpr std::uint32_t kRange = 1u << 3;   ///< node, cell or rectangle outside the array
-inline constexpr std::uint32_t kBusy = 1u << 4;    ///< array or ADC access while busy
-inline constexpr std::uint32_t kNoGoal = 1u << 5;  ///< settle started with no goal cell
-inline constexpr std::uint32_t kFifoEmpty = 1u << 6;  ///< FIFO_DATA read with the FIFO empty and no burst
-inline constexpr std::uint32_t kMask = 0x7F;
+inline constexpr unsigned kAddrBit = 0, kReadOnlyBit = 1, kCodeBit = 2, kRangeBit = 3, kBusyBit = 4,
+                          kNoGoalBit = 5, kFifoEmptyBit = 6;
+inline constexpr std::uint32_t kAddr = bit_mask(kAddrBit);          ///< unmapped or unaligned address
+inline constexpr std::uint32_t kReadOnly = bit_mask(kReadOnlyBit);  ///< write to a read-only register
+/// Invalid value: reserved bits, cell kind, DAC code, ...
+inline constexpr std::uint32_t kCode = bit_mask(kCodeBit);
+inline constexpr std::uint32_t kRange = bit_mask(kRangeBit);    ///< node, cell or rectangle outside the array
+inline constexpr std::uint32_t kBusy = bit_mask(kBusyBit);      ///< array or ADC access while busy
+inline constexpr std::uint32_t kNoGoal = bit_mask(kNoGoalBit);  ///< settle started with no goal cell
+/// FIFO_DATA read with the FIFO empty and no burst
+inline constexpr std::uint32_t kFifoEmpty = bit_mask(kFifoEmptyBit);
+inline constexpr std::uint32_t kMask = kAddr | kReadOnly | kCode | kRange | kBusy | kNoGoal | kFifoEmpty;
 }  // namespace error
 
 namespace irq {
-inline constexpr std::uint32_t kSettled = 1u << 0;
-inline constexpr std::uint32_t kAdcDone = 1u << 1;
-inline constexpr std::uint32_t kBurstDone = 1u << 2;
-inline constexpr std::uint32_t kDescentDone = 1u << 3;
-inline constexpr std::uint32_t kError = 1u << 4;
-inline constexpr std::uint32_t kMask = 0x1F;
+inline constexpr unsigned kSettledBit = 0, kAdcDoneBit = 1, kBurstDoneBit = 2, kDescentDoneBit = 3,
+                          kErrorBit = 4;
+inline constexpr std::uint32_t kSettled = bit_mask(kSettledBit);
+inline constexpr std::uint32_t kAdcDone = bit_mask(kAdcDoneBit);
+inline constexpr std::uint32_t kBurstDone = bit_mask(kBurstDoneBit);
+inline constexpr std::uint32_t kDescentDone = bit_mask(kDescentDoneBit);
+inline constexpr std::uint32_t kError = bit_mask(kErrorBit);
+inline constexpr std::uint32_t kMask = kSettled | kAdcDone | kBurstDone | kDescentDone | kError;
 }  // namespace irq
 
 namespace node {  // CELL_ADDR, ADC_NODE, DESC_NODE: a linear node index x + W * y
@@ -146,18 +164,20 @@ namespace rect {  // BURST_ORIGIN, BURST_END: x in [15:0], y in [31:16]
 inline constexpr unsigned kXLsb = 0, kYLsb = 16, kCoordBits = 16;
 }
 namespace adc_data {
-inline constexpr unsigned kCodeLsb = 0, kCodeBits = 16;
-inline constexpr std::uint32_t kValid = 1u << 31;
+inline constexpr unsigned kCodeLsb = 0, kCodeBits = 16, kValidBit = 31;
+inline constexpr std::uint32_t kValid = bit_mask(kValidBit);
 }  // namespace adc_data
 namespace fifo_data {
 inline constexpr unsigned kCodeLsb = 0, kNodeLsb = 16;
 }
 namespace desc {
 inline constexpr unsigned kNextLsb = 0, kNextBits = 16, kDirLsb = 16, kDirBits = 2;
-inline constexpr std::uint32_t kLower = 1u << 24;   ///< the chosen neighbour is strictly below the centre
-inline constexpr std::uint32_t kNone = 1u << 25;    ///< no neighbour may be entered
-inline constexpr std::uint32_t kAtGoal = 1u << 26;  ///< the centre is a goal cell
-inline constexpr std::uint32_t kValid = 1u << 31;
+inline constexpr unsigned kLowerBit = 24, kNoneBit = 25, kAtGoalBit = 26, kValidBit = 31;
+/// The chosen neighbour is strictly below the centre
+inline constexpr std::uint32_t kLower = bit_mask(kLowerBit);
+inline constexpr std::uint32_t kNone = bit_mask(kNoneBit);      ///< no neighbour may be entered
+inline constexpr std::uint32_t kAtGoal = bit_mask(kAtGoalBit);  ///< the centre is a goal cell
+inline constexpr std::uint32_t kValid = bit_mask(kValidBit);
 inline constexpr unsigned kCentreCodeLsb = 0, kBestCodeLsb = 16;
 /// Neighbour numbers, in ascending linear index: ties go to the lowest number.
 inline constexpr unsigned kNorth = 0, kWest = 1, kEast = 2, kSouth = 3;  // -y, -x, +x, +y
@@ -233,38 +253,41 @@ inline constexpr Field kFields[] = {
     {kCapsAdc, "FIFO_DEPTH", caps::kFifoDepthLsb, 8, "burst FIFO entries"},
     {kCapsAdc, "CELLS_PER_WORD", caps::kCellsPerWordLsb, 8, "cells per CELL_DATA word"},
     {kCapsFeatures, "DIMS", caps::kDimsLsb, 8, "array dimensions (2)"},
-    {kCapsFeatures, "NEUMANN", 8, 1, "Neumann obstacle cells"},
-    {kCapsFeatures, "BURST", 9, 1, "burst readout"},
-    {kCapsFeatures, "DESCENT", 10, 1, "descent step unit"},
-    {kCapsFeatures, "FIXED_RING", 11, 1, "border ring hard-wired to V_high"},
+    {kCapsFeatures, "NEUMANN", caps::kFeatNeumannBit, 1, "Neumann obstacle cells"},
+    {kCapsFeatures, "BURST", caps::kFeatBurstBit, 1, "burst readout"},
+    {kCapsFeatures, "DESCENT", caps::kFeatDescentBit, 1, "descent step unit"},
+    {kCapsFeatures, "FIXED_RING", caps::kFeatFixedRingBit, 1, "border ring hard-wired to V_high"},
     {kCapsFeatures, "GATE_DAC_BITS", caps::kGateDacBitsLsb, 8, "gate DAC resolution"},
     {kCapsFeatures, "CLAMP_DAC_BITS", caps::kClampDacBitsLsb, 8, "clamp DAC resolution"},
-    {kCtrl, "CLEAR", 0, 1, "reset the array: every cell becomes free (1 cycle)"},
-    {kCtrl, "SETTLE", 1, 1, "start a settle of SETTLE_CYCLES cycles; needs a goal cell"},
-    {kCtrl, "BURST", 2, 1, "flush the FIFO and start a burst over BURST_ORIGIN..BURST_END"},
-    {kStatus, "BUSY", 0, 1, "SETTLING | ADC_BUSY | BURST_ACTIVE | DESCENT_BUSY"},
-    {kStatus, "SETTLING", 1, 1, "settle timer running"},
-    {kStatus, "SETTLED", 2, 1, "a settle completed and the configuration has not changed since"},
-    {kStatus, "ADC_BUSY", 3, 1, "single conversion running"},
-    {kStatus, "BURST_ACTIVE", 4, 1, "burst running (conversions left to push)"},
-    {kStatus, "DESCENT_BUSY", 5, 1, "descent step running"},
-    {kStatus, "GOAL_PRESENT", 6, 1, "at least one goal cell is programmed"},
-    {kStatus, "ERROR", 7, 1, "ERROR != 0"},
-    {kStatus, "FIFO_EMPTY", 8, 1, "burst FIFO empty"},
-    {kStatus, "FIFO_FULL", 9, 1, "burst FIFO full (the burst waits)"},
+    {kCtrl, "CLEAR", ctrl::kClearBit, 1, "reset the array: every cell becomes free (1 cycle)"},
+    {kCtrl, "SETTLE", ctrl::kSettleBit, 1, "start a settle of SETTLE_CYCLES cycles; needs a goal cell"},
+    {kCtrl, "BURST", ctrl::kBurstBit, 1, "flush the FIFO and start a burst over BURST_ORIGIN..BURST_END"},
+    {kStatus, "BUSY", status::kBusyBit, 1, "SETTLING | ADC_BUSY | BURST_ACTIVE | DESCENT_BUSY"},
+    {kStatus, "SETTLING", status::kSettlingBit, 1, "settle timer running"},
+    {kStatus, "SETTLED", status::kSettledBit, 1,
+     "a settle completed and the configuration has not changed since"},
+    {kStatus, "ADC_BUSY", status::kAdcBusyBit, 1, "single conversion running"},
+    {kStatus, "BURST_ACTIVE", status::kBurstActiveBit, 1, "burst running (conversions left to push)"},
+    {kStatus, "DESCENT_BUSY", status::kDescentBusyBit, 1, "descent step running"},
+    {kStatus, "GOAL_PRESENT", status::kGoalPresentBit, 1, "at least one goal cell is programmed"},
+    {kStatus, "ERROR", status::kErrorBit, 1, "ERROR != 0"},
+    {kStatus, "FIFO_EMPTY", status::kFifoEmptyBit, 1, "burst FIFO empty"},
+    {kStatus, "FIFO_FULL", status::kFifoFullBit, 1, "burst FIFO full (the burst waits)"},
     {kStatus, "FIFO_LEVEL", status::kFifoLevelLsb, status::kFifoLevelBits, "entries in the burst FIFO"},
-    {kError, "ADDR", 0, 1, "unmapped or unaligned address"},
-    {kError, "READ_ONLY", 1, 1, "write to a read-only register"},
-    {kError, "CODE", 2, 1, "invalid value (reserved bits, kind code, DAC code 0, settle 0, two commands)"},
-    {kError, "RANGE", 3, 1, "node, cell or rectangle outside the array"},
-    {kError, "BUSY", 4, 1, "configuration change or conversion start while BUSY"},
-    {kError, "NO_GOAL", 5, 1, "CTRL.SETTLE with no goal cell"},
-    {kError, "FIFO_EMPTY", 6, 1, "FIFO_DATA read with the FIFO empty and no burst running"},
-    {kIrqStatus, "SETTLED", 0, 1, "settle completed"},
-    {kIrqStatus, "ADC_DONE", 1, 1, "single conversion completed"},
-    {kIrqStatus, "BURST_DONE", 2, 1, "last burst result pushed into the FIFO"},
-    {kIrqStatus, "DESCENT_DONE", 3, 1, "descent step completed"},
-    {kIrqStatus, "ERROR", 4, 1, "a transfer raised PSLVERR"},
+    {kError, "ADDR", error::kAddrBit, 1, "unmapped or unaligned address"},
+    {kError, "READ_ONLY", error::kReadOnlyBit, 1, "write to a read-only register"},
+    {kError, "CODE", error::kCodeBit, 1,
+     "invalid value (reserved bits, kind code, DAC code 0, settle 0, two commands)"},
+    {kError, "RANGE", error::kRangeBit, 1, "node, cell or rectangle outside the array"},
+    {kError, "BUSY", error::kBusyBit, 1, "configuration change or conversion start while BUSY"},
+    {kError, "NO_GOAL", error::kNoGoalBit, 1, "CTRL.SETTLE with no goal cell"},
+    {kError, "FIFO_EMPTY", error::kFifoEmptyBit, 1,
+     "FIFO_DATA read with the FIFO empty and no burst running"},
+    {kIrqStatus, "SETTLED", irq::kSettledBit, 1, "settle completed"},
+    {kIrqStatus, "ADC_DONE", irq::kAdcDoneBit, 1, "single conversion completed"},
+    {kIrqStatus, "BURST_DONE", irq::kBurstDoneBit, 1, "last burst result pushed into the FIFO"},
+    {kIrqStatus, "DESCENT_DONE", irq::kDescentDoneBit, 1, "descent step completed"},
+    {kIrqStatus, "ERROR", irq::kErrorBit, 1, "a transfer raised PSLVERR"},
     {kGateDac, "CODE", 0, kGateDacBits, "gate DAC code; 0 is invalid (channels off)"},
     {kClampDac, "CODE", 0, kClampDacBits, "clamp DAC code; 0 is invalid (zero full scale)"},
     {kSettleCycles, "CYCLES", 0, kSettleCycleBits, "settle time; 0 is invalid"},
@@ -272,7 +295,7 @@ inline constexpr Field kFields[] = {
     {kCellData, "CELL0..CELL7", 0, 32, "nibble i: kind code of cell CELL_ADDR + i (bit 3 reserved)"},
     {kAdcNode, "NODE", node::kLsb, node::kBits, "x + W * y, < W * H"},
     {kAdcData, "CODE", adc_data::kCodeLsb, adc_data::kCodeBits, "ADC code, B bits"},
-    {kAdcData, "VALID", 31, 1, "a single conversion has completed since reset"},
+    {kAdcData, "VALID", adc_data::kValidBit, 1, "a single conversion has completed since reset"},
     {kBurstOrigin, "X0", rect::kXLsb, rect::kCoordBits, "< W"},
     {kBurstOrigin, "Y0", rect::kYLsb, rect::kCoordBits, "< H"},
     {kBurstEnd, "X1", rect::kXLsb, rect::kCoordBits, "< W, >= X0 at CTRL.BURST"},
@@ -282,10 +305,10 @@ inline constexpr Field kFields[] = {
     {kDescNode, "NODE", node::kLsb, node::kBits, "x + W * y, < W * H"},
     {kDescResult, "NEXT", desc::kNextLsb, desc::kNextBits, "chosen neighbour (the centre if NONE)"},
     {kDescResult, "DIR", desc::kDirLsb, desc::kDirBits, "0 -y, 1 -x, 2 +x, 3 +y (ascending index)"},
-    {kDescResult, "LOWER", 24, 1, "chosen neighbour's code < centre's code"},
-    {kDescResult, "NONE", 25, 1, "every neighbour is outside the array or blocked"},
-    {kDescResult, "AT_GOAL", 26, 1, "the centre is a goal cell"},
-    {kDescResult, "VALID", 31, 1, "a descent step has completed since reset"},
+    {kDescResult, "LOWER", desc::kLowerBit, 1, "chosen neighbour's code < centre's code"},
+    {kDescResult, "NONE", desc::kNoneBit, 1, "every neighbour is outside the array or blocked"},
+    {kDescResult, "AT_GOAL", desc::kAtGoalBit, 1, "the centre is a goal cell"},
+    {kDescResult, "VALID", desc::kValidBit, 1, "a descent step has completed since reset"},
     {kDescCodes, "CENTRE", desc::kCentreCodeLsb, 16, "ADC code of the centre"},
     {kDescCodes, "BEST", desc::kBestCodeLsb, 16, "ADC code of the chosen neighbour"},
 };
@@ -326,8 +349,41 @@ constexpr bool fields_fit_and_do_not_overlap() {
   }
   return true;
 }
+/// OR of the masks of the one-bit fields that kFields gives the register at `offset`.
+constexpr std::uint32_t one_bit_fields(std::uint32_t offset) {
+  std::uint32_t m = 0;
+  for (unsigned i = 0; i < kFieldCount; ++i)
+    if (kFields[i].offset == offset && kFields[i].width == 1) m |= bit_mask(kFields[i].lsb);
+  return m;
+}
+/// OR of the masks of every field that kFields gives the register at `offset`.
+constexpr std::uint32_t all_fields(std::uint32_t offset) {
+  std::uint32_t m = 0;
+  for (unsigned i = 0; i < kFieldCount; ++i)
+    if (kFields[i].offset == offset) m |= field_mask(kFields[i].lsb, kFields[i].width);
+  return m;
+}
 static_assert(offsets_ascending_and_aligned(), "register offsets must be word-aligned and ascending");
 static_assert(fields_fit_and_do_not_overlap(), "register fields must fit their register and not overlap");
 static_assert(kCellsPerWord * kCellFieldBits == 32);
+// The flag masks and the table name the same bits: a flag added on one side only fails here.
+static_assert(one_bit_fields(kCtrl) == ctrl::kMask, "CTRL: kFields and ctrl:: differ");
+static_assert(one_bit_fields(kError) == error::kMask, "ERROR: kFields and error:: differ");
+static_assert(one_bit_fields(kIrqStatus) == irq::kMask, "IRQ_STATUS: kFields and irq:: differ");
+static_assert(one_bit_fields(kStatus) ==
+                  (status::kBusy | status::kSettling | status::kSettled | status::kAdcBusy |
+                   status::kBurstActive | status::kDescentBusy | status::kGoalPresent | status::kError |
+                   status::kFifoEmpty | status::kFifoFull),
+              "STATUS: kFields and status:: differ");
+static_assert(one_bit_fields(kCapsFeatures) ==
+                  (caps::kFeatNeumann | caps::kFeatBurst | caps::kFeatDescent | caps::kFeatFixedRing),
+              "CAPS_FEATURES: kFields and caps::kFeat* differ");
+static_assert(one_bit_fields(kAdcData) == adc_data::kValid, "ADC_DATA: kFields and adc_data:: differ");
+static_assert(one_bit_fields(kDescResult) == (desc::kLower | desc::kNone | desc::kAtGoal | desc::kValid),
+              "DESC_RESULT: kFields and desc:: differ");
+// Fixed values and reset values set only bits the table documents.
+static_assert((caps::kFeaturesValue & ~all_fields(kCapsFeatures)) == 0,
+              "CAPS_FEATURES sets an undocumented bit");
+static_assert((status::kReset & ~all_fields(kStatus)) == 0, "STATUS resets an undocumented bit");
 
 }  // namespace hfgrid::rtl::regmap

@@ -15,7 +15,7 @@
 // Every point of link k at any q in the cell lies within w_k/2 + sweep_k(s) of the point at s on
 // the link's axis at q_c. The link is therefore free over the cell if
 //   clearance(P_k(s; q_c)) > w_k/2 + sweep_k(s)   for every s in [0, L_k],
-// with the workspace's clearance lower bound (arm_workspace.h). The test is run by sphere
+// with the workspace's clearance lower bound (arm/workspace.h). The test is run by sphere
 // tracing along the link: clearance is 1-Lipschitz and sweep_k grows with slope sum_{j<=k} d_j,
 // so a clearance surplus m at s covers [s, s + m / (1 + sum_j d_j)) and the next test is there; a
 // surplus below `min_step` of the workspace resolution marks the cell occupied (conservative).
@@ -29,9 +29,9 @@
 #include <span>
 #include <vector>
 
-#include "hfgrid/core/grid.h"
 #include "hfgrid/arm/model.h"
 #include "hfgrid/arm/workspace.h"
+#include "hfgrid/core/grid.h"
 
 namespace hfgrid {
 

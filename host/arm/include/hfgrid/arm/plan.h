@@ -1,5 +1,5 @@
 // Planning for arms: the planner's harmonic field and streamlines (planner.h) on the arm's
-// conservative C-space (arm_cspace.h, periodic on joints without limits), turned back into a
+// conservative C-space (arm/cspace.h, periodic on joints without limits), turned back into a
 // joint-space path and its Cartesian end-effector trajectory.
 //
 // The joint path is: the start configuration, the streamline from the start cell's centre (the
@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "hfgrid/core/field.h"
 #include "hfgrid/arm/cspace.h"
+#include "hfgrid/core/field.h"
 #include "hfgrid/planner/planner.h"
 
 namespace hfgrid {
@@ -41,7 +41,7 @@ struct ArmPlanResult {
 };
 
 /// Plans from `start_rad` to the goal cells, each with a goal configuration inside it (a joint
-/// goal: one cell; arm_cspace.h for end-effector goals). InputError when the start lies outside
+/// goal: one cell; arm/cspace.h for end-effector goals). InputError when the start lies outside
 /// the joint ranges or in an occupied cell, or when no goal cell is free.
 ArmPlanResult plan_arm(const ArmCSpace& cs, const std::vector<double>& start_rad,
                        const std::vector<GoalConfig>& goals, const ArmPlanParams& params = {});

@@ -21,7 +21,7 @@ struct ArmProblem {
   std::optional<PlanarArm> planar;
   Workspace2D workspace_2d;  ///< with `planar`
   std::optional<SpatialArm> spatial;
-  Workspace3D workspace_3d;  ///< with `spatial`
+  Workspace3D workspace_3d;         ///< with `spatial`
   std::vector<Index> cspace_cells;  ///< cells per joint axis (one value: every axis)
   std::vector<double> start_rad;    ///< start configuration
   /// Exactly one goal: a configuration, an end-effector point in the plane (planar), or an

@@ -15,8 +15,8 @@
 #include <optional>
 #include <vector>
 
-#include "hfgrid/core/image.h"
 #include "hfgrid/arm/cspace.h"
+#include "hfgrid/core/image.h"
 
 namespace hfgrid {
 

@@ -11,12 +11,12 @@
 // intermediate boundary values a Schwarz iteration over tiles needs. A larger map is an
 // InputError that says so and points to downscaling.
 //
-// Downscaling (downscale_any_blocked in hfgrid/core/grid_algorithms.h) by an integer factor f: coarse cell (X, Y) covers fine cells [f X, f X + f) x
-// [f Y, f Y + f); it is blocked if any of them is blocked or lies outside the map (conservative:
-// a coarse path is a fine path). A passage narrower than 2 f - 1 fine cells can close (a 1-cell
-// gap closes unless it falls within one coarse cell); a passage of width >= 2 f - 1 keeps at
-// least one coarse cell open across it. A scenario whose scaled endpoints fall on blocked coarse
-// cells, on the same cell, or in different components is not scalable (report it, do not plan it).
+// Downscaling (downscale_any_blocked in hfgrid/core/grid_algorithms.h) by an integer factor f: coarse cell
+// (X, Y) covers fine cells [f X, f X + f) x [f Y, f Y + f); it is blocked if any of them is blocked or lies
+// outside the map (conservative: a coarse path is a fine path). A passage narrower than 2 f - 1 fine cells
+// can close (a 1-cell gap closes unless it falls within one coarse cell); a passage of width >= 2 f - 1 keeps
+// at least one coarse cell open across it. A scenario whose scaled endpoints fall on blocked coarse cells, on
+// the same cell, or in different components is not scalable (report it, do not plan it).
 #pragma once
 
 #include <vector>

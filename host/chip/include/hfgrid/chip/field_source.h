@@ -1,8 +1,8 @@
 // Fields read from the chip, for the planner (docs/chip-driver.md, "ChipFieldSource").
 //
 // One settle per boundary condition: the map (goals placed) is placed on the array
-// (chip_map.h), every obstacle takes the condition's kind, the settle time is the host's bound
-// (chip_settle.h) unless fixed, and the map's rectangle is read by one burst. An ADC code c of a
+// (chip/array_map.h), every obstacle takes the condition's kind, the settle time is the host's bound
+// (chip/settle.h) unless fixed, and the map's rectangle is read by one burst. An ADC code c of a
 // B-bit ratiometric SAR (docs/chip.md, ADC) says phi in [c, c + 1) / 2^B, so the field is
 //     u = 1 - phi = 1 - (c + 1/2) / 2^B   on free cells,
 // u = 1 on goals and u = 0 on blocked cells (the planner's own conventions, planning_field.h).
@@ -30,10 +30,10 @@
 #include <string>
 #include <vector>
 
-#include "hfgrid/core/field.h"
-#include "hfgrid/core/grid.h"
 #include "hfgrid/chip/driver.h"
 #include "hfgrid/chip/settle.h"
+#include "hfgrid/core/field.h"
+#include "hfgrid/core/grid.h"
 #include "hfgrid/planner/planning_field.h"
 #include "hfgrid/planner/streamline.h"
 
@@ -41,7 +41,7 @@ namespace hfgrid {
 
 struct ChipFieldParams {
   ChipAnalogSpec spec;
-  double error_lsb = 0.5;           ///< settle target, LSB (chip_settle.h)
+  double error_lsb = 0.5;           ///< settle target, LSB (chip/settle.h)
   std::uint64_t settle_cycles = 0;  ///< fixed settle length; 0: the host's bound
   double settle_margin = 1.0;       ///< multiplies the bound (>= 1)
   Index plateau_search_cells = 64;  ///< cells a search may cross on a top-code plateau

@@ -44,8 +44,8 @@ struct ChipPlanQuery {
 };
 
 struct ChipPlanResponse {
-  std::vector<ChipPlanQuery> queries;  ///< one per start
-  double field_s = 0.0;                ///< program + settle + read-out, wall seconds
+  std::vector<ChipPlanQuery> queries;        ///< one per start
+  double field_s = 0.0;                      ///< program + settle + read-out, wall seconds
   std::vector<std::uint64_t> settle_cycles;  ///< per settle
   std::optional<ValidityReport> validity;
   /// A reachable start not guided to a goal by the chip's field: the computation failed (exit 1).

@@ -2,8 +2,8 @@
 // field the controller follows is read from the chip's array while the array re-settles in analog time.
 //
 // The chip holds the model (known map, goal, sensed obstacles; every obstacle of one kind,
-// `obstacle`), placed at the array's origin (chip_map.h). At the start the model is programmed,
-// settled for the host's bound (chip_settle.h) and the map read by one burst: the initial field is
+// `obstacle`), placed at the array's origin (chip/array_map.h). At the start the model is programmed,
+// settled for the host's bound (chip/settle.h) and the map read by one burst: the initial field is
 // the settled one, as the digital backend starts from the converged CHOLMOD field.
 //
 // When cells are sensed, only the CELL_DATA words that changed are rewritten (ChipDriver's shadow).

@@ -1,6 +1,7 @@
-// MovingAI scenario sets planned through the chip (the acceptance of planning through the chip; docs/chip-driver.md).
+// MovingAI scenario sets planned through the chip (the acceptance of planning through the chip;
+// docs/chip-driver.md).
 //
-// Each scenario is downscaled with the map (chip_map.h). A scenario is planned only when its
+// Each scenario is downscaled with the map (chip/array_map.h). A scenario is planned only when its
 // scaled endpoints are distinct free cells of one component; the others are counted as
 // not scalable. Fields are read from the chip once per distinct scaled goal (one settle for a
 // Dirichlet or Neumann field, two for Mixed) and every weight k is planned on them.
@@ -8,7 +9,7 @@
 // Outcome per query:
 //  - reached: the path ends in the goal;
 //  - field_guided: reached, and the start's top-code plateau (1 - phi < 1 LSB in every component
-//    the weight uses) is crossed within plateau_search_cells (chip_field_source.h): beyond that a
+//    the weight uses) is crossed within plateau_search_cells (chip/field_source.h): beyond that a
 //    path that arrives was found by the breadth-first search, not by the field. The acceptance
 //    counts field_guided.
 #pragma once
@@ -17,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "hfgrid/core/map_io.h"
 #include "hfgrid/chip/field_source.h"
+#include "hfgrid/core/map_io.h"
 
 namespace hfgrid {
 

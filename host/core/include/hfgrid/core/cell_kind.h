@@ -37,8 +37,7 @@ constexpr bool is_clamped(CellKind kind) {
 
 /// True for cells a path may not enter.
 constexpr bool is_blocked(CellKind kind) {
-  return kind == CellKind::DirichletObstacle || kind == CellKind::NeumannObstacle ||
-         kind == CellKind::Source;
+  return kind == CellKind::DirichletObstacle || kind == CellKind::NeumannObstacle || kind == CellKind::Source;
 }
 
 constexpr std::string_view to_string(CellKind kind) {

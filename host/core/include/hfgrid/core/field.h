@@ -33,8 +33,8 @@ std::size_t place_goals(Grid& grid, const std::vector<Coord>& goals, std::vector
 
 struct FieldResult {
   Field field;
-  SolveReport report;        ///< the combined report (iterations and seconds summed over parts)
-  Index free_cells = 0;      ///< cells of kind Free
+  SolveReport report;    ///< the combined report (iterations and seconds summed over parts)
+  Index free_cells = 0;  ///< cells of kind Free
 };
 
 /// Solves the problem on `grid` (goals already placed). With BoundaryMix::Dirichlet or ::Neumann

@@ -1,9 +1,11 @@
-// Grid algorithms shared by every layer: connected components, reachability from a set of cells,
-// and the two rules by which a map is made coarser. Connectivity is the grid's own (the 2n
+// Grid algorithms shared by every layer: connected components, reachability and breadth-first
+// distances from a set of cells, the nearest target of a plateau search, and the two rules by
+// which a map is made coarser. Connectivity is the grid's own (the 2n
 // Manhattan neighbours of GridShape::neighbor, periodic axes wrapped; Connolly & Grupen 1993,
 // §3.1): two cells are connected when a chain of such steps through passable cells joins them.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -53,6 +55,29 @@ ComponentLabels label_components(const GridShape& shape, Passable&& passable) {
 /// The components of the free (not blocked, is_blocked) cells of a grid.
 ComponentLabels free_components(const Grid& grid);
 
+namespace detail {
+
+/// Breadth-first search from `seeds` by steps into cells where passable(c) is true:
+/// claim(c, from) takes a cell (from: the cell it was stepped into from, -1 for a seed) and returns
+/// false when the cell was taken before; `queue` receives the taken cells in the order taken.
+template <class Passable, class Claim>
+void breadth_first(const GridShape& shape, std::span<const Index> seeds, Passable& passable, Claim&& claim,
+                   std::vector<Index>& queue) {
+  queue.clear();
+  for (Index s : seeds)
+    if (claim(s, Index{-1})) queue.push_back(s);
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const Index c = queue[head];
+    for (int axis = 0; axis < shape.dims(); ++axis)
+      for (int dir = -1; dir <= 1; dir += 2) {
+        const Index nb = shape.neighbor(c, axis, dir);
+        if (nb >= 0 && passable(nb) && claim(nb, c)) queue.push_back(nb);
+      }
+  }
+}
+
+}  // namespace detail
+
 /// The cells reached from `seeds` by steps into cells where passable(c) is true (the seeds count
 /// as reached whatever they hold): mask[c] = 1. Breadth-first; `order`, when given, receives the
 /// reached cells in the order they were reached (seeds first).
@@ -61,24 +86,76 @@ std::vector<char> reachable_from(const GridShape& shape, std::span<const Index> 
                                  std::vector<Index>* order = nullptr) {
   std::vector<char> seen(static_cast<std::size_t>(shape.size()), 0);
   std::vector<Index> local;
-  std::vector<Index>& queue = order ? *order : local;
-  queue.clear();
-  for (Index s : seeds)
-    if (!seen[static_cast<std::size_t>(s)]) {
-      seen[static_cast<std::size_t>(s)] = 1;
-      queue.push_back(s);
-    }
-  for (std::size_t head = 0; head < queue.size(); ++head) {
+  detail::breadth_first(
+      shape, seeds, passable,
+      [&seen](Index c, Index) {
+        char& s = seen[static_cast<std::size_t>(c)];
+        if (s) return false;
+        s = 1;
+        return true;
+      },
+      order ? *order : local);
+  return seen;
+}
+
+/// Breadth-first distances (steps) from `seeds` through cells where passable(c) is true: 0 at a
+/// seed (whatever it holds), -1 where not reached.
+template <class Passable>
+std::vector<Index> distances_from(const GridShape& shape, std::span<const Index> seeds, Passable&& passable) {
+  std::vector<Index> dist(static_cast<std::size_t>(shape.size()), -1);
+  std::vector<Index> queue;
+  detail::breadth_first(
+      shape, seeds, passable,
+      [&dist](Index c, Index from) {
+        Index& d = dist[static_cast<std::size_t>(c)];
+        if (d >= 0) return false;
+        d = from < 0 ? 0 : dist[static_cast<std::size_t>(from)] + 1;
+        return true;
+      },
+      queue);
+  return dist;
+}
+
+/// What nearest_target found.
+struct NearestTarget {
+  Index cell = -1;           ///< the target found, -1 when none within the budget
+  Index expanded = 0;        ///< cells whose neighbours were examined (the seed first)
+  std::vector<Index> route;  ///< the steps seed -> cell (the seed excluded, `cell` last)
+};
+
+/// The neighbourhood search of a plateau (Connolly & Grupen 1993, §3): breadth-first from `seed`
+/// for the nearest cell where target(c) is true. Expanded are the seed and then the cells where
+/// passable(c) is true, at most `max_expanded` cells in all; every unseen neighbour of an expanded
+/// cell is tested for target first, and the first target found ends the search (fewest steps;
+/// among equals, the first in the grid's neighbour order).
+template <class Passable, class Target>
+NearestTarget nearest_target(const GridShape& shape, Index seed, Passable&& passable, Target&& target,
+                             Index max_expanded) {
+  NearestTarget out;
+  std::vector<Index> from(static_cast<std::size_t>(shape.size()), -2);  // -2: unseen, -1: the seed
+  std::vector<Index> queue{seed};
+  from[static_cast<std::size_t>(seed)] = -1;
+  for (std::size_t head = 0; head < queue.size() && out.expanded < max_expanded; ++head) {
     const Index c = queue[head];
+    ++out.expanded;
     for (int axis = 0; axis < shape.dims(); ++axis)
       for (int dir = -1; dir <= 1; dir += 2) {
         const Index nb = shape.neighbor(c, axis, dir);
-        if (nb < 0 || seen[static_cast<std::size_t>(nb)] || !passable(nb)) continue;
-        seen[static_cast<std::size_t>(nb)] = 1;
-        queue.push_back(nb);
+        if (nb < 0 || from[static_cast<std::size_t>(nb)] != -2) continue;
+        if (target(nb)) {
+          from[static_cast<std::size_t>(nb)] = c;
+          out.cell = nb;
+          for (Index x = nb; x != seed; x = from[static_cast<std::size_t>(x)]) out.route.push_back(x);
+          std::reverse(out.route.begin(), out.route.end());
+          return out;
+        }
+        if (passable(nb)) {
+          from[static_cast<std::size_t>(nb)] = c;
+          queue.push_back(nb);
+        }
       }
   }
-  return seen;
+  return out;
 }
 
 /// The cells reached from `seeds` through free (not blocked) cells.

@@ -1,5 +1,6 @@
 // The x-line decomposition of a structured n-D grid that the line-relaxation multigrid kernels
-// share (the core's multigrid solver, the emulator's W-cycle preconditioner): cell strides, and
+// share (the core's multigrid solver and the emulator's W-cycle preconditioner, through
+// multigrid_parts.h's LevelLines, which adds the smoother's colouring): cell strides, and
 // per line of constant (x1, ..., x_{n-1}) its neighbour lines along axes 1..n-1 (periodic axes
 // wrapped) and its red-black parity. Cells are numbered x fastest: cell = sum_a x_a s_a.
 #pragma once

@@ -70,6 +70,10 @@ void write_movingai_map(const std::string& path, const Grid& grid);
 
 /// Reads a MovingAI `.scen` file (first line `version 1` or `version 1.0`).
 std::vector<Scenario> read_scenarios(const std::string& path);
+/// read_scenarios for the map at `map_path`: every scenario must name that map's file (file names
+/// are compared, not directories: a .scen names its map without a path). InputError naming the
+/// .scen file, the line, and both names otherwise.
+std::vector<Scenario> read_scenarios_for(const std::string& scen_path, const std::string& map_path);
 /// Checks a scenario against its map: the sizes agree and start and goal are free cells inside.
 /// The error names the .scen file and the scenario's line.
 void check_scenario(const Scenario& scenario, const Grid& grid, const std::string& scen_path);

@@ -13,8 +13,10 @@
 //    preconditioned by the next level (one step when the residual already fell by t = 0.25), which
 //    corrects the too-weak piecewise-constant coarse correction without tuned scaling factors.
 //  - Smoother: red-black Gauss-Seidel (forward before, backward after the coarse correction, so the
-//    preconditioner is symmetric); cells on the last layer of an odd periodic axis form a third
-//    colour swept in order. The coarsest level (a few dozen cells) is solved by dense Cholesky.
+//    preconditioner is symmetric but for an odd periodic x axis); cells on the last layer of an odd
+//    periodic axis >= 1 form a third colour swept in order. The coarsest level (a few dozen cells)
+//    is solved by dense Cholesky. The implementation is in src/multigrid/ and, for the parts the
+//    emulator's W-cycle uses as well, in multigrid_parts.h.
 //  - Boxes whose cells are connected only through the outside (the two sides of a maze wall) make a
 //    poor coarse space; where more than MultigridParams::max_split_boxes of them would form, the
 //    coarsening stops and that level is solved by sparse Cholesky (Eigen's SimplicialLDLT). A

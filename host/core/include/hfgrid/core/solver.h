@@ -41,10 +41,10 @@ std::string_view to_string(Method method);
 
 /// The one parameter struct of the digital solvers; the CLI and sweeps set fields by name.
 struct SolverParams {
-  double tol = 1e-10;       ///< stop at this relative residual (iterative methods)
-  long max_iter = 0;        ///< iteration limit; 0 picks the method's default
-  double omega = 1.8;       ///< SOR relaxation factor, 0 < omega < 2 (paper eq. 6)
-  int threads = 0;          ///< OpenMP threads for the parallel kernels; 0 = the default
+  double tol = 1e-10;  ///< stop at this relative residual (iterative methods)
+  long max_iter = 0;   ///< iteration limit; 0 picks the method's default
+  double omega = 1.8;  ///< SOR relaxation factor, 0 < omega < 2 (paper eq. 6)
+  int threads = 0;     ///< OpenMP threads for the parallel kernels; 0 = the default
 };
 
 class Solver {

@@ -28,6 +28,9 @@ class LocalBlock {
   /// The padded box is the own box grown by one cell on every side, indexed x fastest.
   Index padded_size() const { return padded_size_; }
   Index padded_stride(int axis) const { return padded_strides_[static_cast<std::size_t>(axis)]; }
+  /// The padded box as a grid of its own (no periodic axis): its indices are the padded indices,
+  /// and every face neighbour of an own cell lies inside it.
+  GridShape padded_shape() const;
   /// Padded index of every own cell, in box order (axis 0 fastest).
   const std::vector<Index>& own_cells() const { return own_cells_; }
   /// Padded index and global coordinate (periodic axes wrapped) of every face ghost cell that is

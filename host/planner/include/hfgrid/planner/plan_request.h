@@ -11,13 +11,13 @@
 namespace hfgrid {
 
 struct PlanRequest {
-  Grid grid;                 ///< the map (obstacle kinds as given; `mix` overrides them)
-  std::vector<Coord> goals;  ///< at least one; goals in obstacles are dropped with a warning
+  Grid grid;                  ///< the map (obstacle kinds as given; `mix` overrides them)
+  std::vector<Coord> goals;   ///< at least one; goals in obstacles are dropped with a warning
   std::vector<Coord> starts;  ///< at least one; each inside the grid
   BoundaryMix mix = BoundaryMix::Dirichlet;
-  double k = 0.5;              ///< eq. (9) weight, with BoundaryMix::Mixed
-  std::string field_path;      ///< plan on this field file instead of computing it (Planner::load_field)
-  bool validity = false;       ///< also score every reachable cell (Planner::validity)
+  double k = 0.5;          ///< eq. (9) weight, with BoundaryMix::Mixed
+  std::string field_path;  ///< plan on this field file instead of computing it (Planner::load_field)
+  bool validity = false;   ///< also score every reachable cell (Planner::validity)
 };
 
 struct PlanResponse {

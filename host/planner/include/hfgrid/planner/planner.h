@@ -12,6 +12,7 @@
 
 #include "hfgrid/core/field.h"
 #include "hfgrid/core/grid.h"
+#include "hfgrid/core/grid_algorithms.h"
 #include "hfgrid/planner/planning_field.h"
 #include "hfgrid/planner/streamline.h"
 
@@ -82,13 +83,14 @@ class Planner {
   const PlannerParams& params() const { return params_; }
 
  private:
-  void label_components();
+  /// Labels the free components of grid_ and marks those holding a goal (paper §3.2: "no path"
+  /// is decided combinatorially).
+  void update_components();
 
   PlannerParams params_;
   Grid base_, grid_;
-  std::vector<Index> component_;      // per cell, -1 for blocked cells
+  ComponentLabels components_;        // the free components of grid_
   std::vector<char> component_goal_;  // per component: holds a goal
-  std::vector<Index> component_size_;
   PlanningField field_;
   PlanningFieldStats stats_;
 };

@@ -54,7 +54,7 @@ class PlanningField {
   /// otherwise they are held at u = 0 (phi = 1).
   static PlanningField from_values(const Grid& grid, std::vector<Wide> u, bool neumann_walls);
   /// A mixed field (eq. 9) from two fields given per cell, e.g. read from the chip after a
-  /// Dirichlet and a Neumann settle (chip_field_source.h): the same components compute() builds.
+  /// Dirichlet and a Neumann settle (chip/field_source.h): the same components compute() builds.
   static PlanningField from_components(const Grid& grid, std::vector<Wide> u_dirichlet,
                                        std::vector<Wide> u_neumann, double k);
   /// The same components with another mixing weight (Mixed fields only; others return a copy).

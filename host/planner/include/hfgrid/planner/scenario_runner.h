@@ -18,7 +18,7 @@ struct ScenarioResult {
   std::string reason;
   Index escapes = 0;
   double length_cells = 0.0;
-  Streamline path;           ///< kept only when asked for
+  Streamline path;              ///< kept only when asked for
   Index blocked_crossings = 0;  ///< segments crossing a blocked cell (check_crossings; 0 until checked)
 };
 

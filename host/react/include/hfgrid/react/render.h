@@ -1,4 +1,4 @@
-// Pictures of reactive-planning episodes (react_sim.h): one frame shows the model's field
+// Pictures of reactive-planning episodes (react/simulation.h): one frame shows the model's field
 // log10(u), u = 1 - phi (viridis), the obstacles the model knew from the start (black), the ones
 // sensed on contact (blue), the true obstacles still unknown to the model (orange), the goal (red)
 // and the effector's trail (magenta); a strip puts frames side by side.

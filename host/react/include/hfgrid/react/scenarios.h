@@ -44,9 +44,7 @@ struct ReactFamilyResult {
   double wall_s = 0.0;  ///< sum of the episodes' wall times
   /// Every episode reached its goal and none entered a true obstacle (every family scenario is
   /// reachable in its true world: react_random_scenario checks it by BFS).
-  bool ok() const {
-    return reached == static_cast<long>(episodes.size()) && entered_obstacle == 0;
-  }
+  bool ok() const { return reached == static_cast<long>(episodes.size()) && entered_obstacle == 0; }
 };
 
 /// Runs the seeded random family: seeds first .. first + count - 1 on `size` x `size` grids, each

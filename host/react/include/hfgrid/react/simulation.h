@@ -1,6 +1,6 @@
 // Reactive planning (Connolly & Grupen 1993, §4): an effector in a grid C-space (2-D, 3-D, or the
 // 2-link arm's C-space with periodic axes) moving in a true world that holds obstacles its model
-// does not know, driven by the controller of eq. (10) (react_admittance.h) while the model's
+// does not know, driven by the controller of eq. (10) (react/admittance.h) while the model's
 // harmonic field is corrected and relaxed concurrently (§4.3, Fig. 9).
 //
 // World and contact: the effector is a point p in continuous cell coordinates (cell centres at
@@ -52,7 +52,7 @@ struct ReactParams;
 
 /// The field the controller follows. The default (ReactParams::field empty) is the model's
 /// relaxing double field described above; `hfgrid react --backend chip` plugs in the emulated
-/// chip's read-out field (react_chip.h). The simulator calls, per control step: relax() once,
+/// chip's read-out field (chip/react_field.h). The simulator calls, per control step: relax() once,
 /// then direction() and possibly cell_values(); remodel() after cells were sensed.
 class ReactField {
  public:

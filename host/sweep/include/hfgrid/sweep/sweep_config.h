@@ -3,8 +3,10 @@
 //
 // The whole configuration is validated before anything runs: unknown keys (named with their JSON
 // path), wrong types, empty lists, impossible sizes (N < 3 or N > kMaxN, a maze corridor too wide
-// for N, a map without a free cell for the goal), unreadable street maps and emulator parameters
-// that emulator::validate() rejects are InputErrors naming the config file and the JSON path.
+// for N, a map without a free cell for the goal), unreadable street maps, emulator parameters
+// that emulator::validate() rejects, numbers outside the range of a double and plot text (titles,
+// street map names) that is not printable on one line are InputErrors naming the config file and
+// the JSON path.
 #pragma once
 
 #include <cstdint>
@@ -104,9 +106,8 @@ SweepConfig parse_sweep_config(const std::string& text, const std::string& path,
 
 /// The run's parameters and the settings as one canonical text ("n=64;bc=dirichlet;...").
 std::string canonical_text(const RunSpec& run, const SweepSettings& settings, bool with_n = true);
-/// 64-bit FNV-1a hash (Fowler, Noll, Vo; IETF draft-eastlake-fnv) as 16 hex digits.
+/// The 64-bit FNV-1a hash of `text` (hfgrid::fnv1a64, core/hash.h) as 16 hex digits.
 std::string hash_hex(const std::string& text);
-std::uint64_t fnv1a64(const std::string& bytes);
 /// The run key: hash_hex(canonical_text(run, settings)).
 std::string run_key(const RunSpec& run, const SweepSettings& settings);
 /// The key of the run's series over N: hash_hex(canonical_text(run, settings, false)).
@@ -126,7 +127,8 @@ emulator::EmulatorParams emulator_params(const RunSpec& run, const SweepSettings
 /// Street maps are scaled by area-weighted majority: target cell (x, y) covers the source box
 /// [x W/n, (x+1) W/n) x [y H/n, (y+1) H/n); it is blocked when blocked source area >= half the box.
 Grid build_map(const MapSpec& map, Index n);
-/// Scales a 2-D grid of Free/blocked cells to n x n by the rule of build_map.
+/// Scales a 2-D grid of Free/blocked cells to n x n by the rule of build_map: core's
+/// resample_majority(source, n, n) (core/grid_algorithms.h).
 Grid scale_map(const Grid& source, Index n);
 /// The goal cell for `placement` on `map` (-1 for None). Throws InputError when there is no free cell.
 Index choose_goal(const Grid& map, GoalPlacement placement);

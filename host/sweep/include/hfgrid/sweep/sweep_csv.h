@@ -1,10 +1,14 @@
-// The sweep's CSV: one row per run, written and flushed (one write(2) of the whole line) as the
-// run finishes, so a killed sweep loses at most the line being written; resumable.
+// The sweep's CSV: one row per run, written (one write(2) of the whole line) as the run
+// finishes, so a killed sweep loses at most the line being written; synced to the disk (fsync)
+// when the driver asks (at the end of every run group) and when closed; resumable.
 //
-// Resume: opening an existing file checks its header, truncates a partially written last line
-// (no trailing newline: the process died mid-write), and returns the run keys (column run_key)
-// already present; the driver skips those runs. A CSV of the version before the `adc` column is
-// migrated (the column inserted as "ideal"; its run keys are unchanged). Columns: docs/sweeps.md.
+// Opening takes the file's lock first (flock, exclusive: one sweep per CSV). Resume: an existing
+// file is checked whole (its header, every complete row, the partial last line) before anything
+// in it changes, so a file that is not a CSV of this sweep is refused and left byte for byte as
+// it was; then a partially written last line (no trailing newline: the process died mid-write)
+// is cut, and the run keys (column run_key) already present are returned; the driver skips those
+// runs. A CSV of the version before the `adc` column is migrated (the column inserted as
+// "ideal"; its run keys are unchanged). Columns and limits: docs/sweeps.md.
 #pragma once
 
 #include <mutex>
@@ -38,9 +42,10 @@ CsvTable read_csv(const std::string& path);
 
 class CsvSink {
  public:
-  /// Opens (creating, or resuming) `path`. `truncated_bytes` receives the bytes of a partial last
-  /// line that were cut. Throws InputError when the header differs from csv_columns() or a
-  /// complete line has the wrong number of fields.
+  /// Locks and opens (creating, or resuming) `path`. `truncated_bytes` receives the bytes of a
+  /// partial last line that were cut. Throws InputError, the file untouched, when another sweep
+  /// holds its lock, the header differs from csv_columns() (and from the legacy one), a complete
+  /// line has the wrong number of fields, or the partial last line cannot be the start of a row.
   explicit CsvSink(const std::string& path, std::size_t* truncated_bytes = nullptr);
   ~CsvSink();
   CsvSink(const CsvSink&) = delete;
@@ -55,6 +60,8 @@ class CsvSink {
   bool has(const std::string& key);
   /// Appends one row with a single write(2); thread-safe.
   void append(const std::vector<std::string>& fields);
+  /// Syncs the rows written so far to the disk (fsync); thread-safe. Throws Error when it fails.
+  void sync();
 
  private:
   std::string path_;

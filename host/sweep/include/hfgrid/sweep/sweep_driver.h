@@ -32,7 +32,8 @@ struct DriverSummary {
   double wall_s = 0.0;
 };
 
-/// Runs the sweep. Throws InputError for an unusable --out (see CsvSink).
+/// Runs the sweep. Throws InputError for an unusable --out, before anything runs: the config
+/// file itself, a CSV another sweep holds, a file that is not a CSV of this sweep (see CsvSink).
 DriverSummary run_sweep(const SweepConfig& config, const DriverOptions& options);
 
 /// "1h02m", "3m05s", "42s".

@@ -1,6 +1,8 @@
 // Plots and growth exponents from a sweep CSV. The CSV is the only input; the plots are PNGs
 // drawn by gnuplot (Debian's gnuplot-nox) from data files and scripts this code writes beside
-// them, so a user can edit a script and re-run `gnuplot sweep_settling.gp`.
+// them, so a user can edit a script and re-run `gnuplot sweep_settling.gp`. gnuplot is started
+// without a shell, and every text in a script or data file (titles, series names from the CSV's
+// fields) is one line and quoted for gnuplot, so no text can become a command.
 #pragma once
 
 #include <string>

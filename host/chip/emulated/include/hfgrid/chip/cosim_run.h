@@ -23,9 +23,10 @@ struct CosimSettle {
   std::uint64_t settle_cycles = 0;  ///< what the driver settled for
   SettleBound bound;                ///< the driver's bound for this array image
   double settle_s = 0.0;            ///< last configuration change -> interrupt, seconds
-  double emulator_half_lsb_s = 0.0;  ///< last change -> the emulator alone within 1/2 LSB, seconds (NaN: never)
-  double max_lsb_error = 0.0;        ///< max |code + 1/2 - 2^bits phi_ref| over reachable free cells, LSB
-  double max_code_error = 0.0;       ///< max |code - floor(2^bits phi_ref)|, codes
+  double emulator_half_lsb_s =
+      0.0;                      ///< last change -> the emulator alone within 1/2 LSB, seconds (NaN: never)
+  double max_lsb_error = 0.0;   ///< max |code + 1/2 - 2^bits phi_ref| over reachable free cells, LSB
+  double max_code_error = 0.0;  ///< max |code - floor(2^bits phi_ref)|, codes
 };
 
 struct CosimReport {
@@ -36,9 +37,10 @@ struct CosimReport {
   std::uint64_t settle_cycles = 0;  ///< sum over the settles
   double max_lsb_error = 0.0;
   double max_code_error = 0.0;
-  double mixed_lsb_error = 0.0;     ///< mixed: k phi_D + (1 - k) phi_N of the codes vs the reference (NaN otherwise)
+  double mixed_lsb_error =
+      0.0;  ///< mixed: k phi_D + (1 - k) phi_N of the codes vs the reference (NaN otherwise)
   double settle_vs_emulator_ratio = 0.0;  ///< worst settle_s / emulator_half_lsb_s (NaN: none measured)
-  std::uint64_t transfers = 0;      ///< APB transfers
+  std::uint64_t transfers = 0;            ///< APB transfers
 };
 
 /// Programs each obstacle kind's array image, settles it (the session's --settle-cycles, or the

@@ -24,12 +24,12 @@ namespace hfgrid {
 /// How the emulated chip is built and driven. Each field has the CLI option of the same name
 /// (`--array`, `--adc-bits`, ...); errors name those options.
 struct EmulatedChipOptions {
-  unsigned array = 64;              ///< array size N (N x N cells): 16 or 64
-  unsigned adc_bits = 12;           ///< 8, 10 or 12
-  std::string mode = "time";        ///< analog core stepping: time | cycle
-  double clock_hz = 100e6;          ///< PCLK, hertz
-  std::string model = "linear";     ///< channel model: linear | mosfet
-  std::string process = "2um";      ///< process preset: 2um | 65nm
+  unsigned array = 64;           ///< array size N (N x N cells): 16 or 64
+  unsigned adc_bits = 12;        ///< 8, 10 or 12
+  std::string mode = "time";     ///< analog core stepping: time | cycle
+  double clock_hz = 100e6;       ///< PCLK, hertz
+  std::string model = "linear";  ///< channel model: linear | mosfet
+  std::string process = "2um";   ///< process preset: 2um | 65nm
   std::optional<std::uint64_t> mismatch_seed;
   bool ideal_clamps = false;
   unsigned gate_code = 255;         ///< GATE_DAC code the driver programs (255: the preset's R_on)

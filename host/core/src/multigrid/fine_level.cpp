@@ -1,0 +1,185 @@
+// The fine level of the core's multigrid: the stencil read off the assembled matrix (single
+// precision, and double where single precision would round it), the clamp term, and the two-byte
+// form of a unit-weight Laplacian.
+#include "hierarchy.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "hfgrid/core/error.h"
+
+namespace hfgrid::multigrid {
+
+void Hierarchy::build_fine(const LaplaceSystem& sys) {
+  const GridShape& shape = sys.shape;
+  const Index cells = shape.size();
+
+  // Axes of extent 1 carry no links (their ring is in the clamp term); dropping them keeps the
+  // linear cell index and gives long lines along axis 0.
+  int n = 0;
+  std::array<Index, kMaxDims> e{};
+  std::array<bool, kMaxDims> per{};
+  for (int a = 0; a < shape.dims(); ++a)
+    if (shape.extent(a) > 1) {
+      e[uz(n)] = shape.extent(a);
+      per[uz(n)] = shape.periodic(a);
+      ++n;
+    }
+  if (n == 0) {
+    n = 1;
+    e[0] = 1;
+  }
+  if (levels_.empty()) levels_.emplace_back();
+  nlevels_ = 1;
+  Level& lv0 = levels_[0];
+  lv0.unit = false;
+  lv0.krylov = false;
+  lv0.init(n, e, per, SeamOrder::SeamLines);
+  lv0.d.resize(uz(cells));
+  lv0.w.resize(uz(n));
+  std::array<float*, kMaxDims> wf{};
+  for (int a = 0; a < n; ++a) {
+    lv0.w[uz(a)].resize(uz(cells));
+    wf[uz(a)] = lv0.w[uz(a)].data();
+  }
+  const int bad = fill_fine<float>(sys, lv0, lv0.d.data(), wf);
+  if (bad & 1) throw InputError("multigrid: the system matrix links cells that are not grid neighbours");
+  if (bad & 2) throw InputError("multigrid: the system matrix has a positive off-diagonal entry");
+  fine_exact_ = (bad & 4) == 0;
+  fine_double_ = {};
+  if (!fine_exact_) {  // the outer CG needs the exact operator
+    fine_double_.d.resize(uz(cells));
+    fine_double_.w.assign(uz(n), std::vector<double>(uz(cells)));
+    std::array<double*, kMaxDims> wd{};
+    for (int a = 0; a < n; ++a) wd[uz(a)] = fine_double_.w[uz(a)].data();
+    fill_fine<double>(sys, lv0, fine_double_.d.data(), wd);
+  }
+  fine_clamp(sys);
+  make_unit(lv0);
+  finish_level(lv0);
+}
+
+// Reads the stencil of the fine level off the matrix: column j of the symmetric matrix is row j,
+// its off-diagonals are the links of unknown j. Returns 0, or 1 for a link to a non-neighbour,
+// 2 for a positive off-diagonal, 4 when T = float rounds a value.
+template <class T>
+int Hierarchy::fill_fine(const LaplaceSystem& sys, Level& lv, T* d, const std::array<T*, kMaxDims>& w) {
+  const int n = lv.n;
+  const int* outer = sys.a.outerIndexPtr();
+  const int* inner = sys.a.innerIndexPtr();
+  const double* val = sys.a.valuePtr();
+  const bool compressed = sys.a.isCompressed();
+  const int* nnz = sys.a.innerNonZeroPtr();
+  int bad = 0;
+  for_range(lv.lines, threads_, par(lv), [&](Index L) {
+    const Index base = L * lv.e0;
+    std::array<Index, kMaxDims> xc{};
+    for (int a = 1; a < n; ++a) xc[uz(a)] = lv.line_coord(L, a);
+    int line_bad = 0;
+    for (Index i = 0; i < lv.e0; ++i) {
+      const Index c = base + i;
+      d[c] = T(0);
+      for (int a = 0; a < n; ++a) w[uz(a)][c] = T(0);
+      const Index j = sys.unknown_of_cell[uz(c)];
+      if (j < 0) continue;
+      xc[0] = i;
+      double diag = 0.0;
+      const int pend = compressed ? outer[j + 1] : outer[j] + nnz[j];
+      for (int q = outer[j]; q < pend; ++q) {
+        const Index r = inner[q];
+        const double v = val[q];
+        if (r == j) {
+          diag += v;
+          continue;
+        }
+        if (v == 0.0) continue;
+        const LinkOf link = link_of(lv, xc, sys.cell_of_unknown[uz(r)] - c);
+        if (link.axis < 0) {
+          line_bad |= 1;
+        } else if (link.plus) {  // a -1 link is stored at the neighbour, as its +1 link
+          if (v > 0.0) line_bad |= 2;
+          const double wv = -v / (link.twice ? 2.0 : 1.0);  // extent-2 periodic: two links
+          T& wc = w[uz(link.axis)][c];
+          wc = static_cast<T>(wv);
+          if (static_cast<double>(wc) != wv) line_bad |= 4;
+        }
+      }
+      d[c] = static_cast<T>(diag);
+      if (static_cast<double>(d[c]) != diag) line_bad |= 4;
+    }
+    if (line_bad) {
+#pragma omp atomic update
+      bad |= line_bad;
+    }
+  });
+  return bad;
+}
+
+// Clamp term: the diagonal minus the incident links (ring, clamped and goal neighbours).
+void Hierarchy::fine_clamp(const LaplaceSystem& sys) {
+  const Level& lv0 = levels_[0];
+  std::vector<double>& clamp = clamp_;
+  clamp.assign(uz(lv0.cells), 0.0);
+  int bad = 0;
+  for_range(lv0.lines, threads_, par(lv0), [&](Index L) {
+    const Index base = L * lv0.e0;
+    auto wt = [&](int a, Index c) {
+      return fine_exact_ ? double(lv0.w[uz(a)][uz(c)]) : fine_double_.w[uz(a)][uz(c)];
+    };
+    int line_bad = 0;
+    for (Index i = 0; i < lv0.e0; ++i) {
+      const Index c = base + i;
+      if (sys.unknown_of_cell[uz(c)] < 0) continue;
+      const double dc = fine_exact_ ? double(lv0.d[uz(c)]) : fine_double_.d[uz(c)];
+      const double cl = dc - incident_links(lv0, L, i, wt);
+      if (!(cl >= -1e-12 * dc) || !(dc > 0.0)) line_bad = 1;
+      clamp[uz(c)] = std::max(cl, 0.0);
+    }
+    if (line_bad) {
+#pragma omp atomic write
+      bad = 1;
+    }
+  });
+  if (bad) throw InputError("multigrid: the system matrix is not a diagonally dominant grid Laplacian");
+}
+
+// Switches the level to the two-byte form when every link weight is 0 or 1 and every diagonal an
+// integer below 256 (always so for assemble_laplace: a link is one face, a diagonal a count).
+void Hierarchy::make_unit(Level& lv) {
+  const Index cells = lv.cells;
+  int ok = 1;
+  for_range(lv.lines, threads_, par(lv), [&](Index L) {
+    const Index base = L * lv.e0;
+    bool line_ok = true;
+    for (Index c = base; c < base + lv.e0; ++c) {
+      const float dc = lv.d[uz(c)];
+      line_ok = line_ok && dc >= 0.0f && dc < 256.0f && dc == std::floor(dc);
+      for (int a = 0; a < lv.n; ++a) {
+        const float wc = lv.w[uz(a)][uz(c)];
+        line_ok = line_ok && (wc == 0.0f || wc == 1.0f);
+      }
+    }
+    if (!line_ok) {
+#pragma omp atomic write
+      ok = 0;
+    }
+  });
+  if (!ok) return;
+  lv.mask.resize(uz(cells));
+  lv.deg.resize(uz(cells));
+  for_range(lv.lines, threads_, par(lv), [&](Index L) {
+    const Index base = L * lv.e0;
+    for (Index c = base; c < base + lv.e0; ++c) {
+      unsigned m = 0;
+      for (int a = 0; a < lv.n; ++a) m |= (lv.w[uz(a)][uz(c)] == 1.0f ? 1u : 0u) << a;
+      lv.mask[uz(c)] = static_cast<std::uint8_t>(m);
+      lv.deg[uz(c)] = static_cast<std::uint8_t>(lv.d[uz(c)]);
+    }
+  });
+  lv.inv_table.assign(256, 0.0f);
+  for (int k = 1; k < 256; ++k) lv.inv_table[uz(k)] = static_cast<float>(1.0 / k);
+  lv.unit = true;  // d and w keep their storage for the next solve
+}
+
+}  // namespace hfgrid::multigrid

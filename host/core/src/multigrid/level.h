@@ -1,0 +1,124 @@
+// One level of the core's multigrid hierarchy and the views of its stencil (private to
+// hfgrid::core). The line structure and the kernels it shares with the emulator's W-cycle are in
+// hfgrid/core/multigrid_parts.h.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "buffer.h"
+#include "hfgrid/core/multigrid_parts.h"
+
+namespace hfgrid::multigrid {
+
+/// A level: its lines (multigrid_parts.h) and its stencil.
+struct Level : LevelLines {
+  // The stencil in single precision: (A x)_i = d_i x_i - sum over links w x_neighbour.
+  Buffer<float> d, dinv;
+  std::vector<Buffer<float>> w;  ///< w[a][i]: weight of the link from i to its +1 neighbour along a
+
+  /// Unit-weight form of the same stencil (fine level of an assembled system; d, dinv, w empty).
+  bool unit = false;
+  Buffer<std::uint8_t> mask, deg;
+  std::vector<float> inv_table;
+
+  Buffer<float> x, b, v, rt, c2, wv;  // work vectors (not zero-filled)
+  bool krylov = false;                ///< solved by the K-cycle (two Krylov steps) from the finer level
+  Index active = 0;
+
+  float link_at(int a, Index i) const { return unit ? float((mask[uz(i)] >> a) & 1u) : w[uz(a)][uz(i)]; }
+  float diag_at(Index i) const { return unit ? float(deg[uz(i)]) : d[uz(i)]; }
+};
+
+/// The fine stencil in double precision (kept only when single precision would round it).
+struct DoubleStencil {
+  std::vector<double> d;
+  std::vector<std::vector<double>> w;
+};
+
+// ---- stencil views (the convention: multigrid_parts.h) ----
+// WeightStencil (single-precision weights: every coarse level, the fine level of a weighted
+// system) is in multigrid_parts.h.
+
+/// Unit weights, the assembled grid Laplacian: bit a of mask[i] is the link i -> +1 along a and
+/// deg[i] the (integer) diagonal. Two bytes a cell instead of 4 (n + 2): the fine level is
+/// bandwidth-bound.
+struct MaskStencil {
+  const std::uint8_t* mask;
+  const std::uint8_t* deg;
+  const float* inv_table;  // 1 / deg
+  float link(int a, Index i) const { return static_cast<float>((mask[i] >> a) & 1u); }
+  float diag(Index i) const { return static_cast<float>(deg[i]); }
+  float inv(Index i) const { return inv_table[deg[i]]; }
+};
+
+/// Double-precision weights: the outer operator of a system that single precision would round.
+struct DoubleView {
+  const double* d;
+  std::array<const double*, kMaxDims> w;
+  double link(int a, Index i) const { return w[uz(a)][i]; }
+  double diag(Index i) const { return d[i]; }
+};
+
+inline WeightStencil weights_of(const Level& lv) {
+  WeightStencil st{lv.d.data(), lv.dinv.data(), {}};
+  for (int a = 0; a < lv.n; ++a) st.w[uz(a)] = lv.w[uz(a)].data();
+  return st;
+}
+
+inline MaskStencil mask_of(const Level& lv) { return {lv.mask.data(), lv.deg.data(), lv.inv_table.data()}; }
+
+/// Calls f with the level's stencil view (unit masks or weights).
+template <class F>
+decltype(auto) with_stencil(const Level& lv, F&& f) {
+  if (lv.unit) return f(mask_of(lv));
+  return f(weights_of(lv));
+}
+
+/// y = A x on the line L; returns the line's sum of x * y (for p^T A p).
+template <class T, class St>
+inline double apply_line(const LevelLines& lv, const St& st, Index L, const T* x, T* y) {
+  const Index e0 = lv.e0, base = L * e0;
+  T* tmp = scratch<T>(e0);
+  offaxis_sum<T>(lv, st, L, x, tmp);
+  add_axis0<T>(st, e0, base, x + base, tmp);
+  double dot = 0.0;
+  for (Index i = 0; i < e0; ++i) {
+    const T yi = T(st.diag(base + i)) * x[base + i] - tmp[i];
+    y[base + i] = yi;
+    dot += double(yi) * double(x[base + i]);
+  }
+  return dot;
+}
+
+// ---- parallel reductions (for_range: hfgrid/core/parallel_for.h) ----
+
+/// Sums K values over k in [0, count): f(k, acc) adds to acc[0..K).
+template <int K, class F>
+std::array<double, K> sum_range(Index count, int threads, bool parallel, F&& f) {
+  double acc[K] = {};
+  if (parallel && threads > 1) {
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : acc[:K])
+    for (Index k = 0; k < count; ++k) f(k, acc);
+  } else {
+    for (Index k = 0; k < count; ++k) f(k, acc);
+  }
+  std::array<double, K> out{};
+  for (int k = 0; k < K; ++k) out[uz(k)] = acc[k];
+  return out;
+}
+
+/// Sums K values over blocks of [0, count): f(k0, k1) returns the block's sums. The block loop
+/// keeps its accumulators in registers (a store through a double* would alias the vectors).
+template <int K, class F>
+std::array<double, K> sum_blocks(Index count, int threads, bool parallel, F&& f) {
+  constexpr Index kBlock = 4096;
+  const Index blocks = (count + kBlock - 1) / kBlock;
+  return sum_range<K>(blocks, threads, parallel, [&](Index blk, double* acc) {
+    const std::array<double, K> part = f(blk * kBlock, std::min(count, (blk + 1) * kBlock));
+    for (int k = 0; k < K; ++k) acc[k] += part[uz(k)];
+  });
+}
+
+}  // namespace hfgrid::multigrid
