@@ -1,4 +1,5 @@
-// hfgrid map: generate a map for users and tests, or edit a copy of one (clear or block boxes).
+// hfgrid map: generate a map for users and tests, or edit a copy of one (clear or block boxes;
+// parse_grid_box and fill_grid_box of hfgrid/core/map_generator.h).
 #include <string>
 #include <vector>
 
@@ -22,64 +23,6 @@ struct MapGenOptions {
   std::string out;
   bool json = false;
 };
-
-// A box "LO:HI,LO:HI[,...]" of cell indices, inclusive, one range per axis of `shape`.
-struct Box {
-  std::vector<Index> lo, hi;
-};
-
-Box parse_box(const std::string& text, const GridShape& shape, const std::string& what) {
-  Box b;
-  std::size_t pos = 0;
-  while (pos <= text.size()) {
-    const std::size_t comma = std::min(text.find(',', pos), text.size());
-    const std::string item = text.substr(pos, comma - pos);
-    const std::size_t colon = item.find(':');
-    const auto axis = static_cast<int>(b.lo.size());
-    if (colon == std::string::npos)
-      throw InputError(what + " '" + text + "': axis " + std::to_string(axis) + " needs LO:HI, got '" + item +
-                       "'");
-    Index lo = 0, hi = 0;
-    try {
-      std::size_t used_lo = 0, used_hi = 0;
-      lo = std::stoll(item.substr(0, colon), &used_lo);
-      hi = std::stoll(item.substr(colon + 1), &used_hi);
-      if (used_lo != colon || used_hi != item.size() - colon - 1) throw std::invalid_argument("trailing");
-    } catch (const std::logic_error&) {
-      throw InputError(what + " '" + text + "': axis " + std::to_string(axis) + " is not LO:HI in integers");
-    }
-    if (axis >= shape.dims())
-      throw InputError(what + " '" + text + "': more ranges than the map's " + std::to_string(shape.dims()) +
-                       " axes");
-    if (lo > hi || lo < 0 || hi >= shape.extent(axis))
-      throw InputError(what + " '" + text + "': axis " + std::to_string(axis) + " range " + item +
-                       " is empty or outside 0.." + std::to_string(shape.extent(axis) - 1));
-    b.lo.push_back(lo);
-    b.hi.push_back(hi);
-    pos = comma + 1;
-  }
-  if (static_cast<int>(b.lo.size()) != shape.dims())
-    throw InputError(what + " '" + text + "': " + std::to_string(b.lo.size()) + " ranges for a map with " +
-                     std::to_string(shape.dims()) + " axes");
-  return b;
-}
-
-// Sets every cell of the box that is not a goal or source to `kind`; returns the cells changed.
-Index fill_box(Grid& g, const Box& b, CellKind kind) {
-  Index changed = 0;
-  for (Index c = 0; c < g.size(); ++c) {
-    const Coord q = g.shape().coord(c);
-    bool inside = true;
-    for (int a = 0; a < g.dims() && inside; ++a)
-      inside = q[static_cast<std::size_t>(a)] >= b.lo[static_cast<std::size_t>(a)] &&
-               q[static_cast<std::size_t>(a)] <= b.hi[static_cast<std::size_t>(a)];
-    if (!inside || g[c] == kind || g[c] == CellKind::Goal || g[c] == CellKind::Source) continue;
-    if (kind == CellKind::Free ? !is_blocked(g[c]) : is_blocked(g[c])) continue;
-    g[c] = kind;
-    ++changed;
-  }
-  return changed;
-}
 
 int run_map(const MapGenOptions& o, const CLI::App& cmd) {
   const int modes = int(cmd.count("--random")) + int(cmd.count("--maze")) + int(cmd.count("--empty")) +
@@ -106,12 +49,12 @@ int run_map(const MapGenOptions& o, const CLI::App& cmd) {
       g = generate_empty(extents);
   }
   // parse every box before changing anything: a bad one leaves no half-edited output
-  std::vector<Box> clears, blocks;
-  for (const auto& t : o.clear_boxes) clears.push_back(parse_box(t, g.shape(), "--clear-box"));
-  for (const auto& t : o.block_boxes) blocks.push_back(parse_box(t, g.shape(), "--block-box"));
+  std::vector<GridBox> clears, blocks;
+  for (const auto& t : o.clear_boxes) clears.push_back(parse_grid_box(t, g.shape(), "--clear-box"));
+  for (const auto& t : o.block_boxes) blocks.push_back(parse_grid_box(t, g.shape(), "--block-box"));
   Index cleared = 0, blocked = 0;
-  for (const auto& b : clears) cleared += fill_box(g, b, CellKind::Free);
-  for (const auto& b : blocks) blocked += fill_box(g, b, CellKind::DirichletObstacle);
+  for (const auto& b : clears) cleared += fill_grid_box(g, b, CellKind::Free);
+  for (const auto& b : blocks) blocked += fill_grid_box(g, b, CellKind::DirichletObstacle);
   save_map(o.out, g);
   note("wrote " + o.out + " (" + g.shape().to_string() + ", " + std::to_string(g.count(CellKind::Free)) +
        " free cells" +

@@ -187,5 +187,33 @@ TEST(MapGenerator, MazeRejectsBadArguments) {
   expect_input_error([] { (void)generate_maze({10, 0}, 1); }, {"positive"});
 }
 
+TEST(MapEdit, BoxesChangeExactlyTheCellsInsideThem) {
+  Grid g = generate_random({9, 7, 3}, 0.4, 5);
+  g[0] = CellKind::Goal;
+  g[1] = CellKind::Source;
+  const Grid before = g;
+  const GridBox box = parse_grid_box("0:4,2:6,1:2", g.shape(), "--clear-box");
+  const Index cleared = fill_grid_box(g, box, CellKind::Free);
+  Index expect = 0;
+  for (Index c = 0; c < g.size(); ++c) {
+    const Coord q = g.shape().coord(c);
+    const bool inside = q[0] <= 4 && q[1] >= 2 && q[1] <= 6 && q[2] >= 1 && q[2] <= 2;
+    const bool changes = inside && is_blocked(before[c]) && before[c] != CellKind::Source;
+    expect += changes;
+    EXPECT_EQ(g[c], changes ? CellKind::Free : before[c]) << format_coord(q);
+  }
+  EXPECT_EQ(cleared, expect);
+  const Index blocked =
+      fill_grid_box(g, parse_grid_box("0:8,0:0,0:0", g.shape(), "--block-box"), CellKind::DirichletObstacle);
+  for (Index x = 1; x < 9; ++x) EXPECT_TRUE(is_blocked(g.at(Coord{x, 0, 0})));
+  EXPECT_EQ(g.at(Coord{0, 0, 0}), CellKind::Goal);  // goals stay
+  EXPECT_GT(blocked, 0);
+  expect_input_error([&] { (void)parse_grid_box("0:4,2:6", g.shape(), "--clear-box"); },
+                     {"--clear-box", "2 ranges"});
+  expect_input_error([&] { (void)parse_grid_box("0:9,0:1,0:1", g.shape(), "--clear-box"); },
+                     {"outside 0..8"});
+  expect_input_error([&] { (void)parse_grid_box("a:b,0:1,0:1", g.shape(), "--clear-box"); }, {"integers"});
+}
+
 }  // namespace
 }  // namespace hfgrid

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 #include "hfgrid/core/error.h"
 
@@ -161,6 +163,59 @@ Grid generate_maze(const std::vector<Index>& extents, Index corridor_width, std:
     }
   }
   return grid;
+}
+
+GridBox parse_grid_box(const std::string& text, const GridShape& shape, const std::string& what) {
+  GridBox b;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', pos), text.size());
+    const std::string item = text.substr(pos, comma - pos);
+    const std::size_t colon = item.find(':');
+    const auto axis = static_cast<int>(b.lo.size());
+    if (colon == std::string::npos)
+      throw InputError(what + " '" + text + "': axis " + std::to_string(axis) + " needs LO:HI, got '" + item +
+                       "'");
+    Index lo = 0, hi = 0;
+    try {
+      std::size_t used_lo = 0, used_hi = 0;
+      lo = std::stoll(item.substr(0, colon), &used_lo);
+      hi = std::stoll(item.substr(colon + 1), &used_hi);
+      if (used_lo != colon || used_hi != item.size() - colon - 1) throw std::invalid_argument("trailing");
+    } catch (const std::logic_error&) {
+      throw InputError(what + " '" + text + "': axis " + std::to_string(axis) + " is not LO:HI in integers");
+    }
+    if (axis >= shape.dims())
+      throw InputError(what + " '" + text + "': more ranges than the map's " + std::to_string(shape.dims()) +
+                       " axes");
+    if (lo > hi || lo < 0 || hi >= shape.extent(axis))
+      throw InputError(what + " '" + text + "': axis " + std::to_string(axis) + " range " + item +
+                       " is empty or outside 0.." + std::to_string(shape.extent(axis) - 1));
+    b.lo.push_back(lo);
+    b.hi.push_back(hi);
+    pos = comma + 1;
+  }
+  if (static_cast<int>(b.lo.size()) != shape.dims())
+    throw InputError(what + " '" + text + "': " + std::to_string(b.lo.size()) + " ranges for a map with " +
+                     std::to_string(shape.dims()) + " axes");
+  return b;
+}
+
+// Sets every cell of the box that is not a goal or source to `kind`; returns the cells changed.
+Index fill_grid_box(Grid& g, const GridBox& b, CellKind kind) {
+  Index changed = 0;
+  for (Index c = 0; c < g.size(); ++c) {
+    const Coord q = g.shape().coord(c);
+    bool inside = true;
+    for (int a = 0; a < g.dims() && inside; ++a)
+      inside = q[static_cast<std::size_t>(a)] >= b.lo[static_cast<std::size_t>(a)] &&
+               q[static_cast<std::size_t>(a)] <= b.hi[static_cast<std::size_t>(a)];
+    if (!inside || g[c] == kind || g[c] == CellKind::Goal || g[c] == CellKind::Source) continue;
+    if (kind == CellKind::Free ? !is_blocked(g[c]) : is_blocked(g[c])) continue;
+    g[c] = kind;
+    ++changed;
+  }
+  return changed;
 }
 
 }  // namespace hfgrid

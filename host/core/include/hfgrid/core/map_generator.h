@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "hfgrid/core/grid.h"
@@ -40,5 +41,17 @@ enum class MazeStyle {
 /// Throws InputError when corridor_width < 1 or the extents hold fewer than two rooms.
 Grid generate_maze(const std::vector<Index>& extents, Index corridor_width, std::uint64_t seed = 0,
                    MazeStyle style = MazeStyle::Serpentine);
+
+/// A box of cells, inclusive corners, one range per axis (`hfgrid map --clear-box/--block-box`).
+struct GridBox {
+  std::vector<Index> lo, hi;
+};
+/// Parses "LO:HI,LO:HI[,...]" (cell indices, inclusive, one range per axis of `shape`).
+/// InputError naming `what` and the text for a malformed range, an empty one, one outside the
+/// map, or the wrong number of ranges.
+GridBox parse_grid_box(const std::string& text, const GridShape& shape, const std::string& what);
+/// Sets every cell of the box that is not a goal or source to `kind` (Free clears obstacles, an
+/// obstacle kind blocks free cells); returns the number of cells changed.
+Index fill_grid_box(Grid& grid, const GridBox& box, CellKind kind);
 
 }  // namespace hfgrid
