@@ -1,5 +1,6 @@
 // hfgrid solve: the harmonic field of a map by one of the digital solvers.
 #include <cmath>
+#include <iostream>
 #include <limits>
 
 #include "cli_common.h"
@@ -159,11 +160,14 @@ int run_solve_mpi(const SolveOptions& o, const CLI::App& cmd) {
       print_json(j);
     }
     return rep ? kOk : kFailed;
-  } catch (const InputError&) {
-    if (root) throw;  // every rank holds the same agreed error; rank 0 reports it
+  } catch (const InputError& e) {
+    // Every rank holds the same agreed error; rank 0 reports it here, before MpiSession's
+    // MPI_Finalize (a fence across the ranks): mpirun aborts the whole job as soon as any rank
+    // exits non-zero, so a message printed after the fence could be cut off with rank 0.
+    if (root) std::cerr << "hfgrid: error: " << e.what() << std::endl;
     return kBadInput;
-  } catch (const std::exception&) {
-    if (root) throw;
+  } catch (const std::exception& e) {
+    if (root) std::cerr << "hfgrid: failed: " << e.what() << std::endl;
     return kFailed;
   }
 }
