@@ -14,6 +14,11 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(HFGRID_BUILD_TESTS "Build the unit tests and testbenches" ON)
 option(HFGRID_BUILD_BENCHMARKS "Build the Google Benchmark cases" ON)
 option(HFGRID_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HFGRID_TSAN "Build with ThreadSanitizer (and OpenMP off: libgomp is not instrumented)" OFF)
+option(HFGRID_OPENMP "Parallelise the grid kernels with OpenMP" ON)
+if(HFGRID_TSAN)
+  set(HFGRID_OPENMP OFF)
+endif()
 
 include(HfgridWarnings)
 include(HfgridTargets)
@@ -23,12 +28,37 @@ if(HFGRID_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# HFGRID_FUZZ (clang only, `make fuzz`): the libFuzzer targets of testbench/fuzz, the code they
+# link instrumented for coverage and sanitized (docs/fuzzing.md).
+option(HFGRID_FUZZ "Build testbench/fuzz as libFuzzer targets (clang)" OFF)
+if(HFGRID_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(HFGRID_TSAN)
+  # ThreadSanitizer checks the threads hfgrid starts itself (the sweep's worker pool and CSV sink,
+  # the MPI-free thread code); docs/fuzzing.md "ThreadSanitizer" says what is covered.
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
 
 # ---- dependencies (all Debian packages, see scripts/debian-packages.txt) ----
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SuiteSparse REQUIRED COMPONENTS CHOLMOD KLU)
-find_package(OpenMP REQUIRED COMPONENTS CXX)
+# hfgrid::openmp: OpenMP for the grid kernels, or with HFGRID_OPENMP=OFF an empty stand-in under
+# which their `#pragma omp` loops compile as plain loops (OpenMP 5.2 §3.2: without OpenMP the
+# pragmas are ignored).
+add_library(hfgrid_openmp INTERFACE)
+add_library(hfgrid::openmp ALIAS hfgrid_openmp)
+if(HFGRID_OPENMP)
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+  target_link_libraries(hfgrid_openmp INTERFACE OpenMP::OpenMP_CXX)
+else()
+  target_compile_options(hfgrid_openmp INTERFACE -Wno-unknown-pragmas)
+endif()
+install(TARGETS hfgrid_openmp EXPORT hfgridTargets)
 find_package(PNG REQUIRED)
+find_package(yaml-cpp 0.7 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)

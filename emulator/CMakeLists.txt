@@ -14,7 +14,7 @@ hfgrid_add_library(emulator
   PUBLIC hfgrid::core
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::nvecopenmp_shared
           SUNDIALS::sunmatrixsparse_shared SUNDIALS::sunlinsolklu_shared SUNDIALS::sunlinsolspfgmr_shared
-          SUNDIALS::sunlinsolpcg_shared SuiteSparse::KLU OpenMP::OpenMP_CXX)
+          SUNDIALS::sunlinsolpcg_shared SuiteSparse::KLU hfgrid::openmp)
 # sunlinsol_klu.h includes <klu.h> from SuiteSparse's include directory.
 target_include_directories(hfgrid_emulator PRIVATE ${SuiteSparse_INCLUDE_DIR})
 add_subdirectory(cosim)

@@ -1,3 +1,5 @@
+# Helpers every test and benchmark may include: private temporary folders (private_temp.h).
+include_directories(${CMAKE_CURRENT_SOURCE_DIR}/support)
 if(HFGRID_BUILD_TESTS)
   include(GoogleTest)
   find_package(GTest REQUIRED)
@@ -8,6 +10,7 @@ if(HFGRID_BUILD_TESTS)
     add_subdirectory(rtl)
   endif()
   add_subdirectory(cosim)
+  add_subdirectory(fuzz)
 endif()
 if(HFGRID_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   find_package(benchmark REQUIRED)

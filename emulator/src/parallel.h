@@ -2,7 +2,6 @@
 // Jacobian-vector product, preconditioner and N_Vector operations).
 #pragma once
 
-#include <omp.h>
 #include <stdlib.h>
 
 #include "hfgrid/core/grid.h"
@@ -21,11 +20,11 @@ inline constexpr Index kParallelNodes = Index{1} << 18;
 /// thousands of parallel regions, each ending in a barrier that waits for a time slice of every
 /// thread: at 1024^2 and load 6-10 on 2 cores, two threads used more than 3x the CPU time of one.
 inline int auto_threads(Index nodes) {
-  const int max_threads = omp_get_max_threads();
-  if (max_threads <= 1 || nodes < kParallelNodes) return 1;
+  const int threads = max_threads();
+  if (threads <= 1 || nodes < kParallelNodes) return 1;
   double load[1] = {0.0};
-  if (getloadavg(load, 1) == 1 && load[0] > omp_get_num_procs() - 1.0) return 1;
-  return max_threads;
+  if (getloadavg(load, 1) == 1 && load[0] > num_procs() - 1.0) return 1;
+  return threads;
 }
 
 using ::hfgrid::for_range;  // hfgrid/core/parallel_for.h

@@ -5,6 +5,7 @@
 
 #include "cli_common.h"
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/input_limits.h"
 #include "hfgrid/core/map_generator.h"
 #include "hfgrid/core/map_io.h"
 
@@ -41,6 +42,7 @@ int run_map(const MapGenOptions& o, const CLI::App& cmd) {
     g = load_grid(mo);
   } else {
     const auto extents = parse_extents(o.size, "--size");
+    check_cell_limit("--size", 0, extents, default_input_limits());
     if (cmd.count("--random"))
       g = generate_random(extents, o.density, o.seed);
     else if (cmd.count("--maze"))

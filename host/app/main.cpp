@@ -3,6 +3,7 @@
 
 #include "cli_common.h"
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/input_limits.h"
 
 int main(int argc, char** argv) {
   using namespace hfgrid;
@@ -11,6 +12,17 @@ int main(int argc, char** argv) {
       "resistive-grid chip that computes it (Connolly & Grupen 1993; Tarassenko & Blake 1990)."};
   app.set_version_flag("--version", std::string("hfgrid ") + HFGRID_VERSION);
   app.require_subcommand(1);
+  // The input limits (docs/maps.md, "Bad input and limits"), before or after the subcommand.
+  app.fallthrough();
+  InputLimits limits;
+  app.add_option("--max-cells", limits.max_cells,
+                 "Largest grid, image or field any input may declare, in cells (default 2^28)")
+      ->check(CLI::Range(Index{1}, GridShape::kMaxCells))
+      ->capture_default_str();
+  app.add_option("--max-text-bytes", limits.max_text_bytes,
+                 "Largest config, .scen, YAML, JSON, starts or CSV file read, in bytes (default 2^28)")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40))
+      ->capture_default_str();
   std::function<int()> run;
   cli::add_solve_command(app, run);
   cli::add_map_command(app, run);
@@ -27,6 +39,7 @@ int main(int argc, char** argv) {
     return code == 0 ? cli::kOk : cli::kBadInput;
   }
   try {
+    set_default_input_limits(limits);
     return run();
   } catch (const InputError& e) {
     std::cerr << "hfgrid: error: " << e.what() << "\n";

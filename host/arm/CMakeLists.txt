@@ -8,4 +8,4 @@ hfgrid_add_library(arm
     src/render.cpp
     src/problem.cpp
   PUBLIC hfgrid::planner
-  PRIVATE OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
+  PRIVATE hfgrid::openmp nlohmann_json::nlohmann_json)

@@ -29,7 +29,10 @@ hfgrid_add_library(core
     src/multigrid/cycle.cpp
     src/multigrid_solver.cpp
     # map formats, field I/O and pictures
+    src/input_limits.cpp
     src/io_util.cpp
+    src/json_input.cpp
+    src/process.cpp
     src/movingai_map.cpp
     src/ros_map.cpp
     src/map_io.cpp
@@ -39,5 +42,5 @@ hfgrid_add_library(core
     src/colormap.cpp
     src/picture.cpp
     src/map_generator.cpp
-  PUBLIC hfgrid::cell_codes Eigen3::Eigen
-  PRIVATE SuiteSparse::CHOLMOD OpenMP::OpenMP_CXX PNG::PNG)
+  PUBLIC hfgrid::cell_codes Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE SuiteSparse::CHOLMOD hfgrid::openmp PNG::PNG yaml-cpp)

@@ -12,8 +12,10 @@
 #include <cstdlib>
 #include <string>
 
+#include "hfgrid/core/process.h"
 #include "hfgrid/emulator/emulator.h"
 #include "hfgrid/emulator/spice_export.h"
+#include "private_temp.h"
 
 namespace {
 
@@ -98,13 +100,15 @@ void BM_EmulatorVsNgspice(benchmark::State& state) {
                     ? std::atof(std::getenv("HFGRID_BENCH_NGSPICE_RELTOL"))
                     : 1e-4;
     so.binary_raw = true;  // 16k nodes x every ngspice time point
-    const std::string base = "/tmp/hfgrid_bench_emulator_" + std::to_string(n);
+    const std::string base = (test::process_temp_dir() / ("emulator_" + std::to_string(n))).string();
     write_spice_netlist(base + ".cir", fresh.network(), fresh.voltages(), so);
     const auto t1 = Clock::now();
-    const int rc =
-        std::system(("ngspice -b -r " + base + ".raw " + base + ".cir > " + base + ".log 2>&1").c_str());
+    ProcessOptions po;
+    po.search_path = true;
+    po.output_file = base + ".log";
+    const ProcessResult rc = run_process({"ngspice", "-b", "-r", base + ".raw", base + ".cir"}, po);
     ng_s = seconds_since(t1);
-    if (rc != 0) {
+    if (!rc.ok()) {
       state.SkipWithError("ngspice failed");
       return;
     }

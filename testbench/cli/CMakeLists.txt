@@ -5,9 +5,10 @@ hfgrid_add_test(hfgrid_cli_tests SOURCES test_cli.cpp CLI
 # hfgrid arm: paths checked with forward kinematics and the workcell image
 hfgrid_add_test(hfgrid_cli_arm_tests SOURCES test_cli_arm.cpp CLI LIBS nlohmann_json::nlohmann_json)
 # hfgrid sweep: bad configs, resume after SIGKILL (the sweep library for the cosim test's
-# independent bound: the runs' grids and DC fields)
+# independent bound: the runs' grids and DC fields). Label tsan: `make test TSAN=1` runs the
+# worker pool and the CSV sink of these under ThreadSanitizer.
 hfgrid_add_test(hfgrid_cli_sweep_tests SOURCES test_cli_sweep.cpp CLI LIBS hfgrid::sweep hfgrid::emulator
-  TIMEOUT 180)
+  LABELS tsan TIMEOUT 180)
 # hfgrid cosim and plan --backend chip (each chip run is its own process)
 hfgrid_add_test(hfgrid_cli_chip_tests SOURCES test_cli_chip.cpp CLI LIBS nlohmann_json::nlohmann_json
   LABELS chip)

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include "private_temp.h"
 
 namespace hfgrid::test {
 
@@ -17,16 +18,8 @@ struct CliResult {
   std::string out, err;
 };
 
-inline std::filesystem::path temp_dir() {
-  static const std::filesystem::path dir = [] {
-    auto d = std::filesystem::temp_directory_path() /
-             ("hfgrid_cli_" + std::to_string(::getpid()) + "_" +
-              ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
+/// The test process's private temporary folder (private_temp.h).
+inline std::filesystem::path temp_dir() { return process_temp_dir(); }
 
 inline std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p);

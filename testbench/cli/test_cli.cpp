@@ -136,6 +136,39 @@ TEST(Cli, NonUtf8OutputPathIsWrittenAndPrintedReplaced) {
   EXPECT_EQ(j.at("cells").get<long>(), 12);
 }
 
+// The input limits (docs/maps.md, "Bad input and limits"): a declared size above --max-cells
+// (default 2^28) exits 2 naming the option and the limit; --max-cells goes before or after the
+// subcommand.
+TEST(Cli, MaxCellsLimitsEveryDeclaredSize) {
+  const auto out = (temp_dir() / "limit.map").string();
+  auto r = run_cli("map --empty --size 20000,20000 --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--size: 20000 x 20000 = 400000000 cells is more than the limit of 268435456 cells"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  r = run_cli("--max-cells 100 map --empty --size 20,20 --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("limit of 100 cells"), std::string::npos) << r.err;
+  r = run_cli("map --empty --size 20,20 --out " + out + " --max-cells 400");
+  ASSERT_EQ(r.code, 0) << r.err;
+  // A map file that is bigger than the limit is refused by its header, before its cells are read.
+  r = run_cli("map --from " + out + " --out " + (temp_dir() / "copy.map").string() + " --max-cells 399");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(out + ":4: 20 x 20 = 400 cells is more than the limit of 399 cells"),
+            std::string::npos)
+      << r.err;
+  r = run_cli("--max-cells 0 map --empty --size 2,2 --out " + out);
+  EXPECT_EQ(r.code, 2);
+  // A device is not a map file: refused at once, nothing read from it.
+  const auto dev = temp_dir() / "device.map";
+  std::filesystem::remove(dev);
+  std::filesystem::create_symlink("/dev/zero", dev);
+  r = run_cli("plan --map " + dev.string() + " --goal 0,0 --start 1,1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("is a character device, not a regular file"), std::string::npos) << r.err;
+}
+
 TEST(Cli, MapEditClearsAndBlocksBoxesOfACopy) {
   const auto dir = temp_dir();
   const auto in = (dir / "in.npy").string(), out = (dir / "out.npy").string();

@@ -3,6 +3,7 @@
 // order and the timing column aside; plots are written.
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -87,6 +88,16 @@ TEST(CliSweep, OutThatIsNotACsvOfThisSweepIsLeftAsItIs) {
   EXPECT_NE(r.err.find(x.string() + ":1: not a sweep CSV"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("left as it is"), std::string::npos) << r.err;
   EXPECT_EQ(slurp(x), "a\nb");
+  // A FIFO or a device as --out: refused without blocking on it or writing to it.
+  const auto fifo = temp_dir() / "out.fifo";
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const CliResult f = run_cli("sweep " + cfg + " --out " + fifo.string());
+  EXPECT_EQ(f.code, 2) << f.err;
+  EXPECT_NE(f.err.find(fifo.string() + ": is not a regular file"), std::string::npos) << f.err;
+  const CliResult d = run_cli("sweep " + cfg + " --out /dev/null");
+  EXPECT_EQ(d.code, 2) << d.err;
+  EXPECT_NE(d.err.find("/dev/null: is not a regular file"), std::string::npos) << d.err;
 }
 
 TEST(CliSweep, PlotTextCannotRunGnuplotCommands) {

@@ -25,9 +25,11 @@
 #include "chip_ops.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/map_generator.h"
+#include "hfgrid/core/process.h"
 #include "hfgrid/cosim/dac_mapping.h"
 #include "hfgrid/cosim/emulated_chip.h"
 #include "hfgrid/rtl/register_map.h"
+#include "private_temp.h"
 #include "scoreboard.h"
 
 namespace {
@@ -285,7 +287,8 @@ int run_modes(const Options& o, const char* self) {
   Checker check;
   std::vector<std::vector<cosim::SampleRecord>> got;
   for (const char* mode : {"time", "cycle"}) {
-    const std::string out = "/tmp/hfgrid_cosim_modes_" + std::to_string(getpid()) + "_" + mode + ".txt";
+    const std::string out =
+        (hfgrid::test::process_temp_dir() / (std::string("modes_") + mode + ".txt")).string();
     std::vector<std::string> args = {self,
                                      "--scenario",
                                      "scoreboard",
@@ -301,17 +304,8 @@ int run_modes(const Options& o, const char* self) {
                                      std::to_string(o.seed),
                                      "--samples-out",
                                      out};
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const pid_t pid = fork();
-    if (pid == 0) {
-      execv(self, argv.data());
-      _exit(127);
-    }
-    int status = 0;
-    waitpid(pid, &status, 0);
-    check(WIFEXITED(status) && WEXITSTATUS(status) == 0, std::string("the ") + mode + "-stepped run passes");
+    const hfgrid::ProcessResult run = hfgrid::run_process(args);
+    check(run.ok(), std::string("the ") + mode + "-stepped run passes (" + run.describe() + ")");
     got.push_back(read_samples(out));
     std::remove(out.c_str());
   }

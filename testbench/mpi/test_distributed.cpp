@@ -24,6 +24,7 @@
 #include "hfgrid/distributed/local_block.h"
 #include "hfgrid/distributed/mpi_session.h"
 #include "hfgrid/distributed/parallel_npy.h"
+#include "private_temp.h"
 
 namespace hfgrid::distributed {
 namespace {
@@ -88,12 +89,17 @@ Grid berlin() {
   return g;
 }
 
-// A file name shared by all ranks (rank 0's pid).
+// A file in a folder shared by all ranks: rank 0's private temporary folder (private_temp.h),
+// its name broadcast to the others (the ranks run as one user on one machine).
 std::string shared_temp(const std::string& stem) {
-  int pid = static_cast<int>(::getpid());
-  MPI_Bcast(&pid, 1, MPI_INT, 0, kWorld);
-  return (std::filesystem::temp_directory_path() / ("hfgrid_mpi_" + std::to_string(pid) + "_" + stem))
-      .string();
+  int rank = 0;
+  MPI_Comm_rank(kWorld, &rank);
+  std::string dir = rank == 0 ? test::process_temp_dir().string() : std::string();
+  int length = static_cast<int>(dir.size());
+  MPI_Bcast(&length, 1, MPI_INT, 0, kWorld);
+  dir.resize(static_cast<std::size_t>(length));
+  MPI_Bcast(dir.data(), length, MPI_CHAR, 0, kWorld);
+  return dir + "/" + stem;
 }
 
 // ---- the partition ----

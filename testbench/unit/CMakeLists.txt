@@ -4,11 +4,12 @@
 # core: grid model, grid algorithms, Laplace assembly, solvers
 hfgrid_add_test(hfgrid_core_tests
   SOURCES test_grid.cpp test_grid_algorithms.cpp test_laplace_system.cpp test_solvers.cpp test_field.cpp
-  LIBS hfgrid::core SuiteSparse::CHOLMOD)
+    test_process.cpp
+  LIBS hfgrid::core SuiteSparse::CHOLMOD LABELS tsan)
 # core: map formats, field I/O, pictures and the map generator (the tests write PNG variants with
 # libpng directly)
 hfgrid_add_test(hfgrid_io_tests
-  SOURCES test_map_io.cpp test_npy.cpp test_png.cpp test_map_generator.cpp
+  SOURCES test_map_io.cpp test_npy.cpp test_png.cpp test_map_generator.cpp test_input_limits.cpp
   LIBS hfgrid::core PNG::PNG)
 # core: the multigrid solver (against CHOLMOD, iteration bounds, reporting)
 hfgrid_add_test(hfgrid_multigrid_tests SOURCES test_multigrid.cpp LIBS hfgrid::core SuiteSparse::CHOLMOD)
@@ -37,7 +38,7 @@ add_dependencies(hfgrid_emulator_tests hfgrid_cli)
 hfgrid_add_test(hfgrid_sweep_tests
   SOURCES test_sweep_config.cpp test_sweep_measure.cpp test_sweep_plot_spec.cpp
   LIBS hfgrid::sweep hfgrid::emulator hfgrid::core
-  TIMEOUT 120)
+  LABELS tsan TIMEOUT 120)
 
 # chip: settle bound, placement and scaling without a chip (no SystemC)
 hfgrid_add_test(hfgrid_chip_tests SOURCES test_chip_settle.cpp LIBS hfgrid::chip Eigen3::Eigen)

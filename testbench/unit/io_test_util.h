@@ -11,37 +11,18 @@
 #include <fstream>
 #include <functional>
 #include <initializer_list>
+#include <stdexcept>
 #include <string>
 
 #include "hfgrid/core/error.h"
+#include "private_temp.h"
 
 namespace hfgrid::test {
 
-/// A fresh folder under the system's temporary folder, removed with everything in it.
-class TempDir {
+/// A fresh private folder for one test (private_temp.h), removed with everything in it.
+class TempDir : public PrivateTempDir {
  public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = "hfgrid_io_" + std::to_string(::getpid());
-    if (info) name += std::string("_") + info->test_suite_name() + "_" + info->name();
-    for (auto& c : name)
-      if (c == '/') c = '_';
-    path_ = std::filesystem::temp_directory_path() / name;
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
+  TempDir() : PrivateTempDir("hfgrid_io") {}
 };
 
 inline void write_bytes(const std::string& path, const std::string& bytes) {

@@ -8,6 +8,7 @@
 #include "expect_error.h"
 #include "hfgrid/arm/cspace.h"
 #include "hfgrid/core/error.h"
+#include "private_temp.h"
 #include "test_arm_helpers.h"
 
 namespace hfgrid {
@@ -144,12 +145,19 @@ TEST(ArmWorkspace, RosFrameAndClearanceBound) {
 }
 
 TEST(ArmWorkspace, BoxesJsonErrorsNameTheBox) {
-  const std::string path = ::testing::TempDir() + "arm_boxes_bad.json";
+  const std::string path = (hfgrid::test::process_temp_dir() / "arm_boxes_bad.json").string();
   {
     std::ofstream f(path);
     f << R"({"boxes": [{"min": [0, 0, 0], "max": [1, 1, 1]}, {"min": [0, 0], "max": [1, 1, 1]}]})";
   }
   test::expect_input_error([&] { Workspace3D::read_boxes_json(path); }, {"box 1"});
+  // A key given twice is refused, not silently the last one (nlohmann's default).
+  {
+    std::ofstream f(path);
+    f << R"({"boxes": [{"min": [0, 0, 0], "max": [1, 1, 1], "min": [5, 5, 5]}]})";
+  }
+  test::expect_input_error([&] { Workspace3D::read_boxes_json(path); },
+                           {"boxes[0].min", "duplicate key 'min'"}, path);
 }
 
 TEST(ArmWorkspace, SegmentBoxDistanceAgainstSampling) {

@@ -17,6 +17,7 @@
 #include "hfgrid/core/npy.h"
 #include "hfgrid/emulator/emulator.h"
 #include "hfgrid/emulator/spice_export.h"
+#include "private_temp.h"
 #include "test_util.h"
 
 namespace hfgrid::emulator {
@@ -624,7 +625,7 @@ TEST(EmulatorParamsTest, BadParametersAreInputErrors) {
 // ---- the CLI ----
 
 int run_cli(const std::string& args, std::string* out = nullptr) {
-  const std::string dir = testing::TempDir();
+  const std::string dir = test::process_temp_dir().string();
   const std::string o = dir + "/hfgrid_emulate_stdout.txt";
   const int rc = std::system(
       (std::string(HFGRID_CLI) + " " + args + " > " + o + " 2> " + dir + "/hfgrid_emulate_stderr.txt")
@@ -637,7 +638,7 @@ int run_cli(const std::string& args, std::string* out = nullptr) {
 }
 
 std::string write_map(const std::string& name) {
-  const std::string path = testing::TempDir() + "/" + name;
+  const std::string path = test::process_temp_dir().string() + "/" + name;
   std::ofstream f(path);
   f << "type octile\nheight 12\nwidth 14\nmap\n";
   for (int y = 0; y < 12; ++y) f << (y == 6 ? "....@@@@......\n" : "..............\n");
@@ -646,7 +647,7 @@ std::string write_map(const std::string& name) {
 
 TEST(EmulateCli, JsonAndExitCodes) {
   const std::string map = write_map("emu_cli.map");
-  const std::string npy = testing::TempDir() + "/emu_cli_v.npy";
+  const std::string npy = test::process_temp_dir().string() + "/emu_cli_v.npy";
   std::string out;
   ASSERT_EQ(run_cli("emulate --map " + map + " --goal 2,2 --ideal-clamps --until-settled --json --out " + npy,
                     &out),

@@ -7,8 +7,10 @@
 #include <cstdlib>
 #include <string>
 
+#include "hfgrid/core/process.h"
 #include "hfgrid/emulator/emulator.h"
 #include "hfgrid/emulator/spice_export.h"
+#include "private_temp.h"
 #include "test_util.h"
 
 namespace hfgrid::emulator {
@@ -24,7 +26,7 @@ struct NgspiceRun {
 
 NgspiceRun run_ngspice(const Network& net, const std::vector<double>& v0, double t_stop_s, int points,
                        const std::string& name) {
-  const std::string dir = testing::TempDir();
+  const std::string dir = test::process_temp_dir().string();
   const std::string cir = dir + "/" + name + ".cir", raw = dir + "/" + name + ".raw",
                     log = dir + "/" + name + ".log";
   SpiceOptions so;
@@ -32,8 +34,11 @@ NgspiceRun run_ngspice(const Network& net, const std::vector<double>& v0, double
   so.t_step_s = t_stop_s / points;
   write_spice_netlist(cir, net, v0, so);
   std::remove(raw.c_str());
-  const int rc = std::system(("ngspice -b -r " + raw + " " + cir + " > " + log + " 2>&1").c_str());
-  EXPECT_EQ(rc, 0) << "ngspice failed, see " << log;
+  ProcessOptions po;
+  po.search_path = true;
+  po.output_file = log;
+  const ProcessResult rc = run_process({"ngspice", "-b", "-r", raw, cir}, po);
+  EXPECT_TRUE(rc.ok()) << "ngspice failed (" << rc.describe() << "), see " << log;
   const std::vector<SpicePlot> plots = read_spice_raw(raw);
   NgspiceRun out;
   const Index cells = net.shape().size();

@@ -73,7 +73,7 @@ TEST(MovingAiMap, BadInputNamesFileAndLine) {
   check("overflow.map", "type octile\nheight 99999999999999999999\nwidth 3\nmap\n",
         {":2:", "not an integer"});
   check("huge.map", "type octile\nheight 1000000000\nwidth 1000000000\nmap\n",
-        {":4:", "too large for memory"});
+        {":4:", "1000000000 x 1000000000 = 1000000000000000000 cells is more than the limit"});
   check("dup.map", "type octile\nheight 1\nheight 1\nwidth 1\nmap\n.\n", {":3:", "second 'height'"});
   check("row.map", "type octile\nheight 2\nwidth 3\nmap\n...\n..\n",
         {":6:", "row 1 has 2 characters", "width 3"});
@@ -161,6 +161,10 @@ TEST(MovingAiScen, BadRowsNameTheirLine) {
   check("blank.scen", "version 1\n" + ok + "\n" + ok, {":3:", "found 1"});
   check("num.scen", "version 1\n" + ok + "0\tm.map\t5\tthree\t0\t0\t4\t2\t4.8\n", {":3:", "height 'three'"});
   check("neg.scen", "version 1\n0\tm.map\t5\t3\t-1\t0\t4\t2\t4.8\n", {":2:", "start x '-1'"});
+  // "+-0": a '+' then from_chars' own '-' was read as 0 (found by fuzz_scen).
+  check("plusminus.scen", "version 1\n0\tm.map\t5\t3\t+-0\t0\t4\t2\t4.8\n", {":2:", "start x '+-0'"});
+  check("plusminus2.scen", "version 1\n0\tm.map\t5\t3\t0\t0\t4\t2\t+-4.8\n",
+        {":2:", "optimal length '+-4.8'"});
   check("len.scen", "version 1\n0\tm.map\t5\t3\t0\t0\t4\t2\tabc\n", {":2:", "optimal length 'abc'"});
   check("outside.scen", "version 1\n0\tm.map\t5\t3\t0\t0\t5\t2\t4.8\n", {":2:", "goal 5,2 is outside"});
 }
@@ -358,7 +362,7 @@ TEST(RosMap, BadYamlNamesKeyAndLine) {
     const auto at = s.find(key + ":");
     return s.erase(at, s.find('\n', at) - at + 1);
   };
-  check("ok.yaml", base + "bogus: [", {":7:", "no closing ']'"});
+  check("ok.yaml", base + "bogus: [", {":7:", "YAML syntax", "end of sequence flow not found"});
   check("res.yaml", replace("resolution", "resolution: fine"),
         {":2:", "resolution", "'fine' is not a number"});
   check("resneg.yaml", replace("resolution", "resolution: -1"), {":2:", "not positive"});
@@ -373,12 +377,37 @@ TEST(RosMap, BadYamlNamesKeyAndLine) {
   for (const char* key : {"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh"})
     check(std::string("no_") + key + ".yaml", without(key), {std::string("missing key '") + key + "'"});
   check("dup.yaml", base + "resolution: 1\n", {":7:", "duplicate key 'resolution'"});
-  check("indent.yaml", base + "  nested: 1\n", {":7:", "indented"});
-  check("noval.yaml", base + "just text\n", {":7:", "expected 'key: value'"});
+  check("indent.yaml", base + "  nested: 1\n", {":7:", "YAML syntax", "illegal map value"});
+  check("noval.yaml", base + "just text\n", {":7:", "unknown key 'just text'"});
+  // A misspelt key is refused, not silently the default (here: trinary instead of raw).
+  check("Mode.yaml", base + "Mode: raw\n", {":7:", "unknown key 'Mode'", "case-sensitive"});
+  check("list.yaml", "- image\n- resolution\n", {"expected a mapping"});
+  check("empty.yaml", "", {"expected a mapping"});
+  check("map.yaml", base + "mode: {a: 1}\n", {":7:", "mode: expected a value or a list, found a mapping"});
+  check("nest.yaml", replace("origin", "origin: [[0, 0], 0, 0]"),
+        {":3:", "list elements must be plain values"});
   check("img.yaml", replace("image", "image: nothere.pgm"), {":1:", "image", "nothere.pgm", "cannot open"});
   check("imgext.yaml", replace("image", "image: i.bmp"), {":1:", "unknown image extension"});
   write_bytes(dir.file("bad.pgm"), "P5\n2 2\n255\n\x01");
   check("badimg.yaml", replace("image", "image: bad.pgm"), {":1:", "bad.pgm", "truncated"});
+}
+
+TEST(RosMap, PyYamlBlockListsQuotesCommentsAndDocumentMarker) {
+  // yaml.safe_dump's default style: block lists, and what people add by hand: quotes, comments,
+  // a document marker. The origin must come out exactly.
+  TempDir dir;
+  write_pgm_rows(dir.file("i.pgm"), {{0, 255}});
+  write_bytes(dir.file("m.yaml"),
+              "---\n# saved by a script\nfree_thresh: 0.196\nimage: 'i.pgm'\nmode: \"trinary\"\nnegate: 0\n"
+              "occupied_thresh: 0.65\norigin:\n- -12.5\n- 3.25   # metres\n- 0.5\nresolution: 0.05\n");
+  MapMetadata meta;
+  const Grid g = load_map(dir.file("m.yaml"), {}, &meta);
+  EXPECT_EQ(meta.origin, (std::array<double, 3>{-12.5, 3.25, 0.5}));
+  EXPECT_EQ(meta.resolution_m, 0.05);
+  EXPECT_EQ(meta.mode, RosMapMode::Trinary);
+  ASSERT_EQ(g.size(), 2);
+  EXPECT_EQ(g[0], CellKind::DirichletObstacle);
+  EXPECT_EQ(g[1], CellKind::Free);
 }
 
 TEST(ImageMap, DarkIsBlockedThresholdAndInvert) {

@@ -198,7 +198,7 @@ TEST(Npy, RejectsBadFiles) {
         {"9 dimensions"});
   check("huge.npy",
         make_npy(1, "{'descr': '|u1', 'fortran_order': False, 'shape': (100000, 100000, 100000), }", four),
-        {"too large"});
+        {"100000 x 100000 x 100000 = 1000000000000000 cells is more than the limit"});
   check("headerlen.npy", make_npy(1, good_dict, four).substr(0, 40), {"truncated .npy header"});
   // An invalid code names its flat index and coordinate: index 3 of shape (2, 2) is x,y = 1,1.
   check("code.npy", make_npy(1, good_dict, bytes_of({0, 1, 0, 9})), {"cell 3", "1,1", "code 9"});

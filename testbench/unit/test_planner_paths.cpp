@@ -11,6 +11,7 @@
 #include "hfgrid/core/map_generator.h"
 #include "hfgrid/core/npy.h"
 #include "hfgrid/planner/planner.h"
+#include "private_temp.h"
 #include "test_planner_helpers.h"
 
 namespace hfgrid {
@@ -18,11 +19,7 @@ namespace {
 
 Coord xy(Index x, Index y) { return {x, y}; }
 
-std::string tmp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() /
-          ("hfgrid_planner_" + std::to_string(::getpid()) + "_" + name))
-      .string();
-}
+std::string tmp_path(const std::string& name) { return (test::process_temp_dir() / name).string(); }
 
 void expect_good_path(const Grid& g, const PlanResult& r, const std::string& what) {
   ASSERT_TRUE(r.reached) << what << ": " << r.reason;

@@ -188,7 +188,7 @@ TEST(Png, RejectsBadPngs) {
     big[static_cast<std::size_t>(29 + b)] = static_cast<char>((crc >> (24 - 8 * b)) & 0xff);
   write_bytes(dir.file("big.png"), big);
   expect_input_error([&] { (void)read_png(dir.file("big.png")); },
-                     {dir.file("big.png"), "100000x100000", "corrupt"});
+                     {dir.file("big.png"), "100000x100000", "more than the limit"});
   Image img;
   img.width = img.height = 1;
   img.samples = {0};
@@ -243,7 +243,7 @@ TEST(Pgm, RejectsBadPgms) {
   check("shortp2.pgm", "P2\n3 3\n255\n1 2 3 4 5 6 7\n", {"truncated"});
   check("above.pgm", "P2\n2 1\n10\n3 11\n", {":4:", "pixel 1,0 is 11, above maxval 10"});
   check("nonnum.pgm", "P2\n2 1\n10\n3 x\n", {":4:", "pixel 1,0 'x'"});
-  check("huge.pgm", "P5\n4000000000 4000000000\n255\n", {"too large"});
+  check("huge.pgm", "P5\n4000000000 4000000000\n255\n", {"4000000000 x 4000000000", "more than the limit"});
 }
 
 TEST(Viridis, MatchesMatplotlibTable) {

@@ -13,6 +13,7 @@
 #include "hfgrid/react/render.h"
 #include "hfgrid/react/scenarios.h"
 #include "hfgrid/react/simulation.h"
+#include "private_temp.h"
 
 namespace hfgrid {
 namespace {
@@ -263,7 +264,8 @@ TEST(ReactFrames, StripIsWrittenWithOneTilePerFrame) {
   p.max_steps = 4000;
   const ReactResult r = simulate_react(s.truth, s.known, s.start, s.goal, p);
   ASSERT_GE(r.frames.size(), 2u);
-  const auto dir = std::filesystem::temp_directory_path() / "hfgrid_react_frames_test";
+  const test::PrivateTempDir tmp("hfgrid_react_frames");
+  const auto dir = tmp.path();
   const std::string strip = write_react_frames(dir.string(), s.truth, s.known, r.frames, 2, 4);
   const Image im = read_png(strip);
   EXPECT_EQ(im.height, 96);

@@ -16,6 +16,7 @@
 #include "hfgrid/sweep/sweep_config.h"
 #include "hfgrid/sweep/sweep_csv.h"
 #include "hfgrid/sweep/sweep_plots.h"
+#include "private_temp.h"
 
 namespace hfgrid::sweep {
 namespace {
@@ -125,6 +126,15 @@ TEST(SweepConfig, NumbersOutsideTheRangeOfADoubleNameTheKey) {
   expect_error(R"({"sweep": {"n": [8]}, "settings": {"t_max_s": 1e400}})",
                {"cfg.json: settings.t_max_s: ", "1e400", "outside the range of a double"});
   expect_error(R"({"sweep": {"n": [8], "v_gate_volt": [1.0, -1e400]}})", {"sweep.v_gate_volt[1]", "-1e400"});
+  // A key given twice: RFC 8259 leaves it undefined and nlohmann keeps the last silently.
+  expect_error(R"({"sweep": {"n": [8], "adc_bits": [8], "n": [64]}})",
+               {"cfg.json: sweep.n: duplicate key 'n'"});
+  expect_error(R"({"sweep": {"n": [8], "map": [{"family": "random", "density": 0.1, "density": 0.3}]}})",
+               {"cfg.json: sweep.map[0].density: duplicate key 'density'"});
+  // The same key in two objects is fine.
+  EXPECT_NO_THROW(parse_sweep_config(R"({"sweep": {"n": [8], "map": [{"family": "random", "density": 0.1},
+      {"family": "random", "density": 0.2}]}})",
+                                     "cfg.json", "."));
   expect_error(R"({"sweep": {"n": [8], "map": [{"family": "random", "density": [0.1, 2e308]}]}})",
                {"sweep.map[0].density[1]", "2e308"});
   expect_error(R"({"sweep": {"n": [8]}, "plots": [{"kind": "settling_vs_n", "file": "a.png",
@@ -143,8 +153,8 @@ TEST(SweepConfig, StreetMapNamesMustBePrintableText) {
 }
 
 TEST(SweepConfig, StreetMapResolvedAgainstTheConfigFolder) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("hfgrid_sweep_cfg_" + std::to_string(::getpid()));
+  const test::PrivateTempDir tmp("hfgrid_sweep_cfg");
+  const auto dir = tmp.path();
   std::filesystem::create_directories(dir / "maps");
   {
     std::ofstream m(dir / "maps" / "tiny.map");
@@ -274,11 +284,8 @@ std::string file_bytes(const std::filesystem::path& p) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-/// A CSV path in the temporary folder, unique to this process: hfgrid_sweep_NAME_PID.csv.
-std::filesystem::path temp_csv(const std::string& name) {
-  return std::filesystem::temp_directory_path() /
-         ("hfgrid_sweep_" + name + "_" + std::to_string(::getpid()) + ".csv");
-}
+/// A CSV path in the process's private temporary folder: NAME.csv.
+std::filesystem::path temp_csv(const std::string& name) { return test::process_temp_dir() / (name + ".csv"); }
 
 TEST(SweepCsv, ResumeTruncatesAPartialLastLineAndKnowsTheKeys) {
   const auto path = temp_csv("csv");
@@ -463,6 +470,32 @@ TEST(SweepPlots, SizeLimitIsTheLastNBeforeValidityDrops) {
   EXPECT_EQ(l[0].n_first_fail, 64);
   EXPECT_EQ(l[0].n_max_tested, 128);
   EXPECT_DOUBLE_EQ(l[0].validity_at_limit, 99.5);
+  // An edited or foreign CSV: an n that is not an array size is bad input naming its line (the
+  // cast of NaN to an integer was undefined behaviour, found by fuzz_sweep_csv).
+  t.path = "r.csv";
+  for (const std::string bad : {"", "x", "1e30", "-3", "0"}) {
+    SCOPED_TRACE(bad);
+    t.rows[2][t.column("n")] = bad;
+    test::expect_input_error([&] { (void)size_limits(t); }, {"is not an array size"},
+                             "r.csv:4: n '" + bad + "'");
+  }
+}
+
+TEST(SweepPlots, ExponentFitRefusesARowWhoseNIsNotAnArraySize) {
+  CsvTable t;
+  t.path = "r.csv";
+  t.header = csv_columns();
+  for (const std::string n : {"16", "32", "nan"}) {
+    std::vector<std::string> r(t.header.size(), "");
+    r[t.column("group_key")] = "g";
+    r[t.column("n")] = n;
+    r[t.column("status")] = "ok";
+    r[t.column("settled")] = "1";
+    r[t.column("settling_time_s")] = "1e-6";
+    r[t.column("settle_theory_s")] = "1e-6";
+    t.rows.push_back(r);
+  }
+  test::expect_input_error([&] { (void)fit_exponents(t); }, {"is not an array size"}, "r.csv:4: n 'nan'");
 }
 
 }  // namespace

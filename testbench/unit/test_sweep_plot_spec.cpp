@@ -16,6 +16,7 @@
 #include "hfgrid/sweep/sweep_csv.h"
 #include "hfgrid/sweep/sweep_plots.h"
 #include "hfgrid/sweep/sweep_run.h"
+#include "private_temp.h"
 
 namespace hfgrid::sweep {
 namespace {
@@ -158,8 +159,8 @@ TEST(SweepPlotSpec, EmptySelectionInTheCsvIsAnErrorBeforeAnyFileIsWritten) {
   CsvTable t = table_of(cfg);
   // A partial CSV: only the N = 8 rows are done.
   std::erase_if(t.rows, [&](const auto& r) { return r[t.column("n")] == "16"; });
-  const auto dir = std::filesystem::temp_directory_path() / "hfgrid_plot_spec_test";
-  std::filesystem::remove_all(dir);
+  const test::PrivateTempDir tmp("hfgrid_plot_spec");
+  const auto dir = tmp.path() / "plots";
   test::expect_input_error([&] { write_plots(t, dir.string(), cfg.plots, "cfg.json", false); }, {},
                            "cfg.json: plots[1].where: selects none of the 8 rows of results.csv");
   EXPECT_FALSE(std::filesystem::exists(dir / "ok.gp"));
@@ -213,9 +214,8 @@ TEST(SweepPlots, TextCannotEndAScriptStringOrADataLine) {
     r[t.column("validity_percent")] = "100";
     if (i % 2) r[t.column("process")] = "evil\nsystem \"touch NO\"\r\n`touch NO` \\";
   }
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("hfgrid_plot_text_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
+  const test::PrivateTempDir tmp("hfgrid_plot_text");
+  const auto dir = tmp.path() / "plots";
   write_plots(t, dir.string(), cfg.plots, "cfg.json", false);
   const auto gp = lines_of(dir / "v.gp");
   std::string script;

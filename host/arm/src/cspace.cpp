@@ -1,14 +1,13 @@
 // Conservative C-space construction for planar and spatial arms (arm/cspace.h).
 #include "hfgrid/arm/cspace.h"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/input_limits.h"
 
 namespace hfgrid {
 
@@ -52,6 +51,7 @@ GridShape shape_of(const std::vector<CSpaceAxis>& axes) {
     ext.push_back(a.cells);
     per.push_back(a.range.full);
   }
+  check_cell_limit("--cspace-res", 0, ext, default_input_limits());
   return GridShape(ext, per);
 }
 

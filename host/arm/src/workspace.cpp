@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/input_limits.h"
+#include "hfgrid/core/json_input.h"
 
 namespace hfgrid {
 
@@ -179,14 +181,7 @@ Workspace3D Workspace3D::from_voxels(Grid voxels, double resolution_m, std::arra
 }
 
 Workspace3D Workspace3D::read_boxes_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(where(path, 0, "cannot open the boxes file"));
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(where(path, 0, std::string("not valid JSON: ") + e.what()));
-  }
+  nlohmann::json j = parse_json_input(read_input_file(path, default_input_limits().max_text_bytes), path);
   if (j.is_object()) {
     if (!j.contains("boxes"))
       throw InputError(where(path, 0, "expected a list of boxes or an object with \"boxes\""));

@@ -83,8 +83,8 @@ class PnmScanner {
 
 }  // namespace
 
-Image read_pgm(const std::string& path) {
-  const std::string bytes = io::read_file(path);
+Image read_pgm(const std::string& path, const InputLimits& limits) {
+  const std::string bytes = io::read_file(path, limits.max_raster_file_bytes());
   if (bytes.size() < 2 || bytes[0] != 'P' || (bytes[1] != '5' && bytes[1] != '2'))
     throw InputError(where(path, 1,
                            "not a PGM file (expected magic P5 or P2, found " +
@@ -101,6 +101,7 @@ Image read_pgm(const std::string& path) {
         "image size " + std::to_string(img.width) + "x" + std::to_string(img.height) + " is not positive"));
   if (maxval < 1 || maxval > 65535)
     throw InputError(where(path, scan.line(), "maxval " + std::to_string(maxval) + " is outside 1..65535"));
+  check_cell_limit(path, scan.line(), {img.width, img.height}, limits);
   try {
     (void)GridShape({img.width, img.height});
   } catch (const InputError& e) {
@@ -167,10 +168,10 @@ void write_pgm(const std::string& path, const Image& image) {
   io::write_file(path, out);
 }
 
-Image read_image(const std::string& path) {
+Image read_image(const std::string& path, const InputLimits& limits) {
   const std::string ext = io::lower_extension(path);
-  if (ext == ".pgm") return read_pgm(path);
-  if (ext == ".png") return read_png(path);
+  if (ext == ".pgm") return read_pgm(path, limits);
+  if (ext == ".png") return read_png(path, limits);
   throw InputError(where(path, 0, "unknown image extension " + io::quote(ext) + " (expected .pgm or .png)"));
 }
 

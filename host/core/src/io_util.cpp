@@ -10,25 +10,61 @@
 #include <fstream>
 #include <sstream>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include "hfgrid/core/error.h"
 
 namespace hfgrid::io {
 
-std::string read_file(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(where(path, 0, "cannot open: is a directory"));
-  errno = 0;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    throw InputError(
-        where(path, 0, std::string("cannot open: ") + (err ? std::strerror(err) : "unknown error")));
+namespace {
+const char* file_type_name(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+}  // namespace
+
+std::string read_file(const std::string& path, std::uint64_t max_bytes) {
+  // O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below like any
+  // non-regular file. The flag does not affect reads of a regular file (open(2)).
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY);
+  if (fd < 0) throw InputError(where(path, 0, std::string("cannot open: ") + std::strerror(errno)));
+  struct FdCloser {
+    int fd;
+    ~FdCloser() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0)
+    throw InputError(where(path, 0, std::string("cannot stat: ") + std::strerror(errno)));
+  if (!S_ISREG(st.st_mode))
+    throw InputError(where(
+        path, 0, std::string("cannot read: is ") + file_type_name(st.st_mode) + ", not a regular file"));
+  const auto size = static_cast<std::uint64_t>(st.st_size);
+  if (size > max_bytes)
+    throw InputError(where(path, 0,
+                           "is " + std::to_string(size) + " bytes, more than the limit of " +
+                               std::to_string(max_bytes) +
+                               " for this kind of file (docs/maps.md, \"Bad input and limits\")"));
+  std::string data(static_cast<std::size_t>(size), '\0');
+  std::size_t got = 0;
+  // Read what fstat announced; a file that grows meanwhile is read no further than that, and one
+  // that shrinks ends the read early.
+  while (got < data.size()) {
+    const ssize_t n = ::read(fd, data.data() + got, data.size() - got);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw InputError(where(path, 0, std::string("read error: ") + std::strerror(errno)));
+    }
+    if (n == 0) break;
+    got += static_cast<std::size_t>(n);
   }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw InputError(where(path, 0, "read error"));
-  return std::move(buffer).str();
+  data.resize(got);
+  return data;
 }
 
 void write_file(const std::string& path, std::string_view data) {
@@ -92,6 +128,8 @@ std::optional<std::int64_t> parse_int(std::string_view s) {
   if (s.empty()) return std::nullopt;
   const char* first = s.data();
   if (*first == '+') ++first;
+  // from_chars takes a '-' of its own: "+-5" is not a number.
+  if (first != s.data() && first != s.data() + s.size() && *first == '-') return std::nullopt;
   std::int64_t v = 0;
   const auto [ptr, ec] = std::from_chars(first, s.data() + s.size(), v);
   if (ec != std::errc() || ptr != s.data() + s.size() || first == s.data() + s.size()) return std::nullopt;
@@ -102,6 +140,7 @@ std::optional<double> parse_double(std::string_view s) {
   if (s.empty()) return std::nullopt;
   const char* first = s.data();
   if (*first == '+') ++first;
+  if (first != s.data() && first != s.data() + s.size() && *first == '-') return std::nullopt;
   double v = 0;
   const auto [ptr, ec] = std::from_chars(first, s.data() + s.size(), v);
   if (ec != std::errc() || ptr != s.data() + s.size() || first == s.data() + s.size() || !std::isfinite(v))

@@ -12,8 +12,10 @@
 
 namespace hfgrid::io {
 
-/// The whole file as bytes; InputError "PATH: cannot open: REASON" when it cannot be read.
-std::string read_file(const std::string& path);
+/// The whole file as bytes. InputError naming the file when it cannot be opened, is not a regular
+/// file (a link is followed; a directory, device, FIFO or socket is refused without reading), or
+/// is larger than `max_bytes` (checked before anything is allocated or read).
+std::string read_file(const std::string& path, std::uint64_t max_bytes);
 /// Writes `data` to `path`, replacing it; InputError naming the file when that fails.
 void write_file(const std::string& path, std::string_view data);
 

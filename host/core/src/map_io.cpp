@@ -36,10 +36,10 @@ void apply_periodic(Grid& grid, const std::vector<int>& axes, const std::string&
   }
 }
 
-Grid load_image_map(const std::string& path, bool invert, double threshold) {
+Grid load_image_map(const std::string& path, bool invert, double threshold, const InputLimits& limits) {
   if (!(threshold >= 0 && threshold <= 1))
     throw InputError(where(path, 0, "threshold " + std::to_string(threshold) + " is outside [0, 1]"));
-  const Image img = read_image(path);
+  const Image img = read_image(path, limits);
   Grid grid(GridShape({img.width, img.height}));
   for (Index y = 0; y < img.height; ++y)
     for (Index x = 0; x < img.width; ++x) {
@@ -56,15 +56,15 @@ Grid load_map(const std::string& path, const MapLoadOptions& opts, MapMetadata* 
   m.path = path;
   Grid grid;
   if (ext == ".map") {
-    grid = read_movingai_map(path);
+    grid = read_movingai_map(path, opts.limits);
     m.format = "movingai";
   } else if (ext == ".yaml" || ext == ".yml") {
-    grid = read_ros_map(path, &m);
+    grid = read_ros_map(path, &m, opts.limits);
   } else if (ext == ".pgm" || ext == ".png") {
-    grid = load_image_map(path, opts.invert, opts.threshold);
+    grid = load_image_map(path, opts.invert, opts.threshold, opts.limits);
     m.format = ext.substr(1);
   } else if (ext == ".npy") {
-    grid = read_npy_grid(path);
+    grid = read_npy_grid(path, {}, opts.limits);
     m.format = "npy";
   } else {
     throw InputError(where(path, 0,

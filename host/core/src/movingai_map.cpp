@@ -39,8 +39,8 @@ Index parse_dimension(std::string_view value, std::string_view key, const std::s
 
 }  // namespace
 
-Grid read_movingai_map(const std::string& path) {
-  const std::string text = io::read_file(path);
+Grid read_movingai_map(const std::string& path, const InputLimits& limits) {
+  const std::string text = io::read_file(path, limits.max_raster_file_bytes());
   const auto lines = io::split_lines(text);
   std::size_t next = 0;
   Index height = 0, width = 0;
@@ -85,6 +85,14 @@ Grid read_movingai_map(const std::string& path) {
   if (height == 0) throw InputError(where(path, map_line, "header has no 'height' line"));
   if (width == 0) throw InputError(where(path, map_line, "header has no 'width' line"));
 
+  // The declared size is checked against the limit and against the file's own length before the
+  // grid it announces is allocated: each cell is one character of the file.
+  check_cell_limit(path, map_line, {width, height}, limits);
+  if (static_cast<std::uint64_t>(width * height) > text.size())
+    throw InputError(where(path, map_line,
+                           "truncated: the header announces " + std::to_string(width) + " x " +
+                               std::to_string(height) + " cells, the file has " +
+                               std::to_string(text.size()) + " bytes"));
   GridShape shape;
   try {
     shape = GridShape({width, height});
@@ -144,8 +152,8 @@ void write_movingai_map(const std::string& path, const Grid& grid) {
   io::write_file(path, out);
 }
 
-std::vector<Scenario> read_scenarios(const std::string& path) {
-  const std::string text = io::read_file(path);
+std::vector<Scenario> read_scenarios(const std::string& path, const InputLimits& limits) {
+  const std::string text = io::read_file(path, limits.max_text_bytes);
   const auto lines = io::split_lines(text);
   if (lines.empty()) throw InputError(where(path, 1, "empty file (expected 'version 1')"));
   {
@@ -218,8 +226,9 @@ std::vector<Scenario> read_scenarios(const std::string& path) {
   return out;
 }
 
-std::vector<Scenario> read_scenarios_for(const std::string& scen_path, const std::string& map_path) {
-  std::vector<Scenario> all = read_scenarios(scen_path);
+std::vector<Scenario> read_scenarios_for(const std::string& scen_path, const std::string& map_path,
+                                         const InputLimits& limits) {
+  std::vector<Scenario> all = read_scenarios(scen_path, limits);
   const std::string want = std::filesystem::path(map_path).filename().string();
   for (const Scenario& sc : all)
     if (std::filesystem::path(sc.map).filename().string() != want)

@@ -3,8 +3,6 @@
 // the hierarchy and the cycle are in multigrid/ (hierarchy.h), this file is the outer solve.
 #include "hfgrid/core/multigrid_solver.h"
 
-#include <omp.h>
-
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -12,6 +10,7 @@
 #include <string>
 
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/parallel_for.h"
 #include "multigrid/hierarchy.h"
 
 namespace hfgrid {
@@ -39,11 +38,11 @@ using Clock = std::chrono::steady_clock;
 /// each thread, which made two threads ten times slower than one in such conditions.
 int default_threads(Index cells) {
   constexpr Index kAutoParallelCells = 262144;
-  const int max_threads = omp_get_max_threads();
-  if (max_threads <= 1 || cells < kAutoParallelCells) return 1;
+  const int threads = max_threads();
+  if (threads <= 1 || cells < kAutoParallelCells) return 1;
   double load[1] = {0.0};
-  if (getloadavg(load, 1) == 1 && load[0] > 2.0 * omp_get_num_procs()) return 1;
-  return max_threads;
+  if (getloadavg(load, 1) == 1 && load[0] > 2.0 * num_procs()) return 1;
+  return threads;
 }
 
 std::string in_iteration(long it) { return " in iteration " + std::to_string(it); }

@@ -156,7 +156,7 @@ NpyHeader parse_header(std::string_view bytes, const std::string& path) {
 
 /// Checks the layout and returns the grid shape (x first) of a header; `item_size` in bytes.
 GridShape check_layout(const NpyHeader& h, std::size_t file_size, std::size_t item_size,
-                       const std::string& path) {
+                       const std::string& path, const InputLimits& limits) {
   if (h.fortran_order)
     throw InputError(where(path, 0,
                            "fortran_order is True; hfgrid reads C-order arrays only "
@@ -167,6 +167,7 @@ GridShape check_layout(const NpyHeader& h, std::size_t file_size, std::size_t it
                            "array has " + std::to_string(h.shape.size()) + " dimensions, at most " +
                                std::to_string(kMaxDims) + " supported"));
   std::vector<Index> extents(h.shape.rbegin(), h.shape.rend());
+  check_cell_limit(path, 0, extents, limits);
   GridShape shape;
   try {
     shape = GridShape(extents);
@@ -213,20 +214,20 @@ std::string make_preamble(const std::string& descr, const GridShape& shape) {
 
 }  // namespace
 
-NpyHeader read_npy_header(const std::string& path) {
-  const std::string bytes = io::read_file(path);
+NpyHeader read_npy_header(const std::string& path, const InputLimits& limits) {
+  const std::string bytes = io::read_file(path, limits.max_raster_file_bytes());
   return parse_header(bytes, path);
 }
 
-Grid read_npy_grid(const std::string& path, const std::vector<int>& periodic) {
-  const std::string bytes = io::read_file(path);
+Grid read_npy_grid(const std::string& path, const std::vector<int>& periodic, const InputLimits& limits) {
+  const std::string bytes = io::read_file(path, limits.max_raster_file_bytes());
   const NpyHeader h = parse_header(bytes, path);
   if (h.descr != "|u1" && h.descr != "<u1" && h.descr != ">u1" && h.descr != "=u1" && h.descr != "u1")
     throw InputError(where(path, 0,
                            "dtype '" + h.descr +
                                "' is not uint8: a grid is an array of uint8 cell-kind codes "
                                "(save a.astype(np.uint8))"));
-  Grid grid(check_layout(h, bytes.size(), 1, path));
+  Grid grid(check_layout(h, bytes.size(), 1, path, limits));
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data() + h.data_offset);
   for (Index i = 0; i < grid.size(); ++i) {
     const auto kind = cell_kind_from_code(data[i]);
@@ -243,8 +244,9 @@ Grid read_npy_grid(const std::string& path, const std::vector<int>& periodic) {
   return grid;
 }
 
-std::vector<double> read_npy_field(const std::string& path, std::vector<Index>* extents) {
-  const std::string bytes = io::read_file(path);
+std::vector<double> read_npy_field(const std::string& path, std::vector<Index>* extents,
+                                   const InputLimits& limits) {
+  const std::string bytes = io::read_file(path, limits.max_raster_file_bytes());
   const NpyHeader h = parse_header(bytes, path);
   bool big_endian = false;
   if (h.descr == "<f8") {
@@ -254,7 +256,7 @@ std::vector<double> read_npy_field(const std::string& path, std::vector<Index>* 
   } else {
     throw InputError(where(path, 0, "dtype '" + h.descr + "' is not float64 ('<f8' or '>f8')"));
   }
-  const GridShape shape = check_layout(h, bytes.size(), 8, path);
+  const GridShape shape = check_layout(h, bytes.size(), 8, path, limits);
   std::vector<double> values(static_cast<std::size_t>(shape.size()));
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data() + h.data_offset);
   for (std::size_t i = 0; i < values.size(); ++i) {

@@ -4,9 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include <omp.h>
-
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/parallel_for.h"
 
 namespace hfgrid {
 
@@ -55,7 +54,8 @@ bool red_black_colours(const LaplaceSystem& s, std::vector<Index>& red, std::vec
 
 }  // namespace
 
-RelaxationSolver::RelaxationSolver(Relaxation kind, const SolverParams& params) : kind_(kind), params_(params) {
+RelaxationSolver::RelaxationSolver(Relaxation kind, const SolverParams& params)
+    : kind_(kind), params_(params) {
   if (!(params_.tol > 0.0) || !std::isfinite(params_.tol))
     throw InputError("--tol: must be a positive number, got " + std::to_string(params_.tol));
   if ((kind_ == Relaxation::Sor || kind_ == Relaxation::RedBlackSor) &&
@@ -89,7 +89,7 @@ SolveReport RelaxationSolver::solve(const LaplaceSystem& system, Eigen::VectorXd
   const double omega = (kind_ == Relaxation::Sor || kind_ == Relaxation::RedBlackSor) ? params_.omega : 1.0;
 
   std::vector<Index> red, black;
-  bool rb_parallel = false;
+  [[maybe_unused]] bool rb_parallel = false;  // read by the omp if() clauses only
   if (kind_ == Relaxation::RedBlackSor) rb_parallel = red_black_colours(system, red, black);
   Eigen::VectorXd next;
   if (kind_ == Relaxation::Jacobi) next.resize(m);
@@ -123,14 +123,15 @@ SolveReport RelaxationSolver::solve(const LaplaceSystem& system, Eigen::VectorXd
     if (since_best >= kStagnationChecks)
       return finish(SolveStatus::Stagnated, "residual stopped decreasing at " + std::to_string(r.residual));
     return finish(SolveStatus::MaxIterations, "not converged after " + std::to_string(r.iterations) +
-                                                  " iterations (residual " + std::to_string(r.residual) + ")");
+                                                  " iterations (residual " + std::to_string(r.residual) +
+                                                  ")");
   };
 
   if (m == 0 || check(relative_residual(system, u), 0)) return verdict();
 
   double* uu = u.data();
   const double* b = system.b.data();
-  const int threads = params_.threads > 0 ? params_.threads : omp_get_max_threads();
+  [[maybe_unused]] const int threads = params_.threads > 0 ? params_.threads : max_threads();  // omp clauses
   for (long it = 1; it <= params_.max_iter; ++it) {
     if (kind_ == Relaxation::Jacobi) {
       // eq. (4): every new value from the old ones. The residual of the old iterate comes free.

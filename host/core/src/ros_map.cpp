@@ -1,10 +1,11 @@
 // ROS map_server maps: a YAML file naming an image and how to read it (wiki.ros.org/map_server,
 // "YAML format" and "Value Interpretation"; the pixel loop follows map_server's image_loader.cpp).
 //
-// The YAML is read as the flat subset map_server's files use: `key: value` lines with scalar
-// values (optionally quoted) or flow lists `[a, b, c]`, '#' comments, blank lines, and a `---`
-// document marker. Anything else is an error naming its line.
-#include <cctype>
+// The YAML is parsed by yaml-cpp (as map_server itself does); the document must be a mapping of
+// map_server's keys to scalars or lists of scalars. Anything else is an error naming its line.
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -26,70 +27,57 @@ struct YamlValue {
   bool is_list = false;
 };
 
-/// The line without its comment: '#' at the start or after whitespace, outside quotes.
-std::string_view strip_comment(std::string_view s) {
-  char quote = 0;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const char c = s[i];
-    if (quote) {
-      if (c == quote) quote = 0;
-    } else if (c == '\'' || c == '"') {
-      quote = c;
-    } else if (c == '#' && (i == 0 || s[i - 1] == ' ' || s[i - 1] == '\t')) {
-      return s.substr(0, i);
-    }
-  }
-  return s;
-}
+/// The keys of a map_server YAML (wiki.ros.org/map_server, "YAML format"; nav2_map_server reads
+/// the same ones). Any other key is an error, so a misspelt `Mode: raw` cannot silently mean the
+/// default trinary mode.
+constexpr const char* kRosKeys[] = {"image",           "resolution",  "origin", "negate",
+                                    "occupied_thresh", "free_thresh", "mode"};
 
-std::string unquote(std::string_view s, const std::string& path, long line) {
-  s = io::trim(s);
-  if (!s.empty() && (s.front() == '\'' || s.front() == '"')) {
-    if (s.size() < 2 || s.back() != s.front())
-      throw InputError(where(path, line, "unterminated quoted value " + io::quote(s)));
-    return std::string(s.substr(1, s.size() - 2));
-  }
-  return std::string(s);
-}
+/// yaml-cpp's marks count lines from 0.
+long yaml_line(const YAML::Mark& mark) { return mark.line >= 0 ? mark.line + 1 : 0; }
 
+/// The YAML document as key -> value, parsed by yaml-cpp (YAML 1.2: flow or block lists, quoted
+/// or plain scalars, comments, a `---` marker). Errors name the line: a syntax error, a document
+/// that is not a mapping, a key that is not a scalar, a duplicate or unknown key, a value that
+/// is neither a scalar nor a list of scalars.
 std::map<std::string, YamlValue> parse_yaml(const std::string& text, const std::string& path) {
+  YAML::Node doc;
+  try {
+    doc = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(where(path, yaml_line(e.mark), "YAML syntax: " + e.msg));
+  }
+  if (!doc.IsMap())
+    throw InputError(where(path, doc.IsDefined() && !doc.IsNull() ? yaml_line(doc.Mark()) : 0,
+                           "expected a mapping of the keys image, resolution, origin, negate, "
+                           "occupied_thresh, free_thresh (and mode)"));
   std::map<std::string, YamlValue> out;
-  for (const auto& line : io::split_lines(text)) {
-    const std::string_view raw = strip_comment(line.text);
-    const std::string_view s = io::trim(raw);
-    if (s.empty() || s == "---") continue;
-    if (raw.front() == ' ' || raw.front() == '\t')
-      throw InputError(
-          where(path, line.number,
-                "indented line " + io::quote(s) + ": only flat 'key: value' lines are supported"));
-    const auto colon = s.find(':');
-    if (colon == std::string_view::npos || colon == 0)
-      throw InputError(where(path, line.number, "expected 'key: value', found " + io::quote(s)));
-    const std::string key(io::trim(s.substr(0, colon)));
-    for (char c : key)
-      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_'))
-        throw InputError(where(path, line.number, "bad key " + io::quote(key)));
-    if (out.count(key)) throw InputError(where(path, line.number, "duplicate key '" + key + "'"));
-    const std::string_view rest = io::trim(s.substr(colon + 1));
+  for (auto it = doc.begin(); it != doc.end(); ++it) {
+    const YAML::Node k = it->first;  // copies: operator-> returns a proxy
+    const YAML::Node value = it->second;
+    const long line = yaml_line(k.Mark());
+    if (!k.IsScalar()) throw InputError(where(path, line, "a key must be a plain name"));
+    const std::string key = k.Scalar();
+    if (std::find_if(std::begin(kRosKeys), std::end(kRosKeys),
+                     [&](const char* known) { return key == known; }) == std::end(kRosKeys))
+      throw InputError(where(path, line,
+                             "unknown key " + io::quote(key) +
+                                 " (map_server's keys: image, resolution, origin, negate, occupied_thresh, "
+                                 "free_thresh, mode; keys are case-sensitive)"));
+    if (out.count(key)) throw InputError(where(path, line, "duplicate key '" + key + "'"));
     YamlValue v;
-    v.line = line.number;
-    if (!rest.empty() && rest.front() == '[') {
-      if (rest.back() != ']')
-        throw InputError(
-            where(path, line.number, key + ": list " + io::quote(rest) + " has no closing ']' on its line"));
+    v.line = line;
+    if (value.IsSequence()) {
       v.is_list = true;
-      const std::string_view inner = io::trim(rest.substr(1, rest.size() - 2));
-      std::size_t start = 0;
-      while (!inner.empty()) {
-        const auto comma = inner.find(',', start);
-        v.list.push_back(unquote(
-            inner.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start),
-            path, line.number));
-        if (comma == std::string_view::npos) break;
-        start = comma + 1;
+      for (const YAML::Node& item : value) {
+        if (!item.IsScalar())
+          throw InputError(where(path, yaml_line(item.Mark()), key + ": list elements must be plain values"));
+        v.list.push_back(item.Scalar());
       }
-    } else {
-      v.scalar = unquote(rest, path, line.number);
+    } else if (value.IsScalar()) {
+      v.scalar = value.Scalar();
+    } else if (!value.IsNull()) {
+      throw InputError(where(path, line, key + ": expected a value or a list, found a mapping"));
     }
     out.emplace(key, std::move(v));
   }
@@ -158,8 +146,8 @@ class RosYaml {
 
 }  // namespace
 
-Grid read_ros_map(const std::string& yaml_path, MapMetadata* meta) {
-  const RosYaml y(parse_yaml(io::read_file(yaml_path), yaml_path), yaml_path);
+Grid read_ros_map(const std::string& yaml_path, MapMetadata* meta, const InputLimits& limits) {
+  const RosYaml y(parse_yaml(io::read_file(yaml_path, limits.max_text_bytes), yaml_path), yaml_path);
   MapMetadata m;
   m.path = yaml_path;
   m.format = "ros";
@@ -198,7 +186,7 @@ Grid read_ros_map(const std::string& yaml_path, MapMetadata* meta) {
                                      : (std::filesystem::path(yaml_path).parent_path() / image_path).string();
   Image img;
   try {
-    img = read_image(m.image);
+    img = read_image(m.image, limits);
   } catch (const InputError& e) {
     throw InputError(where(yaml_path, y.line("image"), std::string("image: ") + e.what()));
   }

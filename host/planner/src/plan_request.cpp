@@ -1,7 +1,7 @@
 // plan_paths and the starts file (plan_request.h).
 #include "hfgrid/planner/plan_request.h"
 
-#include <fstream>
+#include <sstream>
 
 #include "hfgrid/core/error.h"
 
@@ -38,9 +38,8 @@ PlanResponse plan_paths(const PlanRequest& req) {
   return out;
 }
 
-std::vector<Coord> read_starts(const std::string& path, int dims) {
-  std::ifstream in(path);
-  if (!in) throw InputError(where(path, 0, "cannot open the starts file"));
+std::vector<Coord> read_starts(const std::string& path, int dims, const InputLimits& limits) {
+  std::istringstream in(read_input_file(path, limits.max_text_bytes));
   std::vector<Coord> out;
   std::string line;
   long no = 0;

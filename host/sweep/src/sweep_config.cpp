@@ -9,10 +9,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/input_limits.h"
 #include "sweep_json.h"
 #include "sweep_sections.h"
 
@@ -157,15 +159,18 @@ void check_maps(const Ctx& c, const SweepAxes& ax) {
   for (std::size_t mi = 0; mi < ax.maps.size(); ++mi) {
     const MapSpec& m = ax.maps[mi];
     const std::string p = idx("sweep.map", mi);
-    for (Index n : ax.ns) {
+    // Each (map, n) is built once, whatever the number of goal placements or repeated sizes.
+    for (Index n : std::set<Index>(ax.ns.begin(), ax.ns.end())) {
       if (m.family == MapFamily::Maze && (n + 1 - (m.closed ? 2 : 0)) / (m.corridor_width + 1) < 2)
         c.fail(p, "maze corridor_width " + std::to_string(m.corridor_width) +
                       " is too wide for n = " + std::to_string(n) +
                       " (a serpentine maze needs (n + 1) / (corridor_width + 1) >= 2 corridors)");
-      for (GoalPlacement g : ax.goals) {
+      std::optional<Grid> built;
+      for (GoalPlacement g : std::set<GoalPlacement>(ax.goals.begin(), ax.goals.end())) {
         if (g == GoalPlacement::None) continue;
         try {
-          choose_goal(build_map(m, n), g);
+          if (!built) built = build_map(m, n);
+          choose_goal(*built, g);
         } catch (const InputError& e) {
           c.fail(p, m.label() + " at n = " + std::to_string(n) + ": " + e.what());
         }
@@ -298,14 +303,10 @@ SweepConfig parse_sweep_config(const std::string& text, const std::string& path,
 }
 
 SweepConfig load_sweep_config(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError(where(path, 0, "no such config file"));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(where(path, 0, "cannot read the config file"));
-  std::stringstream ss;
-  ss << in.rdbuf();
+  const std::string text = read_input_file(path, default_input_limits().max_text_bytes);
   std::filesystem::path base = std::filesystem::path(path).parent_path();
   if (base.empty()) base = ".";
-  return parse_sweep_config(ss.str(), path, base.string());
+  return parse_sweep_config(text, path, base.string());
 }
 
 }  // namespace hfgrid::sweep

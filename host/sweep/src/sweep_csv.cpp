@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/input_limits.h"
 
 namespace hfgrid::sweep {
 
@@ -120,10 +121,22 @@ void write_all(int fd, const std::string& data, const std::string& path, const c
 }
 
 /// The whole file behind `fd`.
+/// The CSV's bytes, at most the text limit of input_limits.h (256 MiB by default, some 800,000
+/// rows; --max-text-bytes raises it, docs/sweeps.md "Bad input and limits").
 std::string read_all(int fd, const std::string& path) {
+  struct stat st {};
+  if (::fstat(fd, &st) != 0)
+    throw InputError(where(path, 0, std::string("cannot stat the CSV: ") + std::strerror(errno)));
+  const std::uint64_t limit = default_input_limits().max_text_bytes;
+  if (static_cast<std::uint64_t>(st.st_size) > limit)
+    throw InputError(where(path, 0,
+                           "is " + std::to_string(st.st_size) + " bytes, more than the limit of " +
+                               std::to_string(limit) + " for a CSV to resume"));
   std::string content;
   char buf[1 << 16];
   for (off_t off = 0;;) {
+    if (content.size() > limit)
+      throw InputError(where(path, 0, "grew beyond " + std::to_string(limit) + " bytes while it was read"));
     const ssize_t n = ::pread(fd, buf, sizeof buf, off);
     if (n < 0) {
       if (errno == EINTR) continue;
@@ -157,9 +170,18 @@ void sync_folder(const std::string& path) {
 /// lock of the file the name now denotes.
 int open_locked(const std::string& path) {
   for (int attempt = 0; attempt < 8; ++attempt) {
-    const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    // O_NONBLOCK: a FIFO or device named as --out must not block the open; it is refused below.
+    const int fd =
+        ::open(path.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC | O_NONBLOCK | O_NOCTTY, 0644);
     if (fd < 0)
       throw InputError(where(path, 0, std::string("cannot open for writing: ") + std::strerror(errno)));
+    struct stat kind {};
+    if (::fstat(fd, &kind) != 0 || !S_ISREG(kind.st_mode)) {
+      ::close(fd);
+      throw InputError(where(path, 0, "is not a regular file: --out must name a CSV file"));
+    }
+    // Back to blocking writes: O_NONBLOCK has no effect on a regular file, cleared for clarity.
+    ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
     int rc = 0;
     do {
       rc = ::flock(fd, LOCK_EX | LOCK_NB);
@@ -320,15 +342,18 @@ std::size_t CsvTable::column(const std::string& name) const {
 }
 
 CsvTable read_csv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(where(path, 0, "cannot read the CSV"));
+  const std::string text = read_input_file(path, default_input_limits().max_text_bytes);
   CsvTable t;
   t.path = path;
-  std::string line;
   long lineno = 0;
-  while (std::getline(in, line)) {
+  // A last line without its newline was partially written (the process died in its write): it
+  // is ignored, as the resume truncates it.
+  for (std::size_t start = 0; start < text.size();) {
+    const std::size_t nl = text.find('\n', start);
+    if (nl == std::string::npos) break;
+    const std::string line = text.substr(start, nl - start);
+    start = nl + 1;
     ++lineno;
-    if (in.eof()) break;  // no newline after it: a partially written line, ignored
     if (lineno == 1) {
       t.header = csv_split(line);
       continue;

@@ -1,7 +1,9 @@
 // The sweep driver (see sweep_driver.h).
 #include "hfgrid/sweep/sweep_driver.h"
 
+#ifdef _OPENMP
 #include <omp.h>
+#endif
 
 #include <algorithm>
 #include <atomic>
@@ -143,7 +145,11 @@ DriverSummary run_sweep(const SweepConfig& cfg, const DriverOptions& opt) {
 
   std::exception_ptr failure;
   auto worker = [&] {
+#ifdef _OPENMP
     omp_set_num_threads(omp_threads);
+#else
+    (void)omp_threads;
+#endif
     while (true) {
       const std::size_t gi = next.fetch_add(1);
       if (gi >= todo_groups.size()) return;

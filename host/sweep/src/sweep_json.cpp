@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/json_input.h"
 
 namespace hfgrid::sweep {
 
@@ -13,75 +14,7 @@ void Ctx::fail(const std::string& jpath, const std::string& what) const {
   throw InputError(where(path_, 0, jpath + ": " + what));
 }
 
-namespace {
-
-/// Where the parser is, kept from its callback events: the path of the value being read
-/// ("sweep.map[2].density"), or of the container when it is between values.
-class JsonPath {
- public:
-  bool event(json::parse_event_t e, const json& parsed) {
-    using E = json::parse_event_t;
-    switch (e) {
-      case E::object_start:
-      case E::array_start: levels_.push_back({e == E::array_start, 0, ""}); break;
-      case E::key: levels_.back().key = parsed.get<std::string>(); break;
-      case E::object_end:
-      case E::array_end:
-        levels_.pop_back();
-        value_done();
-        break;
-      case E::value: value_done(); break;
-    }
-    return true;  // keep every value: the callback only watches
-  }
-
-  std::string str() const {
-    std::string p;
-    for (const Level& l : levels_) {
-      if (l.array)
-        p = idx(p, l.index);
-      else if (!l.key.empty())
-        p += (p.empty() ? "" : ".") + l.key;
-    }
-    return p.empty() ? "(top level)" : p;
-  }
-
- private:
-  struct Level {
-    bool array;
-    std::size_t index;  ///< array: the element being read
-    std::string key;    ///< object: the key whose value is being read ("" between values)
-  };
-  void value_done() {
-    if (levels_.empty()) return;
-    if (levels_.back().array)
-      ++levels_.back().index;
-    else
-      levels_.back().key.clear();
-  }
-  std::vector<Level> levels_;
-};
-
-}  // namespace
-
-json parse_json(const Ctx& c, const std::string& text) {
-  JsonPath at;
-  try {
-    return json::parse(text, [&at](int, json::parse_event_t e, json& parsed) { return at.event(e, parsed); });
-  } catch (const json::parse_error& e) {
-    // nlohmann reports a byte offset: turn it into a line for the message.
-    long line = 1;
-    for (std::size_t i = 0; i < std::min<std::size_t>(e.byte, text.size()); ++i)
-      if (text[i] == '\n') ++line;
-    throw InputError(where(c.path(), line, at.str() + ": not valid JSON: " + e.what()));
-  } catch (const json::out_of_range& e) {
-    // A number literal beyond the largest double (nlohmann's error 406 quotes it).
-    const std::string what = e.what();
-    const std::size_t q0 = what.find('\''), q1 = what.rfind('\'');
-    const std::string number = q0 < q1 && q1 != std::string::npos ? what.substr(q0 + 1, q1 - q0 - 1) : what;
-    c.fail(at.str(), "the number " + number + " is outside the range of a double (|x| <= 1.8e308)");
-  }
-}
+json parse_json(const Ctx& c, const std::string& text) { return parse_json_input(text, c.path()); }
 
 std::string type_name(const json& v) {
   if (v.is_null()) return "null";

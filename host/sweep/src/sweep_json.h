@@ -27,9 +27,9 @@ class Ctx {
   std::string path_;
 };
 
-/// Parses the config's text. Every value the parser refuses is an InputError naming the file and
-/// the JSON path the parser was at: invalid JSON (with its line), ill-formed UTF-8 in a string
-/// (nlohmann's lexer refuses it, RFC 8259 §8.1), a number outside the range of a double (1e400).
+/// Parses the config's text with parse_json_input (hfgrid/core/json_input.h): invalid JSON (with
+/// its line), ill-formed UTF-8, a duplicate key or a number outside the range of a double is an
+/// InputError naming the file and the JSON path the parser was at.
 json parse_json(const Ctx& c, const std::string& text);
 
 /// "a boolean", "an integer", "a string ("x")", ... for the messages.

@@ -1,12 +1,11 @@
 // Plots and growth exponents from a sweep CSV (see sweep_plots.h).
 #include "hfgrid/sweep/sweep_plots.h"
 
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -17,8 +16,7 @@
 #include <set>
 
 #include "hfgrid/core/error.h"
-
-extern char** environ;
+#include "hfgrid/core/process.h"
 
 namespace hfgrid::sweep {
 
@@ -82,6 +80,19 @@ std::string one_line(const std::string& s) {
   return o;
 }
 
+/// Row `i`'s array size N (column `cn`): a CSV may come from elsewhere or be edited, so a value
+/// that is not an integer 1..2^31 is bad input naming its line (the header is line 1, row i is
+/// line i + 2: read_csv keeps every complete line).
+Index row_n(const CsvTable& t, std::size_t i, std::size_t cn) {
+  const std::string& s = t.rows[i][cn];
+  Index n = 0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), n);
+  if (s.empty() || ec != std::errc() || ptr != s.data() + s.size() || n < 1 || n > (Index{1} << 31))
+    throw InputError(where(t.path, static_cast<long>(i) + 2,
+                           "n '" + one_line(s.substr(0, 40)) + "' is not an array size"));
+  return n;
+}
+
 /// A gnuplot string literal of `s`, on one line (one_line: a line break would end the string and
 /// start a command). Without a single quote in `s`: single-quoted, where nothing is special.
 /// Otherwise double-quoted with backslash, double quote and backquote escaped: gnuplot runs
@@ -100,30 +111,19 @@ std::string gp_quote(const std::string& s) {
 }
 
 /// Runs `gnuplot SCRIPT` in the folder `dir`, without a shell: the script's name is one argument
-/// (posix_spawnp searches PATH for gnuplot). Its output goes to this process's stderr.
+/// (PATH is searched for gnuplot). Its output goes to this process's stderr.
 void run_gnuplot(const std::string& dir, const std::string& script, const std::string& gp_path) {
-  std::string program = "gnuplot", arg = script;
-  char* argv[] = {program.data(), arg.data(), nullptr};
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  int rc = posix_spawn_file_actions_addchdir_np(&fa, dir.c_str());
-  if (rc == 0) rc = posix_spawn_file_actions_adddup2(&fa, STDERR_FILENO, STDOUT_FILENO);
-  pid_t pid = -1;
-  if (rc == 0) rc = ::posix_spawnp(&pid, program.c_str(), &fa, nullptr, argv, environ);
-  posix_spawn_file_actions_destroy(&fa);
   const std::string hint = "; is Debian's gnuplot-nox installed? scripts/debian-packages.txt lists it";
-  if (rc != 0) throw Error("cannot start gnuplot on " + gp_path + ": " + std::strerror(rc) + hint);
-  int status = 0;
-  pid_t w = -1;
-  do {
-    w = ::waitpid(pid, &status, 0);
-  } while (w < 0 && errno == EINTR);
-  if (w < 0) throw Error("gnuplot on " + gp_path + " could not be waited for: " + std::strerror(errno));
-  if (WIFSIGNALED(status))
-    throw Error("gnuplot on " + gp_path + " was killed by signal " + std::to_string(WTERMSIG(status)));
-  if (WEXITSTATUS(status) != 0)
-    throw Error("gnuplot failed on " + gp_path + " (exit status " + std::to_string(WEXITSTATUS(status)) +
-                hint + ")");
+  ProcessOptions po;
+  po.search_path = true;
+  po.working_dir = dir;
+  ProcessResult r;
+  try {
+    r = run_process({"gnuplot", script}, po);
+  } catch (const Error& e) {
+    throw Error(std::string(e.what()) + " (on " + gp_path + ")" + hint);
+  }
+  if (!r.ok()) throw Error("gnuplot failed on " + gp_path + " (" + r.describe() + hint + ")");
 }
 
 /// A CSV field in quotes (as these files have always been written), its quotes doubled.
@@ -235,13 +235,15 @@ std::vector<ExponentFit> fit_exponents(const CsvTable& t) {
     std::map<Index, std::pair<std::vector<double>, double>> by_n;  // n -> (times, theory)
   };
   std::map<std::string, Acc> groups;
-  for (const auto& r : t.rows) {
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    const auto& r = t.rows[i];
     if (!row_ok(t, r) || r[cset] != "1") continue;
     const double ts = to_d(r[cs]), th = to_d(r[cth]);
     if (!(ts > 0.0) || !(th > 0.0)) continue;
+    const Index n = row_n(t, i, cn);
     Acc& a = groups[r[cg]];
     if (a.label.empty()) a.label = series_label(t, r, {"n"}, false);
-    auto& slot = a.by_n[static_cast<Index>(to_d(r[cn]))];
+    auto& slot = a.by_n[n];
     slot.first.push_back(ts);
     slot.second = th;
   }
@@ -286,10 +288,11 @@ std::vector<ExponentFit> fit_exponents(const CsvTable& t) {
 std::vector<SizeLimit> size_limits(const CsvTable& t, double threshold) {
   const std::size_t cn = t.column("n"), cv = t.column("validity_percent");
   std::map<std::string, std::map<Index, std::vector<double>>> series;
-  for (const auto& r : t.rows) {
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    const auto& r = t.rows[i];
     const double v = to_d(r[cv]);
     if (!row_ok(t, r) || !std::isfinite(v)) continue;
-    series[series_label(t, r, {"n"}, true)][static_cast<Index>(to_d(r[cn]))].push_back(v);
+    series[series_label(t, r, {"n"}, true)][row_n(t, i, cn)].push_back(v);
   }
   std::vector<SizeLimit> out;
   for (const auto& [label, by_n] : series) {

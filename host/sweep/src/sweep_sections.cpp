@@ -10,6 +10,7 @@
 
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/hash.h"
+#include "hfgrid/core/input_limits.h"
 #include "hfgrid/core/map_io.h"
 #include "hfgrid/sweep/sweep_csv.h"
 #include "hfgrid/sweep/sweep_run.h"
@@ -19,10 +20,7 @@ namespace hfgrid::sweep {
 namespace {
 
 std::string read_file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return read_input_file(path, default_input_limits().max_raster_file_bytes());
 }
 
 }  // namespace
@@ -137,7 +135,11 @@ std::vector<MapSpec> parse_maps(const Ctx& c, const json& list, const std::strin
         m.family = MapFamily::Street;
         m.file = resolved;
         m.file_label = fp.filename().string();
-        m.file_hash = fnv1a64(read_file_bytes(resolved));
+        try {
+          m.file_hash = fnv1a64(read_file_bytes(resolved));
+        } catch (const InputError& e) {
+          c.fail(pf, e.what());
+        }
         auto it = street_cache.find(resolved);
         if (it == street_cache.end()) {
           Grid g;

@@ -1,9 +1,6 @@
 // ADC-in-the-loop sweep runs on the co-simulated chip, and their child processes (sweep_on_chip.h).
 #include "hfgrid/chip/sweep_on_chip.h"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -20,10 +17,10 @@
 #include "hfgrid/chip/emulated_session.h"
 #include "hfgrid/chip/settle.h"
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/input_limits.h"
+#include "hfgrid/core/process.h"
 #include "hfgrid/cosim/emulated_chip.h"
 #include "hfgrid/emulator/emulator.h"
-
-extern char** environ;
 
 namespace hfgrid::sweep {
 
@@ -168,50 +165,22 @@ RunResult run_cosim_child(const CosimChild& child, const RunSpec& run, const Swe
     return fail;
   };
   if (child.executable.empty()) return failed("not started: no executable given");
-  // The child's argument vector and environment, passed to posix_spawn as they are: no shell
-  // sees the config path or the key.
-  std::vector<std::string> args = {child.executable, "sweep", child.config_path, "--cosim-run", key};
-  std::vector<std::string> env;
-  for (char** e = environ; e && *e; ++e)
-    if (std::string(*e).rfind("OMP_NUM_THREADS=", 0) != 0) env.emplace_back(*e);
-  env.push_back("OMP_NUM_THREADS=" + std::to_string(std::max(1, child.omp_threads)));
-  std::vector<char*> argv, envp;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  for (auto& e : env) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) return failed("not started: pipe failed");
-  // stdout and stderr into the pipe: the child's last words explain a failure
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_adddup2(&fa, fds[1], STDOUT_FILENO);
-  posix_spawn_file_actions_adddup2(&fa, fds[1], STDERR_FILENO);
-  pid_t pid = -1;
-  const int rc = ::posix_spawn(&pid, child.executable.c_str(), &fa, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&fa);
-  ::close(fds[1]);
-  if (rc != 0) {
-    ::close(fds[0]);
-    return failed("not started: " + child.executable + ": " + std::strerror(rc));
+  // The child's argument vector, passed to posix_spawn as it is: no shell sees the config path or
+  // the key. Its stdout and stderr are captured: the child's last words explain a failure.
+  ProcessOptions po;
+  po.env = {"OMP_NUM_THREADS=" + std::to_string(std::max(1, child.omp_threads))};
+  po.capture_output = true;
+  ProcessResult pr;
+  try {
+    // The child reads the config again, under this process's input limits.
+    const InputLimits& lim = default_input_limits();
+    pr = run_process({child.executable, "sweep", child.config_path, "--cosim-run", key, "--max-cells",
+                      std::to_string(lim.max_cells), "--max-text-bytes", std::to_string(lim.max_text_bytes)},
+                     po);
+  } catch (const Error& e) {
+    return failed(std::string("not started: ") + e.what());
   }
-  std::string out;
-  char buf[4096];
-  for (;;) {
-    const ssize_t n = ::read(fds[0], buf, sizeof buf);
-    if (n > 0) {
-      out.append(buf, static_cast<std::size_t>(n));
-      continue;
-    }
-    if (n < 0 && errno == EINTR) continue;
-    break;
-  }
-  ::close(fds[0]);
-  int status = 0;
-  pid_t w = -1;
-  do {
-    w = ::waitpid(pid, &status, 0);
-  } while (w < 0 && errno == EINTR);
+  const std::string& out = pr.output;
   std::string result_json, last;
   std::size_t pos = 0;
   while (pos < out.size()) {
@@ -224,11 +193,8 @@ RunResult run_cosim_child(const CosimChild& child, const RunSpec& run, const Swe
       last = line;
     pos = end + 1;
   }
-  if (w < 0) return failed("could not be waited for");
-  if (WIFSIGNALED(status))
-    return failed("was killed by signal " + std::to_string(WTERMSIG(status)) + ": " + last);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    return failed("exited with status " + std::to_string(WEXITSTATUS(status)) + ": " + last);
+  if (pr.signal != 0) return failed("was killed by signal " + std::to_string(pr.signal) + ": " + last);
+  if (pr.exit_code != 0) return failed("exited with status " + std::to_string(pr.exit_code) + ": " + last);
   if (result_json.empty()) return failed("printed no result: " + last);
   try {
     return parse_cosim_result(result_json);

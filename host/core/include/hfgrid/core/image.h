@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "hfgrid/core/grid.h"
+#include "hfgrid/core/input_limits.h"
 
 namespace hfgrid {
 
@@ -29,11 +30,11 @@ struct Image {
 };
 
 /// Reads a binary (P5) or plain (P2) PGM file, maxval 1..65535 (netpbm's pgm(5)).
-Image read_pgm(const std::string& path);
+Image read_pgm(const std::string& path, const InputLimits& limits = default_input_limits());
 /// Writes a grey image as binary PGM (P5), 8 or 16 bit by max_value.
 void write_pgm(const std::string& path, const Image& image);
 /// Reads .pgm or .png by extension (case-insensitive).
-Image read_image(const std::string& path);
+Image read_image(const std::string& path, const InputLimits& limits = default_input_limits());
 /// The grey levels shade(x, y) of every pixel, row-major, top row first.
 std::vector<double> grey_values(const Image& image);
 

@@ -5,7 +5,8 @@
 // Coordinates (see grid.h): (0,0) is the upper-left cell, x is the column, y grows downwards;
 // an image's top row is y = 0. Every loader throws InputError with a "FILE:LINE: what" message
 // for bad input (a missing file, a malformed header, a row of the wrong length, an unknown
-// character, a truncated file, a non-numeric value, dimensions too large for memory).
+// character, a truncated file, a non-numeric value, a size above the InputLimits, a file that is
+// not a regular file).
 #pragma once
 
 #include <array>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "hfgrid/core/grid.h"
+#include "hfgrid/core/input_limits.h"
 
 namespace hfgrid {
 
@@ -50,6 +52,7 @@ struct MapLoadOptions {
   std::vector<int> periodic;  ///< axes that wrap around (`--periodic AXES`); no file format stores it
   bool invert = false;        ///< plain images: bright = blocked instead of dark = blocked
   double threshold = 0.5;     ///< plain images: blocked when grey / max < threshold (dark), in (0, 1]
+  InputLimits limits = default_input_limits();  ///< sizes the reader accepts (input_limits.h)
 };
 
 /// One MovingAI scenario row: `bucket map width height sx sy gx gy optimal_length`.
@@ -64,16 +67,18 @@ struct Scenario {
 
 /// Reads a MovingAI `.map` file (Sturtevant 2012): `.` `G` `S` are Free, `@` `O` `T` `W` are
 /// DirichletObstacle.
-Grid read_movingai_map(const std::string& path);
+Grid read_movingai_map(const std::string& path, const InputLimits& limits = default_input_limits());
 /// Writes a 2-D grid of Free and DirichletObstacle cells as a MovingAI `.map` ('.' and '@').
 void write_movingai_map(const std::string& path, const Grid& grid);
 
 /// Reads a MovingAI `.scen` file (first line `version 1` or `version 1.0`).
-std::vector<Scenario> read_scenarios(const std::string& path);
+std::vector<Scenario> read_scenarios(const std::string& path,
+                                     const InputLimits& limits = default_input_limits());
 /// read_scenarios for the map at `map_path`: every scenario must name that map's file (file names
 /// are compared, not directories: a .scen names its map without a path). InputError naming the
 /// .scen file, the line, and both names otherwise.
-std::vector<Scenario> read_scenarios_for(const std::string& scen_path, const std::string& map_path);
+std::vector<Scenario> read_scenarios_for(const std::string& scen_path, const std::string& map_path,
+                                         const InputLimits& limits = default_input_limits());
 /// Checks a scenario against its map: the sizes agree and start and goal are free cells inside.
 /// The error names the .scen file and the scenario's line.
 void check_scenario(const Scenario& scenario, const Grid& grid, const std::string& scen_path);
@@ -81,7 +86,8 @@ void check_scenario(const Scenario& scenario, const Grid& grid, const std::strin
 /// Reads a ROS map_server YAML file and its image; cells map_server would write as free (0)
 /// become Free, everything else (occupied, unknown, and the scaled values 1..99 of mode scale)
 /// becomes DirichletObstacle. `meta`, when given, receives the YAML's metadata.
-Grid read_ros_map(const std::string& yaml_path, MapMetadata* meta = nullptr);
+Grid read_ros_map(const std::string& yaml_path, MapMetadata* meta = nullptr,
+                  const InputLimits& limits = default_input_limits());
 /// Writes a 2-D grid of Free and DirichletObstacle cells as a ROS map: YAML at `yaml_path` and
 /// beside it a PGM of the same stem (map_saver's values: free 254, occupied 0), mode trinary,
 /// with the resolution and origin of `meta` (default 1 m per cell at the origin) and its
@@ -91,7 +97,8 @@ void write_ros_map(const std::string& yaml_path, const Grid& grid, const MapMeta
 /// A plain PGM or PNG image as a map: a pixel is blocked when its grey level (the mean of its
 /// colour channels, alpha ignored, over the maximum value) is below `threshold` (dark), or above
 /// it with `invert`.
-Grid load_image_map(const std::string& path, bool invert = false, double threshold = 0.5);
+Grid load_image_map(const std::string& path, bool invert = false, double threshold = 0.5,
+                    const InputLimits& limits = default_input_limits());
 
 /// Loads a map by its extension: .map, .yaml/.yml, .pgm, .png, .npy (case-insensitive); sets the
 /// periodic axes. An unknown extension is an InputError.

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "hfgrid/core/grid.h"
+#include "hfgrid/core/input_limits.h"
 
 namespace hfgrid {
 
@@ -25,14 +26,16 @@ struct NpyHeader {
 };
 
 /// Reads and checks the header of a `.npy` file (magic, version, dict, padding).
-NpyHeader read_npy_header(const std::string& path);
+NpyHeader read_npy_header(const std::string& path, const InputLimits& limits = default_input_limits());
 
 /// Reads a grid of uint8 cell-kind codes of any dimension 1..kMaxDims. The dtype must be uint8,
 /// C order; an invalid code is an error naming its flat index and coordinate.
-Grid read_npy_grid(const std::string& path, const std::vector<int>& periodic = {});
+Grid read_npy_grid(const std::string& path, const std::vector<int>& periodic = {},
+                   const InputLimits& limits = default_input_limits());
 
 /// Reads a float64 array (little- or big-endian, C order) and its shape as grid extents (x first).
-std::vector<double> read_npy_field(const std::string& path, std::vector<Index>* extents = nullptr);
+std::vector<double> read_npy_field(const std::string& path, std::vector<Index>* extents = nullptr,
+                                   const InputLimits& limits = default_input_limits());
 
 /// Writes the grid's cell-kind codes as uint8 (format 1.0, shape = extents reversed).
 void write_npy_grid(const std::string& path, const Grid& grid);

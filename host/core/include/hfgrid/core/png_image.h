@@ -21,7 +21,7 @@ namespace hfgrid {
 /// Reads a PNG of any colour type and bit depth. Palette images become RGB or RGBA (with a tRNS
 /// chunk), grey of 1, 2 or 4 bits becomes 8-bit grey, a grey/RGB tRNS colour becomes alpha; the
 /// samples are otherwise as stored (16-bit stays 16-bit, no gamma correction).
-Image read_png(const std::string& path);
+Image read_png(const std::string& path, const InputLimits& limits = default_input_limits());
 /// Writes an image (1..4 channels, max_value 255 -> 8 bit, 65535 -> 16 bit) as PNG.
 void write_png(const std::string& path, const Image& image);
 

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "hfgrid/core/input_limits.h"
 #include "hfgrid/planner/planner.h"
 
 namespace hfgrid {
@@ -36,6 +37,7 @@ PlanResponse plan_paths(const PlanRequest& request);
 
 /// Starts file: one X,Y[,Z...] per line, '#' comments and blank lines skipped; each start must
 /// have `dims` coordinates. InputError naming the file and line.
-std::vector<Coord> read_starts(const std::string& path, int dims);
+std::vector<Coord> read_starts(const std::string& path, int dims,
+                               const InputLimits& limits = default_input_limits());
 
 }  // namespace hfgrid
