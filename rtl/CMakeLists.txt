@@ -14,5 +14,8 @@ hfgrid_add_library(rtl SYSTEMC
     src/settle_timer.cpp
     src/chip_16x16.cpp
     src/chip_64x64.cpp
+    src/chip_100x100.cpp
+    src/chip_128x128.cpp
+    src/chip_256x256.cpp
   PUBLIC hfgrid::cell_codes hfgrid::rtl_interface)
 install(TARGETS hfgrid_rtl_interface EXPORT hfgridTargets)

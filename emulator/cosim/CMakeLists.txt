@@ -7,6 +7,11 @@ hfgrid_add_library(cosim SYSTEMC
     src/analog_engine.cpp
     src/apb_transport.cpp
     src/emulated_chip.cpp
+    src/emulated_chip_16.cpp
+    src/emulated_chip_64.cpp
+    src/emulated_chip_100.cpp
+    src/emulated_chip_128.cpp
+    src/emulated_chip_256.cpp
   PUBLIC hfgrid::emulator hfgrid::rtl hfgrid::core)
 # libsystemc.so's main() references sc_main; src/emulated_chip.cpp defines a weak one for programs
 # that drive SystemC through EmulatedChip. Make every consumer pull it from this static library,

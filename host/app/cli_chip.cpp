@@ -4,11 +4,13 @@
 #include <string>
 
 #include "hfgrid/core/error.h"
+#include "hfgrid/rtl/built_chips.h"
 
 namespace hfgrid::cli {
 
 void add_chip_options(CLI::App& cmd, EmulatedChipOptions& o, bool vcd) {
-  cmd.add_option("--array", o.array, "Chip array size N (N x N cells): 16 or 64")->capture_default_str();
+  cmd.add_option("--array", o.array, "Chip array size N (N x N cells): " + rtl::built_arrays_text())
+      ->capture_default_str();
   cmd.add_option("--adc-bits", o.adc_bits, "ADC resolution: 8, 10 or 12")->capture_default_str();
   cmd.add_option("--mode", o.mode, "Analog core stepping: time|cycle")->capture_default_str();
   cmd.add_option("--clock-hz", o.clock_hz, "PCLK frequency, hertz")->capture_default_str();

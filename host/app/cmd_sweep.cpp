@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <system_error>
 #include <thread>
 
 #include "cli_common.h"
@@ -63,7 +64,9 @@ int run_sweep_cmd(const SweepOptions& o) {
   int status = kOk;
   if (!o.plots_only) {
     const auto parent = std::filesystem::path(out).parent_path();
-    if (!parent.empty()) std::filesystem::create_directories(parent);
+    std::error_code fs_err;
+    if (!parent.empty() && (std::filesystem::create_directories(parent, fs_err), fs_err))
+      throw InputError("--out: cannot create the folder " + parent.string() + ": " + fs_err.message());
     DriverOptions d;
     d.out = out;
     d.jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

@@ -14,4 +14,4 @@ hfgrid_add_library(sweep
     src/sweep_plots.cpp
     src/plot_spec.cpp
   PUBLIC hfgrid::core hfgrid::emulator
-  PRIVATE nlohmann_json::nlohmann_json hfgrid::openmp)
+  PRIVATE nlohmann_json::nlohmann_json hfgrid::openmp hfgrid::rtl_interface)

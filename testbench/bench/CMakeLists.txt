@@ -15,7 +15,8 @@ hfgrid_add_benchmark(hfgrid_bench_emulator SOURCES emulator_bench.cpp LIBS hfgri
 # docs/paper-figures.md holds the numbers.
 hfgrid_add_benchmark(hfgrid_bench_arm SOURCES arm_bench.cpp LIBS hfgrid::arm)
 # hfgrid_bench_cosim: PCLK cycles simulated per second during burst readout of a settled 64x64
-# array in time-stepped mode (docs/cosim.md).
+# array in time-stepped mode, and programming a 64x64 map through the driver, applied once vs
+# after every word (docs/cosim.md).
 hfgrid_add_benchmark(hfgrid_bench_cosim SOURCES cosim_bench.cpp ${PROJECT_SOURCE_DIR}/testbench/cosim/chip_ops.cpp
-  LIBS hfgrid::cosim hfgrid::core)
+  LIBS hfgrid::cosim hfgrid::chip hfgrid::core)
 target_include_directories(hfgrid_bench_cosim PRIVATE ${PROJECT_SOURCE_DIR}/testbench/cosim)

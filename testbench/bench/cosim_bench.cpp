@@ -1,14 +1,18 @@
 // Co-simulation speed: PCLK cycles per second while the host burst-reads a settled 64x64 array
-// (12-bit ADC, time-stepped analog core) through the emulated chip's APB transport; and the idle
-// chip for comparison. One EmulatedChip per process, so every case shares one chip, programmed and
-// settled once. Rates are per wall second (UseRealTime) and per CPU second.
+// (12-bit ADC, time-stepped analog core) through the emulated chip's APB transport; the idle
+// chip for comparison; and programming a whole 64x64 map through the host driver, once with the
+// shadow memory applied once per map (what the driver does) and once applied after every
+// CELL_DATA word (a chip without a shadow memory: the array reconfigures 512 times), side by side.
+// One EmulatedChip per process, so every case shares one chip, programmed and settled once; the
+// programming cases run last. Rates are per wall second (UseRealTime) and per CPU second.
 //
-//   build-cosim/testbench/bench/hfgrid_bench_cosim [--benchmark_filter=Burst]
+//   build/testbench/bench/hfgrid_bench_cosim [--benchmark_filter=Program]
 #include <benchmark/benchmark.h>
 
 #include <memory>
 
 #include "chip_ops.h"
+#include "hfgrid/chip/driver.h"
 #include "hfgrid/core/map_generator.h"
 #include "hfgrid/cosim/emulated_chip.h"
 #include "hfgrid/rtl/register_map.h"
@@ -74,6 +78,49 @@ void BM_CosimIdle(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(n * state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_CosimIdle)->Unit(benchmark::kMillisecond)->UseRealTime()->Name("BM_CosimIdle/wall");
+
+// One whole map per iteration, programmed into an array at rest: two 30% random maps with a goal
+// take turns (about 500 of the 512 words differ between them), each written, read back and
+// applied by the driver; between iterations (not timed) the array settles to its DC point, as
+// it would between the maps of a sweep or a scenario set. Arg 0: one APPLY per map (what the
+// driver does); arg 1: an APPLY after every word (a chip without the shadow memory).
+void BM_CosimProgramMap(benchmark::State& state) {
+  cosim::EmulatedChip& chip = settled_chip();
+  ChipDriverParams params;
+  params.apply_every_word = state.range(0) != 0;
+  ChipDriver drv(chip, &chip, params);
+  std::vector<std::vector<CellKind>> maps;
+  for (std::uint64_t seed : {7u, 8u}) {
+    Grid g = generate_random({64, 64}, 0.3, seed);
+    g[10 + 64 * 10] = CellKind::Goal;
+    maps.push_back(g.cells());
+  }
+  std::uint64_t reconfigurations = 0, words = 0, k = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    chip.run_cycles(20000);             // 200 us: the 64 x 64 2um array settles in a few us
+    (void)chip.max_error_to_dc_volt();  // integrate to now: the array is quiescent
+    const std::uint64_t r0 = chip.engine().stats().reconfigurations;
+    state.ResumeTiming();
+    words += drv.program(maps[k++ % 2]);
+    reconfigurations += chip.engine().stats().reconfigurations - r0;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["reconfigurations"] = static_cast<double>(reconfigurations) / n;
+  state.counters["words"] = static_cast<double>(words) / n;
+}
+BENCHMARK(BM_CosimProgramMap)
+    ->Arg(0)
+    ->Iterations(6)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Name("BM_CosimProgramMap/apply_once/wall");
+BENCHMARK(BM_CosimProgramMap)
+    ->Arg(1)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Name("BM_CosimProgramMap/apply_every_word/wall");
 
 }  // namespace
 

@@ -98,6 +98,12 @@ TEST(CliSweep, OutThatIsNotACsvOfThisSweepIsLeftAsItIs) {
   const CliResult d = run_cli("sweep " + cfg + " --out /dev/null");
   EXPECT_EQ(d.code, 2) << d.err;
   EXPECT_NE(d.err.find("/dev/null: is not a regular file"), std::string::npos) << d.err;
+  // A folder for --out that cannot be made (under a regular file): exit 2 naming the option.
+  const CliResult n = run_cli("sweep " + cfg + " --out " + (x / "sub" / "o.csv").string());
+  EXPECT_EQ(n.code, 2) << n.err;
+  EXPECT_NE(n.err.find("--out: cannot create the folder " + (x / "sub").string()), std::string::npos)
+      << n.err;
+  EXPECT_EQ(slurp(x), "a\nb");
 }
 
 TEST(CliSweep, PlotTextCannotRunGnuplotCommands) {

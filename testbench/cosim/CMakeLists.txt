@@ -16,6 +16,22 @@ foreach(_n 16 64)
     endforeach()
   endforeach()
 endforeach()
+# The large arrays (12-bit ADC, time-stepped, linear, ideal clamps): the paper's 100 x 100 and
+# 128 x 128 on the scenario map (walls and 2% random obstacles), 256 x 256 on a shared street map at
+# its own size (no downscaling), Dirichlet and Neumann each.
+set(_movingai ${PROJECT_SOURCE_DIR}/../shared/data/maps/movingai)
+foreach(_n 100 128)
+  foreach(_bc dirichlet neumann)
+    add_test(NAME cosim_scoreboard_${_n}x${_n}_time_${_bc}
+      COMMAND tb_cosim --scenario scoreboard --array ${_n} --bc ${_bc} --seed 5)
+    list(APPEND _cosim_tests cosim_scoreboard_${_n}x${_n}_time_${_bc})
+  endforeach()
+endforeach()
+foreach(_bc dirichlet neumann)
+  add_test(NAME cosim_scoreboard_256x256_time_${_bc}_berlin
+    COMMAND tb_cosim --scenario scoreboard --array 256 --bc ${_bc} --map ${_movingai}/Berlin_1_256.map)
+  list(APPEND _cosim_tests cosim_scoreboard_256x256_time_${_bc}_berlin)
+endforeach()
 # The other ADC widths.
 add_test(NAME cosim_scoreboard_16x16_adc8_time_neumann
   COMMAND tb_cosim --scenario scoreboard --array 16 --adc-bits 8 --bc neumann --seed 2)

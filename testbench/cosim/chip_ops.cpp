@@ -40,6 +40,7 @@ void program_grid(rtl::BusInterface& bus, const Grid& grid) {
   reg_write(bus, rm::kCellAddr, 0, "CELL_ADDR");
   for (Index word = 0; word < grid.size() / rm::kCellsPerWord; ++word)
     reg_write(bus, rm::kCellData, cell_word(grid, word), "CELL_DATA");
+  reg_write(bus, rm::kCtrl, rm::ctrl::kApply, "CTRL");
 }
 
 void program_changes(rtl::BusInterface& bus, const Grid& before, const Grid& grid) {
@@ -49,6 +50,7 @@ void program_changes(rtl::BusInterface& bus, const Grid& before, const Grid& gri
     reg_write(bus, rm::kCellAddr, static_cast<std::uint32_t>(word * rm::kCellsPerWord), "CELL_ADDR");
     reg_write(bus, rm::kCellData, w, "CELL_DATA");
   }
+  reg_write(bus, rm::kCtrl, rm::ctrl::kApply, "CTRL");
 }
 
 std::uint64_t settle(cosim::EmulatedChip& chip, std::uint32_t cycles) {

@@ -18,9 +18,9 @@ void reg_write(rtl::BusInterface& bus, std::uint32_t addr, std::uint32_t data, c
 
 /// CELL_DATA word `word` (cells 8 word .. 8 word + 7) of `grid`, one kind code a nibble.
 std::uint32_t cell_word(const Grid& grid, Index word);
-/// Writes every CELL_DATA word of `grid` from CELL_ADDR 0 (auto-increment).
+/// Writes every CELL_DATA word of `grid` from CELL_ADDR 0 (auto-increment), then CTRL.APPLY.
 void program_grid(rtl::BusInterface& bus, const Grid& grid);
-/// Writes only the words where `grid` differs from `before`.
+/// Writes only the words where `grid` differs from `before`, then CTRL.APPLY.
 void program_changes(rtl::BusInterface& bus, const Grid& before, const Grid& grid);
 
 /// Starts a settle of `cycles`, waits for irq (IRQ_ENABLE.SETTLED must be set). Returns the cycle

@@ -104,7 +104,11 @@ std::vector<std::uint32_t> reference_codes_cholmod(const Grid& grid, double v_hi
 std::vector<std::uint32_t> reference_codes_emulator(const Grid& grid, unsigned gate_code, unsigned clamp_code,
                                                     const emulator::EmulatorParams& params, unsigned adc_bits,
                                                     double tol_volt, std::vector<double>* volts) {
-  const std::vector<cosim::ConfigChange> log{{0.0, grid, gate_code, clamp_code}};
+  cosim::ConfigLog log;
+  log.width = static_cast<unsigned>(grid.shape().extent(0));
+  log.height = static_cast<unsigned>(grid.shape().extent(1));
+  log.changes.push_back(
+      {0.0, cosim::cell_changes(Grid(grid.shape(), CellKind::Free), grid), gate_code, clamp_code});
   emulator::Emulator e = cosim::AnalogEngine::replay(log, params, 0.0);
   const emulator::SettleResult s = e.run_until_settled(tol_volt, 1e-2);
   if (!s.settled) throw Error("emulator reference: not settled within 10 ms");
@@ -116,10 +120,9 @@ std::vector<std::uint32_t> reference_codes_emulator(const Grid& grid, unsigned g
   return codes;
 }
 
-double replay_max_diff_volt(const std::vector<cosim::ConfigChange>& log,
-                            const std::vector<cosim::SampleRecord>& samples,
+double replay_max_diff_volt(const cosim::ConfigLog& log, const std::vector<cosim::SampleRecord>& samples,
                             const emulator::EmulatorParams& params, std::size_t* compared) {
-  const double t_last = log.back().t_s;
+  const double t_last = log.changes.back().t_s;
   emulator::Emulator e = cosim::AnalogEngine::replay(log, params, t_last);
   double worst = 0.0;
   std::size_t n = 0;

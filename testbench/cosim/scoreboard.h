@@ -45,8 +45,7 @@ std::vector<std::uint32_t> reference_codes_emulator(const Grid& grid, unsigned g
 /// (b) the chip's configuration log replayed in a fresh emulator; at each recorded sample instant
 /// after the last configuration change the replayed voltage of the node is compared with the one
 /// the analog core sampled. Returns the largest difference (volts) and the samples compared.
-double replay_max_diff_volt(const std::vector<cosim::ConfigChange>& log,
-                            const std::vector<cosim::SampleRecord>& samples,
+double replay_max_diff_volt(const cosim::ConfigLog& log, const std::vector<cosim::SampleRecord>& samples,
                             const emulator::EmulatorParams& params, std::size_t* compared);
 
 }  // namespace hfgrid::tb

@@ -3,10 +3,10 @@
 // (SystemC elaborates one design per process); exit 0 when every check passed, 1 when one
 // failed, 2 on bad arguments.
 //
-//   tb_cosim --scenario scoreboard|realistic|modes|bus|vcd [--array 16|64] [--adc-bits B]
+//   tb_cosim --scenario scoreboard|realistic|modes|bus|vcd [--array 16|64|100|128|256] [--adc-bits B]
 //            [--mode time|cycle] [--bc dirichlet|neumann] [--model linear|mosfet] [--process 2um|65nm]
 //            [--mismatch SEED] [--noise SEED] [--finite-clamps] [--seed N] [--max-lsb L]
-//            [--vcd FILE] [--samples-out FILE]
+//            [--map FILE.map] [--vcd FILE] [--samples-out FILE]
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -25,6 +25,7 @@
 #include "chip_ops.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/map_generator.h"
+#include "hfgrid/core/map_io.h"
 #include "hfgrid/core/process.h"
 #include "hfgrid/cosim/dac_mapping.h"
 #include "hfgrid/cosim/emulated_chip.h"
@@ -47,6 +48,7 @@ struct Options {
   double max_lsb = 1.0;
   unsigned gate_code = 0;  ///< 0: 255, but 1 for the 16x16 scoreboard (at R_on 16x16 settles in ~4 cycles)
   std::string vcd, samples_out;
+  std::string map;  ///< a MovingAI map of exactly array x array cells instead of the scenario map
 };
 
 /// Counts failed checks and says which (the rtl testbench's Checker, without SystemC).
@@ -92,11 +94,21 @@ cosim::CosimConfig make_config(const Options& o) {
 /// The scenario map: two walls (an L), 2% random obstacles, three goals near fixed fractions of
 /// the array; the obstacles made Neumann for --bc neumann. Large free regions keep the slowest
 /// mode slow (scattered Dirichlet cells alone would clamp every region to a few RC constants).
+/// With --map, the street map instead of the walls and random obstacles (its size must be the
+/// array's: no downscaling), with the goals placed the same way.
 Grid scenario_map(const Options& o) {
   const Index n = o.array;
-  Grid g = generate_random({n, n}, 0.02, o.seed);
-  for (Index x = 0; x < 2 * n / 3; ++x) g[x + n * (n / 3)] = CellKind::DirichletObstacle;
-  for (Index y = n / 3; y < n - n / 8; ++y) g[2 * n / 3 + n * y] = CellKind::DirichletObstacle;
+  Grid g;
+  if (!o.map.empty()) {
+    g = read_movingai_map(o.map);
+    if (!(g.shape() == GridShape({n, n})))
+      throw InputError("--map " + o.map + ": " + g.shape().to_string() + " cells, the array is " +
+                       std::to_string(n) + "x" + std::to_string(n));
+  } else {
+    g = generate_random({n, n}, 0.02, o.seed);
+    for (Index x = 0; x < 2 * n / 3; ++x) g[x + n * (n / 3)] = CellKind::DirichletObstacle;
+    for (Index y = n / 3; y < n - n / 8; ++y) g[2 * n / 3 + n * y] = CellKind::DirichletObstacle;
+  }
   if (o.bc == "neumann") g.set_obstacle_kind(CellKind::NeumannObstacle);
   const double at[3][2] = {{0.25, 0.25}, {0.75, 0.5}, {0.4, 0.8}};
   for (const auto& f : at) {
@@ -130,10 +142,27 @@ std::vector<cosim::SampleRecord> read_samples(const std::string& path) {
   return s;
 }
 
-/// Program a map (goals last, so the transient starts at the last writes), check that an early
+/// Program a map (obstacles applied first, then the goals: the transient starts at the second
+/// APPLY), check that an early
 /// interrupt is detected as early, settle for long enough, burst-read every node, single
 /// conversions, and score. `bound_lsb` < 0: score (a) within 1 LSB (linear, ideal clamps);
 /// otherwise report the distribution and check max |e| <= bound_lsb.
+/// The grid the analog core decodes from the chip's ports for `g`: a free cell whose four
+/// neighbours are Neumann obstacles (inside the array: the ring is never Neumann) is isolated
+/// like a Neumann cell and decodes as one (docs/cosim.md, "The analog core").
+Grid as_decoded(const Grid& g) {
+  const Index w = g.shape().extent(0), h = g.shape().extent(1);
+  auto neu = [&](Index x, Index y) {
+    return x >= 0 && y >= 0 && x < w && y < h && g[x + w * y] == CellKind::NeumannObstacle;
+  };
+  Grid out = g;
+  for (Index y = 0; y < h; ++y)
+    for (Index x = 0; x < w; ++x)
+      if (g[x + w * y] == CellKind::Free && neu(x - 1, y) && neu(x + 1, y) && neu(x, y - 1) && neu(x, y + 1))
+        out[x + w * y] = CellKind::NeumannObstacle;
+  return out;
+}
+
 int run_scoreboard(const Options& o, bool realistic) {
   Checker check;
   const auto wall0 = std::chrono::steady_clock::now();
@@ -165,7 +194,7 @@ int run_scoreboard(const Options& o, bool realistic) {
   const Grid reset(GridShape({n, n}));
   tb::program_changes(chip, reset, no_goals);
   tb::program_changes(chip, no_goals, grid);
-  check(chip.engine().grid() == grid, "the analog core's grid equals the programmed map");
+  check(chip.engine().grid() == as_decoded(grid), "the analog core's grid equals the programmed map");
   check(chip.engine().v_gate_volt() == cosim::gate_dac_volt(chip.engine().params(), gate),
         "gate voltage of code " + std::to_string(gate));
   const double lsb = chip.engine().lsb_volt(), tol = 0.5 * lsb;
@@ -180,10 +209,13 @@ int run_scoreboard(const Options& o, bool realistic) {
   std::cout << "map " << n << "x" << n << " " << o.bc << ", " << grid.count(CellKind::Goal) << " goals, "
             << grid.count(CellKind::DirichletObstacle) + grid.count(CellKind::NeumannObstacle)
             << " obstacles; emulator alone within 0.5 LSB (" << fmt(tol * 1e3) << " mV) " << needed0
-            << " cycles after the last write\n";
+            << " cycles after the APPLY of the goals\n";
 
   // A settle that is too short must be seen as too short (the check can fail).
-  if (needed0 >= 8) {
+  // (Only for a transient of some length: a Dirichlet array with goals applied to an array at
+  // V_high changes only near the goals and can be within half an LSB after a few cycles, where a
+  // quarter of the time is no longer resolvably early.)
+  if (needed0 >= 64) {
     const auto early = static_cast<std::uint32_t>(needed0 / 4);
     tb::settle(chip, early);
     const double err = chip.max_error_to_dc_volt();
@@ -488,8 +520,9 @@ int main(int argc, char** argv) {
   CLI::App app{"hfgrid co-simulation testbench (rtl + analog core through the APB transport)"};
   app.add_option("--scenario", o.scenario)
       ->check(CLI::IsMember({"scoreboard", "realistic", "modes", "bus", "vcd"}));
-  app.add_option("--array", o.array)->check(CLI::IsMember({16u, 64u}));
+  app.add_option("--array", o.array)->check(CLI::IsMember({16u, 64u, 100u, 128u, 256u}));
   app.add_option("--adc-bits", o.bits)->check(CLI::IsMember({8u, 10u, 12u}));
+  app.add_option("--map", o.map, "MovingAI street map of array x array cells (scoreboard)");
   app.add_option("--mode", o.mode)->check(CLI::IsMember({"time", "cycle"}));
   app.add_option("--bc", o.bc)->check(CLI::IsMember({"dirichlet", "neumann"}));
   app.add_option("--model", o.model)->check(CLI::IsMember({"linear", "mosfet"}));

@@ -204,12 +204,18 @@ TEST(CosimEngine, HoldAndCompare) {
 namespace hfgrid::cosim {
 namespace {
 
+/// A process preset with ideal clamps.
+emulator::EmulatorParams ideal_clamps(const char* process) {
+  emulator::EmulatorParams p;
+  p.process = emulator::process_preset(process);
+  p.ideal_clamps = true;
+  return p;
+}
+
 // The S/H's kT/C noise is Emulator::sample()'s draw for the held node, sample after sample, and
 // none on an ideally clamped node.
 TEST(CosimEngine, NoiseIsEmulatorSample) {
-  emulator::EmulatorParams p;
-  p.process = emulator::process_preset("65nm");
-  p.ideal_clamps = true;
+  const emulator::EmulatorParams p = ideal_clamps("65nm");
   Grid g(GridShape({8, 8}));
   g[9] = CellKind::Goal;
   AnalogEngine e(8, 8, 12, p, std::uint64_t{42}, 0.0, true);
@@ -233,6 +239,53 @@ TEST(CosimEngine, NoiseIsEmulatorSample) {
   }
   const double sigma = std::sqrt(1.380649e-23 * 300.0 / p.process.c_node_farad);
   EXPECT_NEAR(std::sqrt(sum2 / n), sigma, 0.25 * sigma);
+}
+
+// The configuration log keeps only the cells a change set, and a replay of it rebuilds the grid
+// of every entry; a single-cell change in the middle of a transient (a sensed obstacle) keeps the
+// node voltages and integrates on from there: the engine agrees with an emulator that integrates
+// the same sequence of grids on its own (and so does the replay of its log).
+TEST(CosimEngine, MidRunSingleCellChangesAreExactAndTheLogKeepsOnlyChanges) {
+  // 2um: RC = 0.5 ns, so the 16 x 16 array is still charging when the last change lands at 12 ns
+  const emulator::EmulatorParams p = ideal_clamps("2um");
+  Grid g0 = generate_random({16, 16}, 0.25, 9);
+  g0[20] = CellKind::Goal;
+  const Index sensed[] = {100, 101, 117, 200};
+  AnalogEngine e(16, 16, 12, p, std::nullopt, 0.0, false);
+  emulator::Emulator alone(Grid(GridShape({16, 16})), p);  // the reset state: every cell free
+  std::vector<Grid> grids{g0};
+  for (Index c : sensed) {
+    Grid next = grids.back();
+    next[c] = next[c] == CellKind::Free ? CellKind::DirichletObstacle : CellKind::Free;
+    grids.push_back(next);
+  }
+  // The map at t = 0 (the engine's reset DAC codes are replaced before anything integrates), then
+  // one single-cell change every 3 ns while the array charges.
+  double t = 0.0;
+  for (std::size_t k = 0; k < grids.size(); ++k, t += 3e-9) {
+    e.configure(t, grids[k], 255, 1023);
+    alone.advance_to(t);
+    alone.reconfigure(grids[k]);
+  }
+  e.advance(t);
+  alone.advance_to(t);
+  ASSERT_FALSE(alone.quiescent()) << "the changes must land in a transient";
+  for (Index c = 0; c < 256; ++c)
+    EXPECT_NEAR(e.emulator().voltage(c), alone.voltage(c), 1e-9) << "cell " << c;
+  const ConfigLog& log = e.config_log();
+  ASSERT_EQ(log.changes.size(), grids.size() + 1);  // the reset state, then one entry per grid
+  EXPECT_EQ(log.changes[1].cells, cell_changes(Grid(GridShape({16, 16})), g0));
+  for (std::size_t k = 2; k < log.changes.size(); ++k) {
+    ASSERT_EQ(log.changes[k].cells.size(), 1u) << "entry " << k;
+    EXPECT_EQ(log.changes[k].cells[0].cell, sensed[k - 2]);
+    EXPECT_EQ(log.grid_at(k), grids[k - 1]) << "entry " << k;
+  }
+  emulator::Emulator replayed = AnalogEngine::replay(log, p, t);
+  replayed.advance_to(t);
+  for (Index c = 0; c < 256; ++c)
+    EXPECT_NEAR(replayed.voltage(c), alone.voltage(c), 1e-9) << "replay, cell " << c;
+  EXPECT_THROW((void)log.grid_at(log.changes.size()), InputError);
+  EXPECT_THROW((void)cell_changes(Grid(GridShape({16, 16})), Grid(GridShape({8, 8}))), InputError);
 }
 
 }  // namespace

@@ -27,19 +27,21 @@
 //   corner outside the array, CTRL.BURST with the corners inverted, a CELL_DATA access past the
 //   array, an invalid cell code, CTRL.SETTLE with no goal cell, and a node or CELL_ADDR value
 //   outside the array are refused; a read is refused only at FIFO_DATA; writes the doc allows while busy
-//   (CELL_ADDR in range, ERROR, IRQ_ENABLE, IRQ_STATUS within their fields, CTRL = 0) complete;
+//   (CELL_ADDR in range, CELL_DATA inside the array with valid codes, ERROR, IRQ_ENABLE,
+//   IRQ_STATUS within their fields, CTRL = 0) complete;
 // - a refused transfer changes nothing but ERROR (its flag, where the model can name the first
 //   cause: ADDR, READ_ONLY, FIFO_EMPTY, or the CODE / RANGE of a register the doc allows while
 //   busy), ERROR_ADDR (its PADDR) and IRQ_STATUS.ERROR;
 // - reads: constants and reset values as the table gives them (a reset value the table only
 //   describes, reset_note, is learned once per process and must stay the same), RW storage
-//   reads back the last accepted write, CELL_DATA reads back the model's copy of the cell
+//   reads back the last accepted write, CELL_DATA reads back the model's copy of the shadow cell
 //   memory (cleared by CTRL.CLEAR), CELL_ADDR advances by kCellsPerWord per accepted CELL_DATA
 //   access, ERROR and IRQ_STATUS hold every flag raised and not cleared (W1C), ERROR_ADDR is the
 //   last refused PADDR, WO reads 0, no read sets a bit outside the register's fields, ADC codes
 //   fit the CAPS_ADC resolution and FIFO nodes the array, STATUS is consistent (BUSY is the OR of
 //   its four causes, FIFO_EMPTY / FIFO_FULL / FIFO_LEVEL agree, ERROR is ERROR != 0,
-//   GOAL_PRESENT is a goal cell in the memory);
+//   GOAL_PRESENT is a goal cell in the shadow memory, PENDING a CELL_DATA write since the last
+//   accepted CTRL.APPLY, CTRL.SETTLE or CTRL.CLEAR);
 // - irq is low while IRQ_ENABLE is 0 and high while an enabled flag is known to be set;
 // - after every input the chip still answers: ID reads back its constant.
 //
@@ -58,6 +60,7 @@
 
 #include "fuzz_util.h"
 #include "hfgrid/rtl/chip.h"
+#include "hfgrid/rtl/chip_pins.h"
 
 namespace {
 
@@ -120,7 +123,7 @@ constexpr RoleEntry kRoles[] = {
     {rm::kClampDac, Role::Storage, false, rm::kClampDac, V::NonZero},
     {rm::kSettleCycles, Role::Storage, false, rm::kSettleCycles, V::NonZero},
     {rm::kCellAddr, Role::Pointer, true, rm::kCellAddr, V::Any},
-    {rm::kCellData, Role::CellWindow, false, rm::kCellData, V::Any},
+    {rm::kCellData, Role::CellWindow, true, rm::kCellData, V::Any},
     {rm::kAdcNode, Role::StartNode, false, rm::kAdcNode, V::Any},
     {rm::kAdcData, Role::Result, false, rm::kAdcData, V::Any},
     {rm::kBurstOrigin, Role::Storage, false, rm::kBurstOrigin, V::Corner},
@@ -205,13 +208,7 @@ class BusHarness : public sc_core::sc_module {
 
   SC_HAS_PROCESS(BusHarness);
   explicit BusHarness(const sc_core::sc_module_name& name) : sc_core::sc_module(name) {
-    chip_.pclk(clk_), chip_.presetn(rst_n_), chip_.psel(psel_), chip_.penable(penable_),
-        chip_.pwrite(pwrite_);
-    chip_.paddr(paddr_), chip_.pwdata(pwdata_), chip_.prdata(prdata_), chip_.pready(pready_);
-    chip_.pslverr(pslverr_), chip_.irq(irq_), chip_.clamp_hi(clamp_hi_), chip_.clamp_lo(clamp_lo_);
-    chip_.h_edge_en(h_edge_), chip_.v_edge_en(v_edge_), chip_.gate_dac(gate_dac_),
-        chip_.clamp_dac(clamp_dac_);
-    chip_.adc_mux(adc_mux_), chip_.adc_sample(adc_sample_), chip_.sar_dac(sar_dac_), chip_.comp(comp_);
+    pins_.bind(chip_, clk_);
     SC_METHOD(sample);
     sensitive << clk_.posedge_event();
     dont_initialize();
@@ -220,13 +217,13 @@ class BusHarness : public sc_core::sc_module {
   /// Drives `pins` (and PRESETn, the comparator) for one clock cycle and returns what was
   /// sampled at its closing rising edge. The pins change 1 ns after an edge.
   Sample cycle(const Pins& pins, bool reset_n, bool comp) {
-    rst_n_.write(reset_n);
-    comp_.write(comp);
-    psel_.write(pins.psel);
-    penable_.write(pins.penable);
-    pwrite_.write(pins.pwrite);
-    paddr_.write(pins.paddr);
-    pwdata_.write(pins.pwdata);
+    pins_.presetn.write(reset_n);
+    pins_.comp.write(comp);
+    pins_.psel.write(pins.psel);
+    pins_.penable.write(pins.penable);
+    pins_.pwrite.write(pins.pwrite);
+    pins_.paddr.write(pins.paddr);
+    pins_.pwdata.write(pins.pwdata);
     sc_core::sc_start(period_);
     ++cycles_;
     return last_;
@@ -238,26 +235,16 @@ class BusHarness : public sc_core::sc_module {
  private:
   sc_core::sc_time period_{10, sc_core::SC_NS};
   sc_core::sc_clock clk_{"clk", period_};
-  sc_core::sc_signal<bool> rst_n_{"rst_n"}, psel_{"psel"}, penable_{"penable"}, pwrite_{"pwrite"};
-  sc_core::sc_signal<Word> paddr_{"paddr"}, pwdata_{"pwdata"}, prdata_{"prdata"};
-  sc_core::sc_signal<bool> pready_{"pready"}, pslverr_{"pslverr"}, irq_{"irq"};
-  sc_core::sc_signal<sc_dt::sc_bv<Chip::kCells>> clamp_hi_{"clamp_hi"}, clamp_lo_{"clamp_lo"};
-  sc_core::sc_signal<sc_dt::sc_bv<Chip::kHEdges>> h_edge_{"h_edge_en"};
-  sc_core::sc_signal<sc_dt::sc_bv<Chip::kVEdges>> v_edge_{"v_edge_en"};
-  sc_core::sc_signal<sc_dt::sc_uint<rm::kGateDacBits>> gate_dac_{"gate_dac"};
-  sc_core::sc_signal<sc_dt::sc_uint<rm::kClampDacBits>> clamp_dac_{"clamp_dac"};
-  sc_core::sc_signal<Chip::Node> adc_mux_{"adc_mux"};
-  sc_core::sc_signal<bool> adc_sample_{"adc_sample"}, comp_{"comp"};
-  sc_core::sc_signal<Chip::Code> sar_dac_{"sar_dac"};
+  hfgrid::rtl::ChipPins<Chip::kWidth, Chip::kHeight, Chip::kAdcBits> pins_;
   Chip chip_{"chip"};
   Sample last_;
   std::uint64_t cycles_ = 0;
 
   void sample() {
-    last_.pready = pready_.read();
-    last_.pslverr = pslverr_.read();
-    last_.prdata = static_cast<std::uint32_t>(prdata_.read().to_uint());
-    last_.irq = irq_.read();
+    last_.pready = pins_.pready.read();
+    last_.pslverr = pins_.pslverr.read();
+    last_.prdata = static_cast<std::uint32_t>(pins_.prdata.read().to_uint());
+    last_.irq = pins_.irq.read();
   }
 };
 
@@ -305,6 +292,7 @@ class Model {
     cells_.assign(cell_count(), 0);
     for (unsigned c = 0; c < cells_.size(); ++c)
       cells_[c] = static_cast<std::uint8_t>((word >> (rm::kCellFieldBits * (c % rm::kCellsPerWord))) & 0xFu);
+    pending_ = false;
   }
 
   unsigned width() const { return Chip::kWidth; }
@@ -370,7 +358,8 @@ class Model {
   std::array<std::optional<std::uint32_t>, rm::kRegisterCount> value_;
   std::uint32_t error_must_ = 0, error_may_ = 0;  // ERROR has every bit of must and none outside may
   std::uint32_t irq_must_ = 0;                    // IRQ_STATUS has every bit of must
-  std::vector<std::uint8_t> cells_;               // the cell memory's codes
+  std::vector<std::uint8_t> cells_;               // the shadow cell memory's codes
+  bool pending_ = false;                          // shadow written since the last apply or clear
 
   [[noreturn]] static void fail_transfer(const Transfer& t, const std::string& what) {
     hfgrid::fuzz::fail(std::string(t.write ? "write " : "read ") + hex(t.addr) +
@@ -428,8 +417,9 @@ class Model {
         *expect = t.wdata >= cell_count();
         *flag = rm::error::kRange;
         return;
-      case Role::CellWindow:
-        if (window_past_end || !cell_word_valid(t.wdata)) *expect = true;
+      case Role::CellWindow:  // never BUSY: a write reaches only the shadow memory
+        *expect = window_past_end || !cell_word_valid(t.wdata);
+        *flag = window_past_end ? rm::error::kRange : rm::error::kCode;
         return;
       case Role::Command:
         if (t.wdata == 0) {
@@ -483,9 +473,12 @@ class Model {
       case Role::CellWindow:
         for (unsigned k = 0; k < rm::kCellsPerWord; ++k)
           cells_[pointer() + k] = static_cast<std::uint8_t>((t.wdata >> (rm::kCellFieldBits * k)) & 0xFu);
+        pending_ = true;
         break;
       case Role::Command:
         if (t.wdata == rm::ctrl::kClear) cells_.assign(cells_.size(), hfgrid::rtl::kFreeCode);
+        if (t.wdata == rm::ctrl::kClear || t.wdata == rm::ctrl::kApply || t.wdata == rm::ctrl::kSettle)
+          pending_ = false;
         break;
       default: break;
     }
@@ -568,6 +561,10 @@ class Model {
       fail_transfer(t, std::string("STATUS.GOAL_PRESENT is ") +
                            ((s & st::kGoalPresent) != 0 ? "set" : "clear") + " but the cell memory " +
                            (has_goal() ? "holds" : "holds no") + " goal cell");
+    if (((s & st::kPending) != 0) != pending_)
+      fail_transfer(t, std::string("STATUS.PENDING is ") + ((s & st::kPending) != 0 ? "set" : "clear") +
+                           " but the shadow memory was " + (pending_ ? "" : "not ") +
+                           "written since the last APPLY, SETTLE or CLEAR");
   }
 };
 

@@ -25,8 +25,11 @@ add_executable(regmap_doc regmap_doc.cpp)
 target_link_libraries(regmap_doc PRIVATE hfgrid::rtl_interface)  # no SystemC: as the host sees it
 hfgrid_target_warnings(regmap_doc)
 
-set(_rtl_scenarios protocol reset irq bad_input cells autoinc adc burst descent)
-set(_rtl_chips 16x16-adc8 16x16-adc10 16x16-adc12 64x64-adc8 64x64-adc10 64x64-adc12)
+set(_rtl_scenarios protocol reset irq bad_input cells autoinc shadow adc burst descent)
+# Every scenario on the six small configurations and on two of the large ones (the paper's 100 x 100,
+# and 256 x 256, the size of the shared street maps and the largest the 16-bit node fields allow).
+set(_rtl_chips 16x16-adc8 16x16-adc10 16x16-adc12 64x64-adc8 64x64-adc10 64x64-adc12 100x100-adc10
+  256x256-adc12)
 foreach(_chip IN LISTS _rtl_chips)
   foreach(_scn IN LISTS _rtl_scenarios)
     add_test(NAME rtl_${_scn}_${_chip} COMMAND tb_chip --chip ${_chip} --test ${_scn})

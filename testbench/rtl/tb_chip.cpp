@@ -45,7 +45,8 @@ int run(Scenario scenario, const std::string& vcd, unsigned long seed) {
 
 int usage(const char* msg) {
   std::cerr << "tb_chip: " << msg
-            << "\nusage: tb_chip --chip {16x16,64x64}-adc{8,10,12} --test NAME [--vcd FILE] [--seed N]\n"
+            << "\nusage: tb_chip --chip {16x16,64x64}-adc{8,10,12}|100x100-adc10|256x256-adc12 --test NAME\n"
+               "               [--vcd FILE] [--seed N]\n"
                "scenarios:";
   for (const auto& s : hfgrid::tb::scenarios()) std::cerr << "\n  " << s.name << "  " << s.what;
   std::cerr << "\n";
@@ -82,5 +83,7 @@ int sc_main(int argc, char* argv[]) {
   if (chip == "64x64-adc8") return run<64, 64, 8>(scenario, vcd, seed);
   if (chip == "64x64-adc10") return run<64, 64, 10>(scenario, vcd, seed);
   if (chip == "64x64-adc12") return run<64, 64, 12>(scenario, vcd, seed);
+  if (chip == "100x100-adc10") return run<100, 100, 10>(scenario, vcd, seed);
+  if (chip == "256x256-adc12") return run<256, 256, 12>(scenario, vcd, seed);
   return usage(("unknown --chip '" + chip + "'").c_str());
 }

@@ -10,6 +10,7 @@ const std::vector<ScenarioEntry>& scenarios() {
       {"bad_input", scenario_bad_input, "bad inputs: PSLVERR, error bit, no change, chip still answers"},
       {"cells", scenario_cells, "cell memory random patterns over the whole array, analog controls"},
       {"autoinc", scenario_autoinc, "CELL_ADDR auto-increment across word and row boundaries"},
+      {"shadow", scenario_shadow, "shadow cell memory: APPLY, SETTLE applies, writes while busy, CLEAR"},
       {"adc", scenario_adc, "single conversions: ramp, code boundaries, full scale, timing"},
       {"burst", scenario_burst, "burst readout order, FIFO back-pressure, rectangles"},
       {"descent", scenario_descent, "descent step unit against a software reference on random fields"},

@@ -11,6 +11,7 @@ void scenario_irq(TbContext& ctx);
 void scenario_bad_input(TbContext& ctx);
 void scenario_cells(TbContext& ctx);
 void scenario_autoinc(TbContext& ctx);
+void scenario_shadow(TbContext& ctx);
 void scenario_adc(TbContext& ctx);
 void scenario_burst(TbContext& ctx);
 void scenario_descent(TbContext& ctx);

@@ -138,7 +138,7 @@ void scenario_protocol(TbContext& ctx) {
   for (const rm::Register& r : rm::kRegisters)
     if (r.access == rm::Access::ReadOnly)
       expect_slverr(ctx, true, r.offset, 0, er::kReadOnly, std::string("write to read-only ") + r.name);
-  expect_slverr(ctx, true, rm::kCtrl, 1u << 3, er::kCode, "CTRL reserved bit");
+  expect_slverr(ctx, true, rm::kCtrl, 1u << 4, er::kCode, "CTRL reserved bit");
   expect_slverr(ctx, true, rm::kCtrl, rm::ctrl::kClear | rm::ctrl::kBurst, er::kCode, "CTRL two commands");
   expect_slverr(ctx, true, rm::kCellData, 0x5u << 12, er::kCode, "cell kind code 5");
   expect_slverr(ctx, true, rm::kCellData, 0x8u, er::kCode, "cell nibble reserved bit");
@@ -169,7 +169,7 @@ void scenario_protocol(TbContext& ctx) {
   set_goal(ctx, 0);
   wr(ctx, rm::kSettleCycles, 400);
   wr(ctx, rm::kCtrl, rm::ctrl::kSettle);
-  expect_slverr(ctx, true, rm::kCellData, 0, er::kBusy, "CELL_DATA write while settling");
+  expect_slverr(ctx, true, rm::kCtrl, rm::ctrl::kApply, er::kBusy, "CTRL.APPLY while settling");
   expect_slverr(ctx, true, rm::kAdcNode, 0, er::kBusy, "ADC_NODE while settling");
   wait_idle(ctx);
 }
@@ -257,9 +257,9 @@ void scenario_bad_input(TbContext& ctx) {
       {true, rm::kCellData + 2, 0, er::kAddr, "unaligned cell write"},
       {true, rm::kStatus, 0xFFFFFFFFu, er::kReadOnly, "write to STATUS"},
       {true, rm::kCellAddr, n, er::kRange, "cell index out of range"},
-      {true, rm::kCellAddr, 0x10000u, er::kRange, "cell index beyond 16 bits"},
+      {true, rm::kCellAddr, 0x20000u, er::kRange, "cell index beyond the 17-bit field"},
       {true, rm::kAdcNode, n + 7, er::kRange, "node index out of range"},
-      {true, rm::kDescNode, 0xFFFFu, er::kRange, "descent node out of range"},
+      {true, rm::kDescNode, n + 1, er::kRange, "descent node out of range"},
       {true, rm::kBurstOrigin, w | ((h - 1) << 16), er::kRange, "rectangle x outside"},
       {true, rm::kBurstEnd, (w - 1) | (h << 16), er::kRange, "rectangle y outside"},
       {true, rm::kCellData, 0x11111117u, er::kCode, "invalid kind code 7 in nibble 0"},
@@ -292,8 +292,8 @@ void scenario_bad_input(TbContext& ctx) {
   // Writes while busy: during a settle, a burst and a descent step.
   auto busy_cases = [&](const char* phase) {
     const Case busy[] = {
-        {true, rm::kCellData, 0, er::kBusy, "cell write"},
         {true, rm::kCtrl, rm::ctrl::kClear, er::kBusy, "CTRL.CLEAR"},
+        {true, rm::kCtrl, rm::ctrl::kApply, er::kBusy, "CTRL.APPLY"},
         {true, rm::kCtrl, rm::ctrl::kSettle, er::kBusy, "CTRL.SETTLE"},
         {true, rm::kCtrl, rm::ctrl::kBurst, er::kBusy, "CTRL.BURST"},
         {true, rm::kGateDac, 7, er::kBusy, "GATE_DAC"},
@@ -330,7 +330,7 @@ void scenario_bad_input(TbContext& ctx) {
   ctx.check((rd(ctx, rm::kStatus) & rm::status::kBusy) == 0, "burst drained");
   wr(ctx, rm::kDescNode, w + 1);
   ctx.check((rd(ctx, rm::kStatus) & rm::status::kDescentBusy) != 0, "descent running");
-  expect_slverr(ctx, true, rm::kCellData, 0, er::kBusy, "cell write while descending");
+  expect_slverr(ctx, true, rm::kCtrl, rm::ctrl::kApply, er::kBusy, "CTRL.APPLY while descending");
   rd(ctx, rm::kDescResult);
   during = snapshot(ctx);
   ctx.check(during.cells == cells && during.controls == settle_state.controls,

@@ -45,9 +45,10 @@ std::uint32_t pack_cells(const Cells& cells, unsigned first) {
   return word;
 }
 
-void write_cells(TbContext& ctx, const Cells& cells) {
+void write_cells(TbContext& ctx, const Cells& cells, bool apply) {
   wr(ctx, rm::kCellAddr, 0);
   for (unsigned i = 0; i < cells.size(); i += rm::kCellsPerWord) wr(ctx, rm::kCellData, pack_cells(cells, i));
+  if (apply) wr(ctx, rm::kCtrl, rm::ctrl::kApply);
 }
 
 Cells read_cells(TbContext& ctx) {
@@ -108,7 +109,8 @@ Snapshot snapshot(TbContext& ctx) {
   for (std::uint32_t a : {rm::kGateDac, rm::kClampDac, rm::kSettleCycles, rm::kCellAddr, rm::kIrqEnable,
                           rm::kBurstOrigin, rm::kBurstEnd, rm::kAdcNode, rm::kDescNode})
     s.regs.push_back(rd(ctx, a));
-  s.regs.push_back(rd(ctx, rm::kStatus) & (rm::status::kSettled | rm::status::kGoalPresent));
+  s.regs.push_back(rd(ctx, rm::kStatus) &
+                   (rm::status::kSettled | rm::status::kGoalPresent | rm::status::kPending));
   s.cells = read_cells(ctx);
   wr(ctx, rm::kCellAddr, ptr);
   s.controls = chip_controls(ctx);

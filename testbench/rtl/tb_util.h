@@ -26,7 +26,8 @@ void expect_slverr(TbContext& ctx, bool write, std::uint32_t addr, std::uint32_t
 
 /// Codes of every cell, linear index x + W * y.
 using Cells = std::vector<std::uint8_t>;
-void write_cells(TbContext& ctx, const Cells& cells);
+/// Writes every cell from CELL_ADDR 0 into the shadow memory, then (with `apply`) CTRL.APPLY.
+void write_cells(TbContext& ctx, const Cells& cells, bool apply = true);
 Cells read_cells(TbContext& ctx);
 Cells random_cells(TbContext& ctx, double free_fraction);
 std::uint32_t pack_cells(const Cells& cells, unsigned first);

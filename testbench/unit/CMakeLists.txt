@@ -38,6 +38,7 @@ add_dependencies(hfgrid_emulator_tests hfgrid_cli)
 hfgrid_add_test(hfgrid_sweep_tests
   SOURCES test_sweep_config.cpp test_sweep_measure.cpp test_sweep_plot_spec.cpp
   LIBS hfgrid::sweep hfgrid::emulator hfgrid::core
+  DEFINES HFGRID_SWEEPS_DIR="${PROJECT_SOURCE_DIR}/testbench/sweeps"
   LABELS tsan TIMEOUT 120)
 
 # chip: settle bound, placement and scaling without a chip (no SystemC)

@@ -21,7 +21,9 @@
 #include "hfgrid/chip/field_source.h"
 #include "hfgrid/chip/scenarios.h"
 #include "hfgrid/core/field.h"
+#include "hfgrid/core/grid_algorithms.h"
 #include "hfgrid/core/map_io.h"
+#include "hfgrid/cosim/dac_mapping.h"
 #include "hfgrid/cosim/emulated_chip.h"
 #include "hfgrid/planner/planner.h"
 #include "hfgrid/planner/scenario_runner.h"
@@ -118,6 +120,72 @@ TEST(ChipDriver, SlaveErrorsAreDecodedAndTheChipAnswersAfterwards) {
   b.drv.program(cells);
   EXPECT_EQ(b.drv.settle(500), 500u);
   EXPECT_EQ(b.drv.convert(100), 0u);  // the goal is at ground
+}
+
+// The programming model (docs/chip.md): one APPLY per map settles to the same node voltages and
+// codes as an APPLY after every CELL_DATA word (the array passing through every half-written map,
+// as a chip without the shadow memory would), on a map with Dirichlet and Neumann obstacles;
+// floating Neumann pockets (no goal, no ring: their charge depends on the history) are left out.
+// The reference for "settled" is each run's own DC point (max_error_to_dc_volt).
+TEST(ChipDriver, OneApplyPerMapSettlesLikeAnApplyAfterEveryWord) {
+  Bench& b = bench();
+  std::mt19937_64 rng(17);
+  Grid g(GridShape({Index{kN}, Index{kN}}));
+  for (Index c = 0; c < g.size(); ++c) {
+    const auto r = rng() % 10;
+    g[c] = r < 2 ? CellKind::DirichletObstacle : r < 3 ? CellKind::NeumannObstacle : CellKind::Free;
+  }
+  g[3 + kN * 4] = CellKind::Goal;
+  g[12 + kN * 11] = CellKind::Goal;
+  const std::vector<CellKind>& cells = g.cells();
+  const std::uint64_t cycles = settle_bound(cells, kN, kN, b.spec, 12).cycles;
+  ChipDriverParams every;
+  every.apply_every_word = true;
+  ChipDriver per_word(b.chip, &b.chip, every);
+  struct Run {
+    std::vector<double> volts;
+    std::vector<std::uint32_t> codes;
+    std::uint64_t reconfigurations = 0;
+  };
+  auto run = [&](ChipDriver& drv) {
+    drv.clear();
+    b.chip.run_cycles(3000);  // the cleared array at rest before the map goes in
+    const std::uint64_t r0 = b.chip.engine().stats().reconfigurations;
+    drv.program(cells);
+    Run out;
+    out.reconfigurations = b.chip.engine().stats().reconfigurations - r0;
+    drv.settle(cycles);
+    EXPECT_LE(b.chip.max_error_to_dc_volt(),
+              0.5 * cosim::clamp_dac_volt(b.chip.engine().params(), 1023) / 4096.0);
+    out.volts = b.chip.node_voltages();
+    out.codes = drv.read_all();
+    return out;
+  };
+  const Run slow = run(per_word);
+  const Run fast = run(b.drv);
+  // one word at a time: one reconfiguration per word that changed the array; at once: one
+  EXPECT_EQ(fast.reconfigurations, 1u);
+  EXPECT_GT(slow.reconfigurations, 10u);
+  // cells whose free component touches a goal or the ring (the rest float under Neumann walls)
+  const std::vector<Index> comp = free_components(g).label;
+  std::vector<bool> live_comp(static_cast<std::size_t>(g.size()) + 1, false);
+  for (Index c = 0; c < g.size(); ++c) {
+    const Index x = c % kN, y = c / kN;
+    const bool border = x == 0 || y == 0 || x == kN - 1 || y == kN - 1;
+    if (comp[static_cast<std::size_t>(c)] >= 0 && (g[c] == CellKind::Goal || border))
+      live_comp[static_cast<std::size_t>(comp[static_cast<std::size_t>(c)])] = true;
+  }
+  const double lsb = cosim::clamp_dac_volt(b.chip.engine().params(), 1023) / 4096.0;
+  int compared = 0;
+  for (Index c = 0; c < g.size(); ++c) {
+    const Index k = comp[static_cast<std::size_t>(c)];
+    if (is_blocked(g[c]) || k < 0 || !live_comp[static_cast<std::size_t>(k)]) continue;
+    const auto i = static_cast<std::size_t>(c);
+    EXPECT_LE(std::fabs(fast.volts[i] - slow.volts[i]), lsb) << "cell " << c;
+    EXPECT_LE(std::abs(static_cast<int>(fast.codes[i]) - static_cast<int>(slow.codes[i])), 1) << "cell " << c;
+    ++compared;
+  }
+  EXPECT_GT(compared, static_cast<int>(kCells) / 2);
 }
 
 TEST(ChipDriver, BurstSingleAndDescentAgree) {

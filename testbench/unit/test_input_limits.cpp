@@ -1,6 +1,7 @@
 // Size limits before allocation, regular files only, and bounded reads (input_limits.h,
 // docs/maps.md "Bad input and limits"). Each bad file is tiny and announces something huge; the
 // reader must refuse it by its header, naming the file and the limit, before it allocates.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -113,6 +114,23 @@ TEST(InputLimits, TextFilesAboveTheByteLimitAreNotRead) {
   EXPECT_EQ(read_input_file(dir.file("s.scen"), scen.size()), scen);
   expect_input_error([&] { (void)read_input_file(dir.file("s.scen"), scen.size() - 1); },
                      {"more than the limit"});
+}
+
+// A file the caller holds open (the sweep's locked CSV): read whole from offset 0 whatever the
+// descriptor's position, which stays where it was; the byte limit applies before the read.
+TEST(InputLimits, AnOpenFileIsReadWholeAndItsPositionKept) {
+  TempDir dir;
+  const std::string text = "run_key,n\nabc,16\n";
+  write_bytes(dir.file("r.csv"), text);
+  const int fd = ::open(dir.file("r.csv").c_str(), O_RDONLY | O_CLOEXEC);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::lseek(fd, 5, SEEK_SET), 5);
+  EXPECT_EQ(read_input_fd(fd, dir.file("r.csv"), text.size()), text);
+  EXPECT_EQ(::lseek(fd, 0, SEEK_CUR), 5) << "the position is the caller's";
+  expect_input_error([&] { (void)read_input_fd(fd, dir.file("r.csv"), text.size() - 1); },
+                     {"is " + std::to_string(text.size()) + " bytes", "more than the limit"},
+                     dir.file("r.csv"));
+  ::close(fd);
 }
 
 TEST(InputLimits, PgmAndNpyHeadersAreCheckedBeforeTheRaster) {

@@ -102,6 +102,11 @@ TEST(SweepConfig, BadConfigsNameTheKeyAndPath) {
   expect_error(R"({"sweep": {"n": [8], "map": [{"family": "forest"}]}})", {"sweep.map[0].family", "forest"});
   expect_error(R"({"sweep": {"n": [8], "map": [{"family": "street", "file": "nowhere.map"}]}})",
                {"sweep.map[0].file", "no such map file"});
+  // A name the file system refuses (longer than NAME_MAX; the fuzzer's find: the lookup threw
+  // std::filesystem::filesystem_error out of the parser) is bad input like a missing file.
+  expect_error(R"({"sweep": {"n": [8], "map": [{"family": "street", "file": ")" + std::string(300, 'b') +
+                   R"(.map"}]}})",
+               {"sweep.map[0].file", "cannot look up the map file", "File name too long"});
   expect_error(R"({"sweep": {"n": [8], "process": ["3nm"]}})", {"sweep.process[0]"});
   expect_error(R"({"sweep": {"n": [8], "boundary": ["mixed"]}})", {"sweep.boundary[0]", "k"});
   expect_error(R"({"sweep": {"n": [8], "boundary": [{"type": "mixed", "k": 1.5}]}})",
@@ -238,7 +243,7 @@ TEST(SweepConfig, GoalInTheLargestComponentNearestTheCentre) {
 }
 
 TEST(SweepConfig, CosimRunsNeedAChipThatIsBuilt) {
-  // The built rtl arrays (16, 64) and ADC widths (8, 10, 12), the preset's gate voltage, node
+  // The built rtl arrays (16, 64, 100, 128, 256) and ADC widths (8, 10, 12), the preset's gate voltage, node
   // capacitance and A_VT, no leakage model.
   expect_error(R"({"sweep": {"n": [16, 32], "adc": ["ideal", "cosim"]}})", {"sweep.adc", "n = 32"});
   expect_error(R"({"sweep": {"n": [16], "adc_bits": [14], "adc": ["cosim"]}})", {"sweep.adc", "not 14"});
@@ -253,6 +258,20 @@ TEST(SweepConfig, CosimRunsNeedAChipThatIsBuilt) {
   const auto cfg = parse(R"({"sweep": {"n": [16, 64], "adc_bits": [8, 12], "a_vt_volt_um": [0, "preset"],
                                        "process": ["2um", "65nm"], "adc": ["ideal", "cosim"]}})");
   EXPECT_EQ(cfg.runs.size(), 2u * 2u * 2u * 2u * 2u);
+}
+
+// Every config that ships in testbench/sweeps loads (maps found, plots matching runs, cosim runs
+// on chips that are built): a config the docs tell users to run must not fail at its first line.
+TEST(SweepConfig, EveryShippedConfigLoads) {
+  int loaded = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(HFGRID_SWEEPS_DIR)) {
+    if (entry.path().extension() != ".json") continue;
+    SCOPED_TRACE(entry.path().string());
+    const SweepConfig cfg = load_sweep_config(entry.path().string());
+    EXPECT_FALSE(cfg.runs.empty());
+    ++loaded;
+  }
+  EXPECT_GE(loaded, 10);
 }
 
 TEST(SweepConfig, IdealRunKeysDoNotDependOnTheAdcKey) {

@@ -164,6 +164,14 @@ TEST(SweepPlotSpec, EmptySelectionInTheCsvIsAnErrorBeforeAnyFileIsWritten) {
   test::expect_input_error([&] { write_plots(t, dir.string(), cfg.plots, "cfg.json", false); }, {},
                            "cfg.json: plots[1].where: selects none of the 8 rows of results.csv");
   EXPECT_FALSE(std::filesystem::exists(dir / "ok.gp"));
+  // A folder that cannot be made (under a regular file): bad input naming --plots, no exception
+  // of std::filesystem escaping.
+  std::ofstream(tmp.path() / "file") << "x";
+  test::expect_input_error(
+      [&] {
+        write_plots(table_of(cfg), (tmp.path() / "file" / "plots").string(), cfg.plots, "cfg.json", false);
+      },
+      {"--plots: cannot create the folder", "Not a directory"});
   // With every row the scripts are written under the specs' names (gnuplot not run).
   const auto pngs = write_plots(table_of(cfg), dir.string(), cfg.plots, "cfg.json", false);
   ASSERT_EQ(pngs.size(), 2u);

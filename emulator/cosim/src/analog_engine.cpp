@@ -18,33 +18,61 @@ std::string cell_name(Index cell, unsigned width) {
   return "(" + std::to_string(cell % width) + "," + std::to_string(cell / width) + ")";
 }
 
+Grid free_grid(unsigned width, unsigned height) {
+  return Grid(GridShape({static_cast<Index>(width), static_cast<Index>(height)}), CellKind::Free);
+}
+
+void set_cells(Grid& grid, const std::vector<CellChange>& cells) {
+  for (const CellChange& c : cells) grid[c.cell] = c.kind;
+}
+
 /// Builds the emulator of a configuration at t = 0: the network of `grid` at the preset voltages,
 /// then the DAC voltages (the same calls in the analog core and in a replay).
-emulator::Emulator make_emulator(const ConfigChange& c, const emulator::EmulatorParams& params) {
-  emulator::Emulator e(c.grid, params);
+emulator::Emulator make_emulator(const Grid& grid, const ConfigChange& c,
+                                 const emulator::EmulatorParams& params) {
+  emulator::Emulator e(grid, params);
   const double vg = gate_dac_volt(params, c.gate_code), vh = clamp_dac_volt(params, c.clamp_code);
   if (vg != params.process.v_gate_volt) e.set_gate_voltage(vg);
   if (vh != params.process.v_high_volt) e.set_v_high(vh);
   return e;
 }
 
-/// Applies the differences from `from` to `to` (grid, then gate, then clamp), at the present time.
-void apply(emulator::Emulator& e, const ConfigChange& from, const ConfigChange& to,
+/// Applies the change from `from` to `to` (grid, then gate, then clamp) at the present time;
+/// `grid` is the grid `to` leaves in force.
+void apply(emulator::Emulator& e, const ConfigChange& from, const ConfigChange& to, const Grid& grid,
            const emulator::EmulatorParams& params) {
-  if (!(to.grid == from.grid)) e.reconfigure(to.grid);
+  if (!to.cells.empty()) e.reconfigure(grid);
   if (to.gate_code != from.gate_code) e.set_gate_voltage(gate_dac_volt(params, to.gate_code));
   if (to.clamp_code != from.clamp_code) e.set_v_high(clamp_dac_volt(params, to.clamp_code));
 }
 
-ConfigChange reset_state(unsigned width, unsigned height) {
+ConfigChange reset_state() {
   ConfigChange c;
-  c.grid = Grid(GridShape({static_cast<Index>(width), static_cast<Index>(height)}), CellKind::Free);
   c.gate_code = rtl::regmap::kGateDacReset;
   c.clamp_code = rtl::regmap::kClampDacReset;
   return c;
 }
 
 }  // namespace
+
+std::vector<CellChange> cell_changes(const Grid& from, const Grid& to) {
+  if (!(from.shape() == to.shape()))
+    throw InputError("cell_changes: grids of shapes " + from.shape().to_string() + " and " +
+                     to.shape().to_string());
+  std::vector<CellChange> out;
+  for (Index c = 0; c < to.size(); ++c)
+    if (from[c] != to[c]) out.push_back({c, to[c]});
+  return out;
+}
+
+Grid ConfigLog::grid_at(std::size_t k) const {
+  if (k >= changes.size())
+    throw InputError("ConfigLog::grid_at: entry " + std::to_string(k) + " of " +
+                     std::to_string(changes.size()));
+  Grid grid = free_grid(width, height);
+  for (std::size_t i = 0; i <= k; ++i) set_cells(grid, changes[i].cells);
+  return grid;
+}
 
 StepMode parse_step_mode(const std::string& text, const std::string& what) {
   if (text == "time") return StepMode::Time;
@@ -64,17 +92,19 @@ AnalogEngine::AnalogEngine(unsigned width, unsigned height, unsigned adc_bits,
       noise_seed_(noise_seed),
       comparator_offset_volt_(comparator_offset_volt),
       record_samples_(record_samples),
-      grid_(reset_state(width, height).grid),
+      grid_(free_grid(width, height)),
       gate_code_(rtl::regmap::kGateDacReset),
       clamp_code_(rtl::regmap::kClampDacReset),
       v_gate_volt_(gate_dac_volt(params, gate_code_)),
       v_high_volt_(clamp_dac_volt(params, clamp_code_)),
-      emulator_(make_emulator(reset_state(width, height), params)) {
+      emulator_(make_emulator(grid_, reset_state(), params)) {
   if (!std::isfinite(comparator_offset_volt))
     throw InputError("comparator_offset_volt (--comp-offset): must be finite");
   if (params.process.v_high_volt <= 0.0)
     throw InputError("v_high_volt (--v-high): must be > 0 (the ADC's full scale)");
-  log_.push_back(reset_state(width, height));
+  log_.width = width;
+  log_.height = height;
+  log_.changes.push_back(reset_state());
 }
 
 Grid AnalogEngine::decode(unsigned width, unsigned height, const std::vector<std::uint8_t>& hi,
@@ -175,9 +205,10 @@ void AnalogEngine::configure(double t_s, const Grid& grid, unsigned gate_code, u
       emulator_.advance_to(t_s);
     }
   }
-  const ConfigChange from = log_.back();
-  ConfigChange to{emulator_.time_s(), grid, gate_code, clamp_code};
-  apply(emulator_, from, to, params_);
+  const ConfigChange& from = log_.changes.back();
+  ConfigChange to{emulator_.time_s(), grid_changed ? cell_changes(grid_, grid) : std::vector<CellChange>{},
+                  gate_code, clamp_code};
+  apply(emulator_, from, to, grid, params_);
   stats_.reconfigurations += grid_changed ? 1 : 0;
   stats_.gate_changes += gate_code != gate_code_ ? 1 : 0;
   stats_.clamp_changes += clamp_code != clamp_code_ ? 1 : 0;
@@ -186,7 +217,7 @@ void AnalogEngine::configure(double t_s, const Grid& grid, unsigned gate_code, u
   clamp_code_ = clamp_code;
   v_gate_volt_ = v_gate;
   v_high_volt_ = v_high;
-  log_.push_back(std::move(to));
+  log_.changes.push_back(std::move(to));
   // Start (or continue) an equilibrium chain; a moving network leaves it at the next advance.
   if (!frozen_) drift_used_volt_ = 0.0;
   frozen_rate_v_per_s_ = drift_rate(emulator_.network());
@@ -227,13 +258,17 @@ bool AnalogEngine::compare(unsigned code) {
 
 double AnalogEngine::lsb_volt() const { return v_high_volt_ / static_cast<double>(1u << adc_bits_); }
 
-emulator::Emulator AnalogEngine::replay(const std::vector<ConfigChange>& log,
-                                        const emulator::EmulatorParams& params, double t_s) {
-  if (log.empty()) throw InputError("replay: empty configuration log");
-  emulator::Emulator e = make_emulator(log.front(), params);
-  for (std::size_t i = 1; i < log.size() && log[i].t_s <= t_s; ++i) {
-    e.advance_to(log[i].t_s);
-    apply(e, log[i - 1], log[i], params);
+emulator::Emulator AnalogEngine::replay(const ConfigLog& log, const emulator::EmulatorParams& params,
+                                        double t_s) {
+  if (log.changes.empty()) throw InputError("replay: empty configuration log");
+  const std::vector<ConfigChange>& c = log.changes;
+  Grid grid = free_grid(log.width, log.height);
+  set_cells(grid, c.front().cells);
+  emulator::Emulator e = make_emulator(grid, c.front(), params);
+  for (std::size_t i = 1; i < c.size() && c[i].t_s <= t_s; ++i) {
+    e.advance_to(c[i].t_s);
+    set_cells(grid, c[i].cells);
+    apply(e, c[i - 1], c[i], grid, params);
   }
   return e;
 }

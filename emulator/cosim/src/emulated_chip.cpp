@@ -11,14 +11,15 @@
 #include <string>
 #include <systemc>
 
-#include "apb_transport.h"
+#include "chip_sim.h"
 #include "hfgrid/core/error.h"
-#include "hfgrid/cosim/analog_core.h"
-#include "hfgrid/rtl/chip.h"
+#include "hfgrid/rtl/built_chips.h"
 
 namespace hfgrid::cosim {
 
 namespace {
+
+using detail::ChipSim;
 
 std::atomic<bool> g_elaborated{false};  // SystemC elaborates one design per process
 
@@ -27,98 +28,13 @@ std::string vcd_base_name(const std::string& path) {
   return path.size() > 4 && path.substr(path.size() - 4) == ".vcd" ? path.substr(0, path.size() - 4) : path;
 }
 
-/// The part of the design the owner talks to, independent of the array size.
-class ChipSim {
- public:
-  virtual ~ChipSim() = default;
-  virtual ApbTransport& transport() = 0;
-  virtual bool irq() const = 0;
-  virtual std::exception_ptr take_error() = 0;
-  virtual void sync_analog() = 0;
-  virtual void trace(sc_core::sc_trace_file* tf) = 0;
-};
-
-template <unsigned W, unsigned H, unsigned B>
-class ChipSimT : public sc_core::sc_module, public ChipSim {
- public:
-  using Chip = rtl::Chip<W, H, B>;
-
-  ChipSimT(const sc_core::sc_module_name& name, const CosimConfig& cfg, sc_core::sc_time period,
-           AnalogEngine& engine)
-      : sc_core::sc_module(name),
-        clk_("pclk", period, 0.5, sc_core::SC_ZERO_TIME, true),
-        transport_("apb_master", period, cfg.max_wait_states),
-        core_("analog", engine,
-              cfg.mode == StepMode::Cycle ? 1u : (cfg.traced_nodes.empty() ? 0u : cfg.trace_every_cycles),
-              cfg.traced_nodes) {
-    chip_.pclk(clk_), chip_.presetn(rst_n_), chip_.psel(psel_), chip_.penable(penable_),
-        chip_.pwrite(pwrite_);
-    chip_.paddr(paddr_), chip_.pwdata(pwdata_), chip_.prdata(prdata_), chip_.pready(pready_);
-    chip_.pslverr(pslverr_), chip_.irq(irq_), chip_.clamp_hi(clamp_hi_), chip_.clamp_lo(clamp_lo_);
-    chip_.h_edge_en(h_edge_), chip_.v_edge_en(v_edge_), chip_.gate_dac(gate_dac_),
-        chip_.clamp_dac(clamp_dac_);
-    chip_.adc_mux(adc_mux_), chip_.adc_sample(adc_sample_), chip_.sar_dac(sar_dac_), chip_.comp(comp_);
-
-    transport_.pclk(clk_), transport_.presetn(rst_n_), transport_.psel(psel_), transport_.penable(penable_);
-    transport_.pwrite(pwrite_), transport_.paddr(paddr_), transport_.pwdata(pwdata_);
-    transport_.prdata(prdata_), transport_.pready(pready_), transport_.pslverr(pslverr_),
-        transport_.irq(irq_);
-
-    core_.pclk(clk_), core_.clamp_hi(clamp_hi_), core_.clamp_lo(clamp_lo_), core_.h_edge_en(h_edge_);
-    core_.v_edge_en(v_edge_), core_.gate_dac(gate_dac_), core_.clamp_dac(clamp_dac_);
-    core_.adc_mux(adc_mux_), core_.adc_sample(adc_sample_), core_.sar_dac(sar_dac_), core_.comp(comp_);
-  }
-
-  ApbTransport& transport() override { return transport_; }
-  bool irq() const override { return irq_.read(); }
-  std::exception_ptr take_error() override {
-    std::exception_ptr e = transport_.take_error();
-    std::exception_ptr a = core_.take_error();
-    return e ? e : a;
-  }
-  void sync_analog() override { core_.sync(); }
-  void trace(sc_core::sc_trace_file* tf) override {
-    chip_.trace(tf);
-    core_.trace(tf);
-  }
-
- private:
-  sc_core::sc_clock clk_;
-  sc_core::sc_signal<bool> rst_n_{"presetn"}, psel_{"psel"}, penable_{"penable"}, pwrite_{"pwrite"};
-  sc_core::sc_signal<rtl::Word> paddr_{"paddr"}, pwdata_{"pwdata"}, prdata_{"prdata"};
-  sc_core::sc_signal<bool> pready_{"pready"}, pslverr_{"pslverr"}, irq_{"irq"};
-  sc_core::sc_signal<sc_dt::sc_bv<Chip::kCells>> clamp_hi_{"clamp_hi"}, clamp_lo_{"clamp_lo"};
-  sc_core::sc_signal<sc_dt::sc_bv<Chip::kHEdges>> h_edge_{"h_edge_en"};
-  sc_core::sc_signal<sc_dt::sc_bv<Chip::kVEdges>> v_edge_{"v_edge_en"};
-  sc_core::sc_signal<sc_dt::sc_uint<rtl::regmap::kGateDacBits>> gate_dac_{"gate_dac"};
-  sc_core::sc_signal<sc_dt::sc_uint<rtl::regmap::kClampDacBits>> clamp_dac_{"clamp_dac"};
-  sc_core::sc_signal<typename Chip::Node> adc_mux_{"adc_mux"};
-  sc_core::sc_signal<bool> adc_sample_{"adc_sample"}, comp_{"comp"};
-  sc_core::sc_signal<typename Chip::Code> sar_dac_{"sar_dac"};
-  Chip chip_{"chip"};
-  ApbTransport transport_;
-  AnalogCore<W, H, B> core_;
-};
-
-template <unsigned W, unsigned H>
-std::unique_ptr<ChipSim> make_sim_bits(const CosimConfig& cfg, sc_core::sc_time period,
-                                       AnalogEngine& engine) {
-  switch (cfg.adc_bits) {
-    case 8: return std::make_unique<ChipSimT<W, H, 8>>("cosim", cfg, period, engine);
-    case 10: return std::make_unique<ChipSimT<W, H, 10>>("cosim", cfg, period, engine);
-    case 12: return std::make_unique<ChipSimT<W, H, 12>>("cosim", cfg, period, engine);
-    default: break;
-  }
-  throw InputError("adc_bits (--adc-bits): " + std::to_string(cfg.adc_bits) +
-                   " is not built (expected 8, 10 or 12)");
-}
-
 void validate(const CosimConfig& cfg) {
-  if (cfg.array != 16 && cfg.array != 64)
-    throw InputError("array (--array): " + std::to_string(cfg.array) + " is not built (expected 16 or 64)");
-  if (cfg.adc_bits != 8 && cfg.adc_bits != 10 && cfg.adc_bits != 12)
-    throw InputError("adc_bits (--adc-bits): " + std::to_string(cfg.adc_bits) +
-                     " is not built (expected 8, 10 or 12)");
+  if (!rtl::is_built_array(cfg.array))
+    throw InputError("array (--array): " + std::to_string(cfg.array) + " is not built (expected " +
+                     rtl::built_arrays_text() + ")");
+  if (!rtl::is_built_adc_bits(cfg.adc_bits))
+    throw InputError("adc_bits (--adc-bits): " + std::to_string(cfg.adc_bits) + " is not built (expected " +
+                     rtl::built_adc_bits_text() + ")");
   if (!std::isfinite(cfg.clock_hz) || cfg.clock_hz < 1e3 || cfg.clock_hz > 1e11)
     throw InputError("clock_hz (--clock-hz): must be in [1e3, 1e11] Hz (the period is counted in ps)");
   const Index cells = static_cast<Index>(cfg.array) * cfg.array;
@@ -187,10 +103,15 @@ EmulatedChip::EmulatedChip(const CosimConfig& config) : impl_(std::make_unique<I
                                           sc_core::SC_DO_NOTHING);  // e.g. VCD timescale notes
   const double period_ps = std::round(1e12 / config.clock_hz);
   m.period = sc_core::sc_time(period_ps, sc_core::SC_PS);
-  if (config.array == 16) {
-    m.sim = make_sim_bits<16, 16>(config, m.period, *m.engine);
-  } else {
-    m.sim = make_sim_bits<64, 64>(config, m.period, *m.engine);
+  switch (config.array) {  // validate() admitted only the built sizes (rtl/built_chips.h)
+    case 16: m.sim = detail::make_sim<16>(config, m.period, *m.engine); break;
+    case 64: m.sim = detail::make_sim<64>(config, m.period, *m.engine); break;
+    case 100: m.sim = detail::make_sim<100>(config, m.period, *m.engine); break;
+    case 128: m.sim = detail::make_sim<128>(config, m.period, *m.engine); break;
+    case 256: m.sim = detail::make_sim<256>(config, m.period, *m.engine); break;
+    default:
+      throw Error("EmulatedChip: array " + std::to_string(config.array) +
+                  " passed validation but is not built");
   }
   if (!config.vcd_path.empty()) {
     m.tf = sc_core::sc_create_vcd_trace_file(vcd_base_name(config.vcd_path).c_str());
@@ -278,7 +199,7 @@ const CosimConfig& EmulatedChip::config() const { return impl_->cfg; }
 
 double EmulatedChip::standalone_settling_time_s(double tol_volt, double t_max_s) const {
   const AnalogEngine& a = *impl_->engine;
-  const double t_change = a.config_log().back().t_s;
+  const double t_change = a.config_log().changes.back().t_s;
   emulator::Emulator e = AnalogEngine::replay(a.config_log(), a.params(), t_change);
   const emulator::SettleResult r = e.run_until_settled(tol_volt, t_max_s);
   return r.settled ? r.settling_time_s : std::numeric_limits<double>::quiet_NaN();

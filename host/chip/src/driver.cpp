@@ -74,19 +74,20 @@ ChipDriver::ChipDriver(rtl::BusInterface& bus, ChipIrq* irq, ChipDriverParams pa
   info_.burst = feat & rm::caps::kFeatBurst;
   info_.descent = feat & rm::caps::kFeatDescent;
   info_.fixed_ring = feat & rm::caps::kFeatFixedRing;
+  info_.shadow = feat & rm::caps::kFeatShadow;
   info_.gate_dac_bits = bits(feat, rm::caps::kGateDacBitsLsb, 8);
   info_.clamp_dac_bits = bits(feat, rm::caps::kClampDacBitsLsb, 8);
   const bool sane = info_.dims == 2 && info_.width >= 2 && info_.height >= 2 &&
                     info_.cells() <= Index{rm::kMaxCells} && info_.cells_per_word == rm::kCellsPerWord &&
                     info_.cells() % rm::kCellsPerWord == 0 && info_.adc_bits >= rm::kMinAdcBits &&
                     info_.adc_bits <= rm::kMaxAdcBits && info_.fifo_depth > 0 && info_.burst &&
-                    info_.descent && info_.fixed_ring;
+                    info_.descent && info_.fixed_ring && info_.shadow;
   if (!sane)
-    throw ChipBusError(
-        "chip: unsupported capabilities (CAPS_ARRAY " + hex(arr) + ", CAPS_ADC " + hex(adc) +
-            ", CAPS_FEATURES " + hex(feat) +
-            "): the driver needs a 2-D array, 8 cells a word, burst, descent and the fixed ring",
-        0, 0);
+    throw ChipBusError("chip: unsupported capabilities (CAPS_ARRAY " + hex(arr) + ", CAPS_ADC " + hex(adc) +
+                           ", CAPS_FEATURES " + hex(feat) +
+                           "): the driver needs a 2-D array, 8 cells a word, burst, descent, the fixed ring "
+                           "and the shadow cell memory",
+                       0, 0);
   // a sticky error from an earlier user of the chip is not ours
   const std::uint32_t stale = rd(rm::kError);
   if (stale != 0) wr(rm::kError, stale);
@@ -156,6 +157,7 @@ std::size_t ChipDriver::program(const std::vector<CellKind>& cells) {
       continue;
     if (next != w) wr(rm::kCellAddr, static_cast<std::uint32_t>(w * per));
     wr(rm::kCellData, word_of(w));
+    if (params_.apply_every_word) apply();
     written.push_back(w);
     next = w + 1;
   }
@@ -172,6 +174,9 @@ std::size_t ChipDriver::program(const std::vector<CellKind>& cells) {
                            0, 0);
     }
   }
+  // One reconfiguration of the array for the whole map, after the read-back: a word that did not
+  // arrive as written never reaches the array.
+  apply();
   shadow_ = cells;
   return written.size();
 }
@@ -194,6 +199,8 @@ std::vector<CellKind> ChipDriver::read_cells() {
   shadow_ = out;
   return out;
 }
+
+void ChipDriver::apply() { wr(rm::kCtrl, rm::ctrl::kApply); }
 
 void ChipDriver::set_gate_dac(std::uint32_t code) { wr(rm::kGateDac, code); }
 void ChipDriver::set_clamp_dac(std::uint32_t code) { wr(rm::kClampDac, code); }

@@ -84,7 +84,7 @@ ChipScenarioReport run_chip_scenarios(ChipFieldSource& source, const Grid& fine_
 
   // Settles in passes of one obstacle kind (all goals Dirichlet, then all Neumann): between two
   // settles of a pass only the goal's words change, and the driver writes only changed words
-  // (every CELL_DATA write reconfigures the analog array).
+  // (two bus transfers each, and one APPLY per settle whatever their number).
   std::vector<CellKind> kinds;
   if (mix != BoundaryMix::Neumann) kinds.push_back(CellKind::DirichletObstacle);
   if (mix != BoundaryMix::Dirichlet) kinds.push_back(CellKind::NeumannObstacle);

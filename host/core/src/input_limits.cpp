@@ -31,6 +31,10 @@ std::string read_input_file(const std::string& path, std::uint64_t max_bytes) {
   return io::read_file(path, max_bytes);
 }
 
+std::string read_input_fd(int fd, const std::string& path, std::uint64_t max_bytes) {
+  return io::read_fd(fd, path, max_bytes);
+}
+
 void check_cell_limit(const std::string& path, long line, const std::vector<Index>& extents,
                       const InputLimits& limits) {
   // The product saturates at 2^63 instead of overflowing (it is only compared and printed).

@@ -6,9 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -44,6 +41,13 @@ std::string read_file(const std::string& path, std::uint64_t max_bytes) {
   if (!S_ISREG(st.st_mode))
     throw InputError(where(
         path, 0, std::string("cannot read: is ") + file_type_name(st.st_mode) + ", not a regular file"));
+  return read_fd(fd, path, max_bytes);
+}
+
+std::string read_fd(int fd, const std::string& path, std::uint64_t max_bytes) {
+  struct stat st {};
+  if (::fstat(fd, &st) != 0)
+    throw InputError(where(path, 0, std::string("cannot stat: ") + std::strerror(errno)));
   const auto size = static_cast<std::uint64_t>(st.st_size);
   if (size > max_bytes)
     throw InputError(where(path, 0,
@@ -52,10 +56,10 @@ std::string read_file(const std::string& path, std::uint64_t max_bytes) {
                                " for this kind of file (docs/maps.md, \"Bad input and limits\")"));
   std::string data(static_cast<std::size_t>(size), '\0');
   std::size_t got = 0;
-  // Read what fstat announced; a file that grows meanwhile is read no further than that, and one
-  // that shrinks ends the read early.
+  // Read what fstat announced, from offset 0 (pread: the descriptor's position stays); a file
+  // that grows meanwhile is read no further than that, and one that shrinks ends the read early.
   while (got < data.size()) {
-    const ssize_t n = ::read(fd, data.data() + got, data.size() - got);
+    const ssize_t n = ::pread(fd, data.data() + got, data.size() - got, static_cast<off_t>(got));
     if (n < 0) {
       if (errno == EINTR) continue;
       throw InputError(where(path, 0, std::string("read error: ") + std::strerror(errno)));

@@ -16,6 +16,9 @@ namespace hfgrid::io {
 /// file (a link is followed; a directory, device, FIFO or socket is refused without reading), or
 /// is larger than `max_bytes` (checked before anything is allocated or read).
 std::string read_file(const std::string& path, std::uint64_t max_bytes);
+/// The regular file open at `fd` (not closed), from offset 0, at most `max_bytes` (checked
+/// before anything is allocated); `path` names it in errors.
+std::string read_fd(int fd, const std::string& path, std::uint64_t max_bytes);
 /// Writes `data` to `path`, replacing it; InputError naming the file when that fails.
 void write_file(const std::string& path, std::string_view data);
 

@@ -15,6 +15,7 @@
 
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/input_limits.h"
+#include "hfgrid/rtl/built_chips.h"
 #include "sweep_json.h"
 #include "sweep_sections.h"
 
@@ -225,11 +226,13 @@ std::vector<RunSpec> expand(const SweepAxes& ax) {
 /// is the preset's, seeded), no leakage model.
 void check_cosim_run(const Ctx& c, const RunSpec& r, const emulator::ProcessParams& pp) {
   const std::string why = "the co-simulated chip (\"adc\": \"cosim\") ";
-  if (r.n != 16 && r.n != 64)
-    c.fail("sweep.adc", why + "is built for n = 16 and 64 only, not n = " + std::to_string(r.n) +
+  if (r.n <= 0 || r.n > Index{1} << 16 || !rtl::is_built_array(static_cast<unsigned>(r.n)))
+    c.fail("sweep.adc", why + "is built for n = " + rtl::built_arrays_text() +
+                            " only, not n = " + std::to_string(r.n) +
                             " (put the other sizes in a config with \"adc\": [\"ideal\"])");
-  if (r.adc_bits != 8 && r.adc_bits != 10 && r.adc_bits != 12)
-    c.fail("sweep.adc", why + "has 8, 10 or 12-bit ADCs, not " + std::to_string(r.adc_bits));
+  if (r.adc_bits <= 0 || !rtl::is_built_adc_bits(static_cast<unsigned>(r.adc_bits)))
+    c.fail("sweep.adc",
+           why + "has " + rtl::built_adc_bits_text() + "-bit ADCs, not " + std::to_string(r.adc_bits));
   if (r.v_gate_volt != pp.v_gate_volt || r.c_node_farad != pp.c_node_farad)
     c.fail("sweep.adc", why + "runs at the preset's gate voltage and node capacitance (use \"preset\")");
   if (r.a_vt_volt_um != 0.0 && r.a_vt_volt_um != pp.a_vt_volt_um)

@@ -120,33 +120,10 @@ void write_all(int fd, const std::string& data, const std::string& path, const c
   }
 }
 
-/// The whole file behind `fd`.
 /// The CSV's bytes, at most the text limit of input_limits.h (256 MiB by default, some 800,000
 /// rows; --max-text-bytes raises it, docs/sweeps.md "Bad input and limits").
 std::string read_all(int fd, const std::string& path) {
-  struct stat st {};
-  if (::fstat(fd, &st) != 0)
-    throw InputError(where(path, 0, std::string("cannot stat the CSV: ") + std::strerror(errno)));
-  const std::uint64_t limit = default_input_limits().max_text_bytes;
-  if (static_cast<std::uint64_t>(st.st_size) > limit)
-    throw InputError(where(path, 0,
-                           "is " + std::to_string(st.st_size) + " bytes, more than the limit of " +
-                               std::to_string(limit) + " for a CSV to resume"));
-  std::string content;
-  char buf[1 << 16];
-  for (off_t off = 0;;) {
-    if (content.size() > limit)
-      throw InputError(where(path, 0, "grew beyond " + std::to_string(limit) + " bytes while it was read"));
-    const ssize_t n = ::pread(fd, buf, sizeof buf, off);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw InputError(
-          where(path, 0, std::string("cannot read the CSV to resume it: ") + std::strerror(errno)));
-    }
-    if (n == 0) return content;
-    content.append(buf, static_cast<std::size_t>(n));
-    off += n;
-  }
+  return read_input_fd(fd, path, default_input_limits().max_text_bytes);
 }
 
 void sync_fd(int fd, const std::string& path) {

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <system_error>
 
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/process.h"
@@ -445,7 +446,9 @@ std::vector<std::string> write_plots(const CsvTable& t, const std::string& dir, 
 std::vector<std::string> write_plots(const CsvTable& t, const std::string& dir,
                                      const std::vector<PlotSpec>& specs, const std::string& config_path,
                                      bool run) {
-  std::filesystem::create_directories(dir);
+  std::error_code fs_err;
+  if (std::filesystem::create_directories(dir, fs_err), fs_err)
+    throw InputError("--plots: cannot create the folder " + dir + ": " + fs_err.message());
   // Every selection first: a plot that selects nothing fails before any file is written.
   std::vector<CsvTable> selected;
   for (const PlotSpec& spec : specs) {

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <system_error>
 
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/hash.h"
@@ -130,7 +131,13 @@ std::vector<MapSpec> parse_maps(const Ctx& c, const json& list, const std::strin
         std::filesystem::path fp(given);
         if (fp.is_relative()) fp = std::filesystem::path(base_dir) / fp;
         const std::string resolved = fp.lexically_normal().string();
-        if (!std::filesystem::is_regular_file(resolved)) c.fail(pf, "no such map file: " + resolved);
+        // The error_code overload: a name the file system refuses (too long, a component that is
+        // not a folder, no permission) is the config's mistake, not an exception to escape.
+        std::error_code fs_err;
+        const std::filesystem::file_type type = std::filesystem::status(resolved, fs_err).type();
+        if (type == std::filesystem::file_type::not_found) c.fail(pf, "no such map file: " + resolved);
+        if (fs_err) c.fail(pf, "cannot look up the map file " + resolved + ": " + fs_err.message());
+        if (type != std::filesystem::file_type::regular) c.fail(pf, "no such map file: " + resolved);
         MapSpec m;
         m.family = MapFamily::Street;
         m.file = resolved;

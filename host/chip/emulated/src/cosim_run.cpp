@@ -78,9 +78,9 @@ CosimReport run_cosim(ChipSession& s, const CosimRequest& req) {
     }
     rep.max_lsb_error = std::max(rep.max_lsb_error, st.max_lsb_error);
     rep.max_code_error = std::max(rep.max_code_error, st.max_code_error);
-    // times from the last configuration change (the last CELL_DATA write): the array settles from
+    // times from the last configuration change (program()'s APPLY): the array settles from
     // there, the driver's settle ends with the interrupt
-    const double t_settle_start_s = s.chip().engine().config_log().back().t_s;
+    const double t_settle_start_s = s.chip().engine().config_log().changes.back().t_s;
     st.settle_s = t_irq_s - t_settle_start_s;
     st.emulator_half_lsb_s = t_alone_s - t_settle_start_s;
     if (!std::isnan(t_alone_s))

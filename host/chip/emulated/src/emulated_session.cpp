@@ -8,6 +8,7 @@
 #include "hfgrid/cosim/dac_mapping.h"
 #include "hfgrid/cosim/emulated_chip.h"
 #include "hfgrid/emulator/process.h"
+#include "hfgrid/rtl/built_chips.h"
 
 namespace hfgrid {
 
@@ -59,10 +60,12 @@ ChipAnalogSpec emulated_chip_spec(const emulator::EmulatorParams& p, unsigned co
 }
 
 ChipSession::ChipSession(const EmulatedChipOptions& o) : options_(o) {
-  if (o.array != 16 && o.array != 64)
-    throw InputError("--array: " + std::to_string(o.array) + " is not built (16 or 64)");
-  if (o.adc_bits != 8 && o.adc_bits != 10 && o.adc_bits != 12)
-    throw InputError("--adc-bits: " + std::to_string(o.adc_bits) + " is not built (8, 10 or 12)");
+  if (!rtl::is_built_array(o.array))
+    throw InputError("--array: " + std::to_string(o.array) + " is not built (" + rtl::built_arrays_text() +
+                     ")");
+  if (!rtl::is_built_adc_bits(o.adc_bits))
+    throw InputError("--adc-bits: " + std::to_string(o.adc_bits) + " is not built (" +
+                     rtl::built_adc_bits_text() + ")");
   if (!(o.clock_hz > 0.0) || !std::isfinite(o.clock_hz))
     throw InputError("--clock-hz: must be a positive frequency, got " + std::to_string(o.clock_hz));
   if (o.gate_code < 1 || o.gate_code > 255)

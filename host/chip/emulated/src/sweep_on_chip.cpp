@@ -55,9 +55,9 @@ RunResult run_on_chip(const RunSpec& run, const SweepSettings& settings) {
     for (Index c = 0; c < topo.size(); ++c)
       codes[static_cast<std::size_t>(c)] +=
           part.weight * static_cast<double>(burst[static_cast<std::size_t>(array_node(topo, c, w))]);
-    // From the last configuration change (the last CELL_DATA write) to within 1/2 LSB, as the
+    // From the last configuration change (program()'s APPLY) to within 1/2 LSB, as the
     // emulator alone sees it; NaN when not by t_max_s after it.
-    const double t_start_s = s.chip().engine().config_log().back().t_s;
+    const double t_start_s = s.chip().engine().config_log().changes.back().t_s;
     const double t_alone_s =
         s.chip().standalone_settling_time_s(r.settle_tol_volt, t_start_s + settings.t_max_s);
     if (std::isnan(t_alone_s)) {

@@ -3,7 +3,8 @@
 // analog interface the analog core attaches to (docs/chip.md, "Analog interface").
 //
 // W x H cells (compile-time), B-bit SAR ADC (6..14). Configurations built into hfgrid::rtl:
-// 16x16 and 64x64, each with 8-, 10- and 12-bit ADCs (see the aliases at the end).
+// 16x16, 64x64, 100x100, 128x128 and 256x256, each with 8-, 10- and 12-bit ADCs (built_chips.h;
+// see the aliases at the end).
 #pragma once
 
 #include "hfgrid/rtl/apb_slave.h"
@@ -74,7 +75,8 @@ class Chip : public sc_module {
   sc_signal<bool> req_sel_{"req_sel"}, req_write_{"req_write"}, rsp_ready_{"rsp_ready"}, rsp_err_{"rsp_err"};
   sc_signal<Word> req_addr_{"req_addr"}, req_wdata_{"req_wdata"}, rsp_rdata_{"rsp_rdata"};
   sc_signal<Addr> cell_addr_{"cell_addr"};
-  sc_signal<bool> cell_we_{"cell_we"}, cell_clear_{"cell_clear"}, has_goal_{"has_goal"};
+  sc_signal<bool> cell_we_{"cell_we"}, cell_clear_{"cell_clear"}, cell_apply_{"cell_apply"};
+  sc_signal<bool> has_goal_{"has_goal"}, cell_pending_{"cell_pending"};
   sc_signal<Word> cell_rdata_{"cell_rdata"};
   sc_signal<Node> probe_addr_{"probe_addr"};
   sc_signal<sc_uint<kCellCodeBits>> probe_code_{"probe_code"};
@@ -113,7 +115,8 @@ Chip<W, H, B>::Chip(const sc_module_name& name) : sc_module(name) {
       regs_.req_wdata(req_wdata_);
   regs_.rsp_ready(rsp_ready_), regs_.rsp_rdata(rsp_rdata_), regs_.rsp_err(rsp_err_);
   regs_.cell_addr(cell_addr_), regs_.cell_we(cell_we_), regs_.cell_clear(cell_clear_);
-  regs_.cell_rdata(cell_rdata_), regs_.has_goal(has_goal_);
+  regs_.cell_apply(cell_apply_), regs_.cell_rdata(cell_rdata_), regs_.has_goal(has_goal_);
+  regs_.cell_pending(cell_pending_);
   regs_.gate_we(gate_we_), regs_.clamp_we(clamp_we_), regs_.gate_dac(gate_dac), regs_.clamp_dac(clamp_dac);
   regs_.cycles_we(cycles_we_), regs_.settle_start(settle_start_), regs_.settle_cycles(settle_cycles_);
   regs_.settle_busy(settle_busy_), regs_.settle_done(settle_done_);
@@ -127,9 +130,11 @@ Chip<W, H, B>::Chip(const sc_module_name& name) : sc_module(name) {
   regs_.desc_centre(desc_centre_), regs_.desc_result(desc_result_), regs_.desc_codes(desc_codes_);
   regs_.irq(irq);
 
-  cells_.clk(pclk), cells_.rst_n(presetn), cells_.we(cell_we_), cells_.clear(cell_clear_);
+  cells_.clk(pclk), cells_.rst_n(presetn), cells_.we(cell_we_), cells_.clear(cell_clear_),
+      cells_.apply(cell_apply_);
   cells_.addr(cell_addr_), cells_.wdata(req_wdata_), cells_.rdata(cell_rdata_);
-  cells_.probe_addr(probe_addr_), cells_.probe_code(probe_code_), cells_.has_goal(has_goal_);
+  cells_.probe_addr(probe_addr_), cells_.probe_code(probe_code_), cells_.has_goal(has_goal_),
+      cells_.pending(cell_pending_);
   cells_.plane.bind(plane_);
 
   array_.clk(pclk), array_.rst_n(presetn), array_.plane.bind(plane_), array_.wdata(req_wdata_);
@@ -189,6 +194,15 @@ extern template class Chip<16, 16, 12>;
 extern template class Chip<64, 64, 8>;
 extern template class Chip<64, 64, 10>;
 extern template class Chip<64, 64, 12>;
+extern template class Chip<100, 100, 8>;
+extern template class Chip<100, 100, 10>;
+extern template class Chip<100, 100, 12>;
+extern template class Chip<128, 128, 8>;
+extern template class Chip<128, 128, 10>;
+extern template class Chip<128, 128, 12>;
+extern template class Chip<256, 256, 8>;
+extern template class Chip<256, 256, 10>;
+extern template class Chip<256, 256, 12>;
 
 using Chip16x16Adc8 = Chip<16, 16, 8>;
 using Chip16x16Adc10 = Chip<16, 16, 10>;
@@ -196,5 +210,8 @@ using Chip16x16Adc12 = Chip<16, 16, 12>;
 using Chip64x64Adc8 = Chip<64, 64, 8>;
 using Chip64x64Adc10 = Chip<64, 64, 10>;
 using Chip64x64Adc12 = Chip<64, 64, 12>;
+using Chip100x100Adc12 = Chip<100, 100, 12>;
+using Chip128x128Adc12 = Chip<128, 128, 12>;
+using Chip256x256Adc12 = Chip<256, 256, 12>;
 
 }  // namespace hfgrid::rtl

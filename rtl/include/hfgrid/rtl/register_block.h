@@ -37,8 +37,10 @@ class RegisterBlock : public sc_module {
   sc_out<Addr> cell_addr{"cell_addr"};
   sc_out<bool> cell_we{"cell_we"};
   sc_out<bool> cell_clear{"cell_clear"};
+  sc_out<bool> cell_apply{"cell_apply"};
   sc_in<Word> cell_rdata{"cell_rdata"};
   sc_in<bool> has_goal{"has_goal"};
+  sc_in<bool> cell_pending{"cell_pending"};
   // array control
   sc_out<bool> gate_we{"gate_we"};
   sc_out<bool> clamp_we{"clamp_we"};
@@ -80,11 +82,12 @@ class RegisterBlock : public sc_module {
   SC_HAS_PROCESS(RegisterBlock);
   explicit RegisterBlock(const sc_module_name& name) : sc_module(name) {
     SC_METHOD(comb);
-    sensitive << req_sel << req_write << req_addr << req_wdata << cell_rdata << has_goal << gate_dac
-              << clamp_dac << settle_cycles << settle_busy << settle_done << single_busy << single_done
-              << single_result << single_valid << single_node << burst_active << burst_done << burst_origin
-              << burst_end << fifo_level << fifo_head << desc_busy << desc_done << desc_centre << desc_result
-              << desc_codes << cell_addr_ << error_ << error_addr_ << irq_enable_ << irq_status_ << settled_;
+    sensitive << req_sel << req_write << req_addr << req_wdata << cell_rdata << has_goal << cell_pending
+              << gate_dac << clamp_dac << settle_cycles << settle_busy << settle_done << single_busy
+              << single_done << single_result << single_valid << single_node << burst_active << burst_done
+              << burst_origin << burst_end << fifo_level << fifo_head << desc_busy << desc_done << desc_centre
+              << desc_result << desc_codes << cell_addr_ << error_ << error_addr_ << irq_enable_
+              << irq_status_ << settled_;
     SC_METHOD(outputs);
     sensitive << cell_addr_ << irq_enable_ << irq_status_;
     SC_CTHREAD(regs, clk.pos());
@@ -94,7 +97,7 @@ class RegisterBlock : public sc_module {
   void trace(sc_trace_file* tf) const {
     trace_sig(tf, req_sel), trace_sig(tf, req_write), trace_sig(tf, req_addr), trace_sig(tf, req_wdata);
     trace_sig(tf, rsp_ready), trace_sig(tf, rsp_rdata), trace_sig(tf, rsp_err), trace_sig(tf, cell_addr);
-    trace_sig(tf, cell_we), trace_sig(tf, cell_clear), trace_sig(tf, settle_start),
+    trace_sig(tf, cell_we), trace_sig(tf, cell_clear), trace_sig(tf, cell_apply), trace_sig(tf, settle_start),
         trace_sig(tf, single_start);
     trace_sig(tf, burst_start), trace_sig(tf, fifo_pop), trace_sig(tf, desc_start), trace_sig(tf, irq);
     trace_sig(tf, error_), trace_sig(tf, error_addr_), trace_sig(tf, irq_enable_), trace_sig(tf, irq_status_);
@@ -139,6 +142,7 @@ class RegisterBlock : public sc_module {
     s |= error_flags != 0 ? st::kError : 0u;
     s |= level == 0 ? st::kFifoEmpty : 0u;
     s |= level == regmap::kFifoDepth ? st::kFifoFull : 0u;
+    s |= cell_pending.read() ? st::kPending : 0u;
     s |= level << st::kFifoLevelLsb;
     return s;
   }
@@ -156,7 +160,8 @@ class RegisterBlock : public sc_module {
     bool ready = true;
     std::uint32_t err = 0;  // the ERROR flag this transfer raises, 0 if none
     std::uint32_t rdata = 0;
-    bool s_cell_we = false, s_clear = false, s_gate = false, s_clamp = false, s_cycles = false;
+    bool s_cell_we = false, s_clear = false, s_apply = false, s_gate = false, s_clamp = false,
+         s_cycles = false;
     bool s_settle = false, s_single = false, s_origin = false, s_end = false, s_burst = false;
     bool s_pop = false, s_desc = false;
     unsigned ptr_n = ptr;
@@ -190,11 +195,15 @@ class RegisterBlock : public sc_module {
             err = er::kCode;
           } else if (wd == rm::ctrl::kClear) {
             s_clear = true;
+          } else if (wd == rm::ctrl::kApply) {
+            s_apply = true;
           } else if (wd == rm::ctrl::kSettle) {
-            if (!has_goal.read())
+            if (!has_goal.read()) {
               err = er::kNoGoal;
-            else
+            } else {
               s_settle = true;
+              s_apply = true;  // the settle starts with the array holding the shadow's map
+            }
           } else {  // kBurst
             const std::uint32_t o = burst_origin.read().to_uint(), e = burst_end.read().to_uint();
             if (((o >> rm::rect::kXLsb) & kCoordMask) > ((e >> rm::rect::kXLsb) & kCoordMask) ||
@@ -269,9 +278,9 @@ class RegisterBlock : public sc_module {
             ptr_n = wd;
           break;
         case rm::kCellData:
-          if (wr && busy) {
-            err = er::kBusy;
-          } else if (ptr + rm::kCellsPerWord > G::kCells) {
+          // No BUSY check: a write reaches only the shadow memory (the next map may be written
+          // while the array settles or is read).
+          if (ptr + rm::kCellsPerWord > G::kCells) {
             err = er::kRange;
           } else if (wr && !cell_word_valid(wd)) {
             err = er::kCode;
@@ -348,7 +357,7 @@ class RegisterBlock : public sc_module {
       }
     }
     if (err != 0) {  // a rejected transfer: no strobe, no pointer move, no register change
-      s_cell_we = s_clear = s_gate = s_clamp = s_cycles = s_settle = false;
+      s_cell_we = s_clear = s_apply = s_gate = s_clamp = s_cycles = s_settle = false;
       s_single = s_origin = s_end = s_burst = s_pop = s_desc = false;
       ptr_n = ptr;
       error_n = error_.read().to_uint() | err;
@@ -356,8 +365,8 @@ class RegisterBlock : public sc_module {
       irq_st_n = irq_status_.read().to_uint() | rm::irq::kError;
     }
     if (!ready) rdata = 0;
-    // A configuration change (or a new settle) ends SETTLED.
-    if (s_cell_we || s_clear || s_gate || s_clamp || s_settle) settled_n = false;
+    // A change of the array's configuration (or a new settle) ends SETTLED; shadow writes do not.
+    if (s_clear || (s_apply && cell_pending.read()) || s_gate || s_clamp || s_settle) settled_n = false;
     // Events are applied after the W1C clear: an event in the clearing cycle is not lost.
     irq_st_n |=
         (settle_done.read() ? rm::irq::kSettled : 0u) | (single_done.read() ? rm::irq::kAdcDone : 0u) |
@@ -369,6 +378,7 @@ class RegisterBlock : public sc_module {
     rsp_err.write(err != 0);
     cell_we.write(commit && s_cell_we);
     cell_clear.write(commit && s_clear);
+    cell_apply.write(commit && s_apply);
     gate_we.write(commit && s_gate);
     clamp_we.write(commit && s_clamp);
     cycles_we.write(commit && s_cycles);

@@ -70,8 +70,10 @@ inline constexpr std::uint32_t kDescResult = 0x074;
 inline constexpr std::uint32_t kDescCodes = 0x078;
 
 // ---- fixed values ----
-inline constexpr std::uint32_t kIdValue = 0x48464752;       ///< ASCII "HFGR"
-inline constexpr std::uint32_t kVersionValue = 0x00010000;  ///< major 1, minor 0
+inline constexpr std::uint32_t kIdValue = 0x48464752;  ///< ASCII "HFGR"
+/// Major 2: CELL_DATA writes the shadow cell memory, which reaches the array at CTRL.APPLY or
+/// CTRL.SETTLE (in major 1 every write reconfigured the array at once).
+inline constexpr std::uint32_t kVersionValue = 0x00020000;
 inline constexpr std::uint32_t kGateDacReset = 0x80;
 inline constexpr std::uint32_t kClampDacReset = 0x3FF;
 inline constexpr std::uint32_t kSettleCyclesReset = 1024;
@@ -91,31 +93,37 @@ inline constexpr unsigned kWidthLsb = 0, kWidthBits = 16, kHeightLsb = 16, kHeig
 inline constexpr unsigned kAdcBitsLsb = 0, kSampleCyclesLsb = 8, kFifoDepthLsb = 16, kCellsPerWordLsb = 24;
 inline constexpr unsigned kDimsLsb = 0;
 inline constexpr unsigned kFeatNeumannBit = 8, kFeatBurstBit = 9, kFeatDescentBit = 10,
-                          kFeatFixedRingBit = 11;
+                          kFeatFixedRingBit = 11, kFeatShadowBit = 12;
 /// Neumann obstacle cells supported
 inline constexpr std::uint32_t kFeatNeumann = bit_mask(kFeatNeumannBit);
 inline constexpr std::uint32_t kFeatBurst = bit_mask(kFeatBurstBit);      ///< burst readout through the FIFO
 inline constexpr std::uint32_t kFeatDescent = bit_mask(kFeatDescentBit);  ///< descent step unit
 /// Border ring hard-wired to V_high
 inline constexpr std::uint32_t kFeatFixedRing = bit_mask(kFeatFixedRingBit);
+/// Cell writes go to a shadow memory and reach the array at CTRL.APPLY / CTRL.SETTLE
+inline constexpr std::uint32_t kFeatShadow = bit_mask(kFeatShadowBit);
 inline constexpr unsigned kGateDacBitsLsb = 16, kClampDacBitsLsb = 24;
 inline constexpr std::uint32_t kFeaturesValue =
-    (kDims << kDimsLsb) | kFeatNeumann | kFeatBurst | kFeatDescent | kFeatFixedRing |
+    (kDims << kDimsLsb) | kFeatNeumann | kFeatBurst | kFeatDescent | kFeatFixedRing | kFeatShadow |
     (kGateDacBits << kGateDacBitsLsb) | (kClampDacBits << kClampDacBitsLsb);
 }  // namespace caps
 
 namespace ctrl {
-inline constexpr unsigned kClearBit = 0, kSettleBit = 1, kBurstBit = 2;
-inline constexpr std::uint32_t kClear = bit_mask(kClearBit);    ///< reset the array: every cell becomes free
-inline constexpr std::uint32_t kSettle = bit_mask(kSettleBit);  ///< start a settle (needs a goal cell)
-inline constexpr std::uint32_t kBurst = bit_mask(kBurstBit);    ///< start a burst readout of the rectangle
-inline constexpr std::uint32_t kMask = kClear | kSettle | kBurst;
+inline constexpr unsigned kClearBit = 0, kSettleBit = 1, kBurstBit = 2, kApplyBit = 3;
+/// Every cell free, in the shadow memory and in the array
+inline constexpr std::uint32_t kClear = bit_mask(kClearBit);
+/// Apply the shadow cell memory, then start a settle (needs a goal cell)
+inline constexpr std::uint32_t kSettle = bit_mask(kSettleBit);
+inline constexpr std::uint32_t kBurst = bit_mask(kBurstBit);  ///< start a burst readout of the rectangle
+/// The array takes the shadow cell memory's configuration (one reconfiguration)
+inline constexpr std::uint32_t kApply = bit_mask(kApplyBit);
+inline constexpr std::uint32_t kMask = kClear | kSettle | kBurst | kApply;
 }  // namespace ctrl
 
 namespace status {
 inline constexpr unsigned kBusyBit = 0, kSettlingBit = 1, kSettledBit = 2, kAdcBusyBit = 3,
                           kBurstActiveBit = 4, kDescentBusyBit = 5, kGoalPresentBit = 6, kErrorBit = 7,
-                          kFifoEmptyBit = 8, kFifoFullBit = 9;
+                          kFifoEmptyBit = 8, kFifoFullBit = 9, kPendingBit = 10;
 inline constexpr std::uint32_t kBusy = bit_mask(kBusyBit);
 inline constexpr std::uint32_t kSettling = bit_mask(kSettlingBit);
 inline constexpr std::uint32_t kSettled = bit_mask(kSettledBit);
@@ -126,6 +134,8 @@ inline constexpr std::uint32_t kGoalPresent = bit_mask(kGoalPresentBit);
 inline constexpr std::uint32_t kError = bit_mask(kErrorBit);
 inline constexpr std::uint32_t kFifoEmpty = bit_mask(kFifoEmptyBit);
 inline constexpr std::uint32_t kFifoFull = bit_mask(kFifoFullBit);
+/// The shadow cell memory differs from the array (written since the last apply)
+inline constexpr std::uint32_t kPending = bit_mask(kPendingBit);
 inline constexpr unsigned kFifoLevelLsb = 16, kFifoLevelBits = 8;
 inline constexpr std::uint32_t kReset = kFifoEmpty;
 }  // namespace status
@@ -157,9 +167,13 @@ inline constexpr std::uint32_t kError = bit_mask(kErrorBit);
 inline constexpr std::uint32_t kMask = kSettled | kAdcDone | kBurstDone | kDescentDone | kError;
 }  // namespace irq
 
-namespace node {  // CELL_ADDR, ADC_NODE, DESC_NODE: a linear node index x + W * y
+namespace node {  // ADC_NODE, DESC_NODE: a linear node index x + W * y
 inline constexpr unsigned kLsb = 0, kBits = 16;
 }
+namespace cell_addr {  // CELL_ADDR: a cell index, or W * H (past the last cell) after the last word
+inline constexpr unsigned kLsb = 0, kBits = 17;
+static_assert((kMaxCells >> kBits) == 0, "CELL_ADDR must hold W * H");
+}  // namespace cell_addr
 namespace rect {  // BURST_ORIGIN, BURST_END: x in [15:0], y in [31:16]
 inline constexpr unsigned kXLsb = 0, kYLsb = 16, kCoordBits = 16;
 }
@@ -227,7 +241,7 @@ inline constexpr Register kRegisters[] = {
     {kCellAddr, "CELL_ADDR", Access::ReadWrite, 0, nullptr,
      "linear index of the next cell accessed through CELL_DATA"},
     {kCellData, "CELL_DATA", Access::ReadWrite, 0, nullptr,
-     "8 cells, one kind code a nibble; CELL_ADDR += 8 after each access"},
+     "8 cells of the shadow memory, a kind code a nibble; CELL_ADDR += 8 after each access"},
     {kAdcNode, "ADC_NODE", Access::ReadWrite, 0, nullptr, "node of a single conversion; a write starts it"},
     {kAdcData, "ADC_DATA", Access::ReadOnly, 0, nullptr,
      "result of the last single conversion (waits while busy)"},
@@ -257,11 +271,14 @@ inline constexpr Field kFields[] = {
     {kCapsFeatures, "BURST", caps::kFeatBurstBit, 1, "burst readout"},
     {kCapsFeatures, "DESCENT", caps::kFeatDescentBit, 1, "descent step unit"},
     {kCapsFeatures, "FIXED_RING", caps::kFeatFixedRingBit, 1, "border ring hard-wired to V_high"},
+    {kCapsFeatures, "SHADOW", caps::kFeatShadowBit, 1, "cell writes wait in a shadow memory for APPLY"},
     {kCapsFeatures, "GATE_DAC_BITS", caps::kGateDacBitsLsb, 8, "gate DAC resolution"},
     {kCapsFeatures, "CLAMP_DAC_BITS", caps::kClampDacBitsLsb, 8, "clamp DAC resolution"},
-    {kCtrl, "CLEAR", ctrl::kClearBit, 1, "reset the array: every cell becomes free (1 cycle)"},
-    {kCtrl, "SETTLE", ctrl::kSettleBit, 1, "start a settle of SETTLE_CYCLES cycles; needs a goal cell"},
+    {kCtrl, "CLEAR", ctrl::kClearBit, 1, "every cell free, shadow memory and array (1 cycle)"},
+    {kCtrl, "SETTLE", ctrl::kSettleBit, 1,
+     "APPLY, then a settle of SETTLE_CYCLES cycles; needs a goal cell in the shadow memory"},
     {kCtrl, "BURST", ctrl::kBurstBit, 1, "flush the FIFO and start a burst over BURST_ORIGIN..BURST_END"},
+    {kCtrl, "APPLY", ctrl::kApplyBit, 1, "the array takes the shadow memory's cells (1 cycle)"},
     {kStatus, "BUSY", status::kBusyBit, 1, "SETTLING | ADC_BUSY | BURST_ACTIVE | DESCENT_BUSY"},
     {kStatus, "SETTLING", status::kSettlingBit, 1, "settle timer running"},
     {kStatus, "SETTLED", status::kSettledBit, 1,
@@ -269,17 +286,19 @@ inline constexpr Field kFields[] = {
     {kStatus, "ADC_BUSY", status::kAdcBusyBit, 1, "single conversion running"},
     {kStatus, "BURST_ACTIVE", status::kBurstActiveBit, 1, "burst running (conversions left to push)"},
     {kStatus, "DESCENT_BUSY", status::kDescentBusyBit, 1, "descent step running"},
-    {kStatus, "GOAL_PRESENT", status::kGoalPresentBit, 1, "at least one goal cell is programmed"},
+    {kStatus, "GOAL_PRESENT", status::kGoalPresentBit, 1, "the shadow memory holds a goal cell"},
     {kStatus, "ERROR", status::kErrorBit, 1, "ERROR != 0"},
     {kStatus, "FIFO_EMPTY", status::kFifoEmptyBit, 1, "burst FIFO empty"},
     {kStatus, "FIFO_FULL", status::kFifoFullBit, 1, "burst FIFO full (the burst waits)"},
+    {kStatus, "PENDING", status::kPendingBit, 1, "cells written since the last APPLY (or CLEAR)"},
     {kStatus, "FIFO_LEVEL", status::kFifoLevelLsb, status::kFifoLevelBits, "entries in the burst FIFO"},
     {kError, "ADDR", error::kAddrBit, 1, "unmapped or unaligned address"},
     {kError, "READ_ONLY", error::kReadOnlyBit, 1, "write to a read-only register"},
     {kError, "CODE", error::kCodeBit, 1,
      "invalid value (reserved bits, kind code, DAC code 0, settle 0, two commands)"},
     {kError, "RANGE", error::kRangeBit, 1, "node, cell or rectangle outside the array"},
-    {kError, "BUSY", error::kBusyBit, 1, "configuration change or conversion start while BUSY"},
+    {kError, "BUSY", error::kBusyBit, 1,
+     "write to CTRL, a DAC, SETTLE_CYCLES, BURST_*, ADC_NODE or DESC_NODE while BUSY"},
     {kError, "NO_GOAL", error::kNoGoalBit, 1, "CTRL.SETTLE with no goal cell"},
     {kError, "FIFO_EMPTY", error::kFifoEmptyBit, 1,
      "FIFO_DATA read with the FIFO empty and no burst running"},
@@ -291,7 +310,8 @@ inline constexpr Field kFields[] = {
     {kGateDac, "CODE", 0, kGateDacBits, "gate DAC code; 0 is invalid (channels off)"},
     {kClampDac, "CODE", 0, kClampDacBits, "clamp DAC code; 0 is invalid (zero full scale)"},
     {kSettleCycles, "CYCLES", 0, kSettleCycleBits, "settle time; 0 is invalid"},
-    {kCellAddr, "INDEX", node::kLsb, node::kBits, "x + W * y, < W * H"},
+    {kCellAddr, "INDEX", cell_addr::kLsb, cell_addr::kBits,
+     "x + W * y, < W * H when written; W * H after the last word's access"},
     {kCellData, "CELL0..CELL7", 0, 32, "nibble i: kind code of cell CELL_ADDR + i (bit 3 reserved)"},
     {kAdcNode, "NODE", node::kLsb, node::kBits, "x + W * y, < W * H"},
     {kAdcData, "CODE", adc_data::kCodeLsb, adc_data::kCodeBits, "ADC code, B bits"},
@@ -373,10 +393,10 @@ static_assert(one_bit_fields(kIrqStatus) == irq::kMask, "IRQ_STATUS: kFields and
 static_assert(one_bit_fields(kStatus) ==
                   (status::kBusy | status::kSettling | status::kSettled | status::kAdcBusy |
                    status::kBurstActive | status::kDescentBusy | status::kGoalPresent | status::kError |
-                   status::kFifoEmpty | status::kFifoFull),
+                   status::kFifoEmpty | status::kFifoFull | status::kPending),
               "STATUS: kFields and status:: differ");
-static_assert(one_bit_fields(kCapsFeatures) ==
-                  (caps::kFeatNeumann | caps::kFeatBurst | caps::kFeatDescent | caps::kFeatFixedRing),
+static_assert(one_bit_fields(kCapsFeatures) == (caps::kFeatNeumann | caps::kFeatBurst | caps::kFeatDescent |
+                                                caps::kFeatFixedRing | caps::kFeatShadow),
               "CAPS_FEATURES: kFields and caps::kFeat* differ");
 static_assert(one_bit_fields(kAdcData) == adc_data::kValid, "ADC_DATA: kFields and adc_data:: differ");
 static_assert(one_bit_fields(kDescResult) == (desc::kLower | desc::kNone | desc::kAtGoal | desc::kValid),

@@ -51,11 +51,32 @@ struct SampleRecord {
   double v_held_volt = 0.0;  ///< what the S/H holds (with kT/C noise when enabled)
 };
 
-/// One applied configuration: from t_s on, the array has this grid and these DAC codes.
+/// One cell whose kind a configuration change set.
+struct CellChange {
+  Index cell = 0;
+  CellKind kind = CellKind::Free;
+  bool operator==(const CellChange&) const = default;
+};
+
+/// The cells that differ between two grids of one shape, in ascending index (`to`'s kinds).
+std::vector<CellChange> cell_changes(const Grid& from, const Grid& to);
+
+/// One applied configuration: from t_s on, the array has the previous entry's grid with `cells`
+/// set (the first entry: an all-free grid with `cells` set) and these DAC codes. Only the cells
+/// that changed are kept, so a log of many single-cell changes stays small.
 struct ConfigChange {
   double t_s = 0.0;
-  Grid grid;
+  std::vector<CellChange> cells;
   unsigned gate_code = 0, clamp_code = 0;
+};
+
+/// Every applied configuration of a width x height array, the reset state first.
+struct ConfigLog {
+  unsigned width = 0, height = 0;
+  std::vector<ConfigChange> changes;
+
+  /// The grid in force from changes[k] on (k < changes.size()).
+  Grid grid_at(std::size_t k) const;
 };
 
 /// Work counters of the analog core.
@@ -114,13 +135,12 @@ class AnalogEngine {
   const emulator::Emulator& emulator() const { return emulator_; }
   const std::vector<SampleRecord>& samples() const { return samples_; }
   /// Every applied configuration, the reset state first.
-  const std::vector<ConfigChange>& config_log() const { return log_; }
+  const ConfigLog& config_log() const { return log_; }
   const AnalogStats& stats() const { return stats_; }
 
   /// A fresh emulator that replays config_log() up to (and including) the change at or before
   /// t_s, left at the time of that change: the emulator on its own, for scoreboards.
-  static emulator::Emulator replay(const std::vector<ConfigChange>& log,
-                                   const emulator::EmulatorParams& params, double t_s);
+  static emulator::Emulator replay(const ConfigLog& log, const emulator::EmulatorParams& params, double t_s);
 
  private:
   unsigned width_, height_, adc_bits_;
@@ -134,7 +154,7 @@ class AnalogEngine {
   emulator::Emulator emulator_;
   double held_volt_ = 0.0;
   std::vector<SampleRecord> samples_;
-  std::vector<ConfigChange> log_;
+  ConfigLog log_;
   AnalogStats stats_;
   bool frozen_ = false;               // the state is an equilibrium of the present network
   double frozen_rate_v_per_s_ = 0.0;  // max |dv/dt| there

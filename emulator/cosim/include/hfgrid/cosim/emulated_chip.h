@@ -28,7 +28,7 @@
 namespace hfgrid::cosim {
 
 struct CosimConfig {
-  unsigned array = 64;              ///< 16 or 64: the built rtl configurations (array x array cells)
+  unsigned array = 64;              ///< array x array cells: a built size (rtl/built_chips.h)
   unsigned adc_bits = 12;           ///< 8, 10 or 12
   StepMode mode = StepMode::Time;   ///< see analog_engine.h
   double clock_hz = 100e6;          ///< PCLK, hertz; the period is rounded to the 1 ps time resolution

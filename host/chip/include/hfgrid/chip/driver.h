@@ -42,7 +42,7 @@ struct ChipInfo {
   unsigned width = 0, height = 0;  ///< array size, cells
   unsigned adc_bits = 0, sample_cycles = 0, fifo_depth = 0, cells_per_word = 0;
   unsigned dims = 0, gate_dac_bits = 0, clamp_dac_bits = 0;
-  bool neumann = false, burst = false, descent = false, fixed_ring = false;
+  bool neumann = false, burst = false, descent = false, fixed_ring = false, shadow = false;
 
   Index cells() const { return Index{width} * height; }
   std::uint32_t top_code() const { return (1u << adc_bits) - 1u; }
@@ -60,7 +60,12 @@ struct DescentStep {
 };
 
 struct ChipDriverParams {
-  bool verify_cells = true;             ///< read the written words back after programming them
+  bool verify_cells = true;  ///< read the written words back after programming them
+  /// CTRL.APPLY after every CELL_DATA word rather than once per program(): the array then passes
+  /// through every half-written map, as a chip without a shadow memory would (version 1 of the
+  /// register map). For comparisons and benchmarks only: the settled result is the same, the
+  /// analog array reconfigures once a word.
+  bool apply_every_word = false;
   std::uint64_t poll_limit = 0;         ///< STATUS polls before a wait gives up (0: from the settle length)
   std::uint64_t irq_slack_cycles = 64;  ///< beyond SETTLE_CYCLES + 1 before a missing irq is an error
 };
@@ -76,11 +81,15 @@ class ChipDriver {
   /// CTRL.CLEAR: every cell free.
   void clear();
   /// Programs `cells` (W*H kinds of the array, x fastest): CELL_ADDR, then one CELL_DATA word per
-  /// 8 cells (auto-increment). The driver keeps a shadow of the cell memory it wrote (or read, or
-  /// cleared) and writes only the words that differ: each CELL_DATA write reconfigures the analog
-  /// array, so a goal move costs two words, not W*H/8. The words written are read back when
-  /// verify_cells is set. Returns the number of words written.
+  /// 8 cells (auto-increment) into the chip's shadow cell memory, the words read back when
+  /// verify_cells is set, then one CTRL.APPLY, after which the array holds the map (one
+  /// reconfiguration; docs/chip.md, "Programming model"; a failed read-back throws before the
+  /// array changes). The driver keeps a copy of the cell memory it wrote (or read, or cleared) and
+  /// writes only the words that differ, so a goal move costs two words, not W*H/8. Returns the
+  /// number of words written.
   std::size_t program(const std::vector<CellKind>& cells);
+  /// CTRL.APPLY: the array takes the shadow cell memory (a no-op when nothing is pending).
+  void apply();
   /// Forgets the shadow: the next program() writes every word.
   void invalidate_shadow() { shadow_.clear(); }
   /// The cell memory, read through CELL_DATA.
@@ -126,7 +135,7 @@ class ChipDriver {
   ChipDriverParams params_;
   ChipInfo info_;
   std::uint64_t transfers_ = 0;
-  std::vector<CellKind> shadow_;  ///< the cell memory as last written/read; empty: unknown
+  std::vector<CellKind> shadow_;  ///< the chip's cell memory as last written/read; empty: unknown
 };
 
 }  // namespace hfgrid

@@ -40,6 +40,9 @@ void set_default_input_limits(const InputLimits& limits);
 /// (checked before anything is allocated). InputError naming the file otherwise, or when it
 /// cannot be opened or read.
 std::string read_input_file(const std::string& path, std::uint64_t max_bytes);
+/// The same for a file the caller holds open at `fd` (a locked CSV it appends to): the whole
+/// file from offset 0, without moving the descriptor's position or closing it.
+std::string read_input_fd(int fd, const std::string& path, std::uint64_t max_bytes);
 
 /// InputError "FILE:LINE: W x H x ... = N cells is more than the limit of M cells (raise it with
 /// --max-cells)" when the product of `extents` exceeds limits.max_cells; the product is formed

@@ -40,7 +40,7 @@ const char* to_string(GoalPlacement g);
 enum class AdcPath {
   Ideal,  ///< Emulator::sample() through the ideal B-bit quantiser (sweep_run.h), in this process
   Cosim,  ///< the co-simulated chip (rtl + analog core): program, settle, SAR burst readout, in a
-          ///< child process (one EmulatedChip per process); needs n in {16, 64}, B in {8, 10, 12}
+          ///< child process (one EmulatedChip per process); needs a built n and B (rtl/built_chips.h)
 };
 const char* to_string(AdcPath a);
 

@@ -24,7 +24,7 @@ namespace hfgrid {
 /// How the emulated chip is built and driven. Each field has the CLI option of the same name
 /// (`--array`, `--adc-bits`, ...); errors name those options.
 struct EmulatedChipOptions {
-  unsigned array = 64;           ///< array size N (N x N cells): 16 or 64
+  unsigned array = 64;           ///< array size N (N x N cells): a built size (rtl/built_chips.h)
   unsigned adc_bits = 12;        ///< 8, 10 or 12
   std::string mode = "time";     ///< analog core stepping: time | cycle
   double clock_hz = 100e6;       ///< PCLK, hertz

@@ -1,0 +1,12 @@
+// The 128x128 emulated chips (8-, 10- and 12-bit ADCs).
+#include "chip_sim.h"
+
+namespace hfgrid::cosim::detail {
+
+template <>
+std::unique_ptr<ChipSim> make_sim<128>(const CosimConfig& cfg, sc_core::sc_time period,
+                                       AnalogEngine& engine) {
+  return make_sim_bits<128, 128>(cfg, period, engine);
+}
+
+}  // namespace hfgrid::cosim::detail

@@ -1,0 +1,11 @@
+// The 64x64 emulated chips (8-, 10- and 12-bit ADCs).
+#include "chip_sim.h"
+
+namespace hfgrid::cosim::detail {
+
+template <>
+std::unique_ptr<ChipSim> make_sim<64>(const CosimConfig& cfg, sc_core::sc_time period, AnalogEngine& engine) {
+  return make_sim_bits<64, 64>(cfg, period, engine);
+}
+
+}  // namespace hfgrid::cosim::detail
