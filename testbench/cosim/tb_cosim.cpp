@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -29,6 +30,7 @@
 #include "hfgrid/core/process.h"
 #include "hfgrid/cosim/dac_mapping.h"
 #include "hfgrid/cosim/emulated_chip.h"
+#include "hfgrid/rtl/built_chips.h"
 #include "hfgrid/rtl/register_map.h"
 #include "private_temp.h"
 #include "scoreboard.h"
@@ -520,8 +522,11 @@ int main(int argc, char** argv) {
   CLI::App app{"hfgrid co-simulation testbench (rtl + analog core through the APB transport)"};
   app.add_option("--scenario", o.scenario)
       ->check(CLI::IsMember({"scoreboard", "realistic", "modes", "bus", "vcd"}));
-  app.add_option("--array", o.array)->check(CLI::IsMember({16u, 64u, 100u, 128u, 256u}));
-  app.add_option("--adc-bits", o.bits)->check(CLI::IsMember({8u, 10u, 12u}));
+  // The built configurations, from the one list (rtl/built_chips.h).
+  const std::vector<unsigned> arrays(std::begin(rtl::kBuiltArrays), std::end(rtl::kBuiltArrays));
+  const std::vector<unsigned> bits(std::begin(rtl::kBuiltAdcBits), std::end(rtl::kBuiltAdcBits));
+  app.add_option("--array", o.array)->check(CLI::IsMember(arrays));
+  app.add_option("--adc-bits", o.bits)->check(CLI::IsMember(bits));
   app.add_option("--map", o.map, "MovingAI street map of array x array cells (scoreboard)");
   app.add_option("--mode", o.mode)->check(CLI::IsMember({"time", "cycle"}));
   app.add_option("--bc", o.bc)->check(CLI::IsMember({"dirichlet", "neumann"}));
