@@ -12,6 +12,9 @@ void add_chip_options(CLI::App& cmd, EmulatedChipOptions& o, bool vcd) {
   cmd.add_option("--array", o.array, "Chip array size N (N x N cells): " + rtl::built_arrays_text())
       ->capture_default_str();
   cmd.add_option("--adc-bits", o.adc_bits, "ADC resolution: 8, 10 or 12")->capture_default_str();
+  cmd.add_option("--adcs", o.adcs,
+                 "SAR converters working in parallel (K, dividing N; converter x mod K reads column x)")
+      ->capture_default_str();
   cmd.add_option("--mode", o.mode, "Analog core stepping: time|cycle")->capture_default_str();
   cmd.add_option("--clock-hz", o.clock_hz, "PCLK frequency, hertz")->capture_default_str();
   cmd.add_option("--model", o.model, "Channel model: linear|mosfet")->capture_default_str();
@@ -32,10 +35,10 @@ void add_chip_options(CLI::App& cmd, EmulatedChipOptions& o, bool vcd) {
 }
 
 void reject_chip_options(const CLI::App& cmd, std::initializer_list<const char*> extra) {
-  static constexpr const char* kChipOptions[] = {"--array",         "--adc-bits",      "--mode",
-                                                 "--clock-hz",      "--model",         "--process",
-                                                 "--mismatch-seed", "--ideal-clamps",  "--gate-code",
-                                                 "--settle-cycles", "--settle-margin", "--plateau-search"};
+  static constexpr const char* kChipOptions[] = {
+      "--array",         "--adc-bits",      "--adcs",          "--mode",         "--clock-hz",
+      "--model",         "--process",       "--mismatch-seed", "--ideal-clamps", "--gate-code",
+      "--settle-cycles", "--settle-margin", "--plateau-search"};
   for (const char* opt : kChipOptions)
     if (cmd.count(opt)) throw InputError(std::string(opt) + ": goes with --backend chip");
   for (const char* opt : extra)

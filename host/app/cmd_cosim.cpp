@@ -9,6 +9,7 @@
 #include "hfgrid/chip/array_map.h"
 #include "hfgrid/chip/cosim_run.h"
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/npy.h"
 
 namespace hfgrid::cli {
 
@@ -19,6 +20,7 @@ struct CosimOptions {
   EmulatedChipOptions chip;
   std::vector<std::string> goals, traces;
   std::string bc = "dirichlet";
+  std::string codes_out;
   double k = 0.5;
   Index scale = 1;
   bool json = false;
@@ -66,7 +68,7 @@ int run_cosim_cmd(const CosimOptions& o, const CLI::App& cmd) {
          " cycles (bound " + std::to_string(b.cycles) + ", tau " + std::to_string(b.tau_s * 1e9) +
          " ns, lambda_min " + std::to_string(b.lambda_min) + "), emulator alone within 1/2 LSB after " +
          std::to_string(st.emulator_half_lsb_s * 1e9) + " ns; max error " + std::to_string(st.max_lsb_error) +
-         " LSB vs the digital reference");
+         " LSB vs the digital reference; read-out " + std::to_string(st.readout_cycles) + " cycles");
     settles.push_back({{"obstacle", to_string(st.obstacle)},
                        {"settle_cycles", st.settle_cycles},
                        {"bound_cycles", b.cycles},
@@ -79,7 +81,21 @@ int run_cosim_cmd(const CosimOptions& o, const CLI::App& cmd) {
                        {"settle_s", st.settle_s},
                        {"emulator_half_lsb_s", st.emulator_half_lsb_s},
                        {"max_lsb_error_vs_reference", st.max_lsb_error},
-                       {"max_code_error_vs_reference", st.max_code_error}});
+                       {"max_code_error_vs_reference", st.max_code_error},
+                       {"readout_cycles", st.readout_cycles},
+                       {"readout_s", static_cast<double>(st.readout_cycles) / s.spec().clock_hz},
+                       {"readout_vs_settle_ratio", num(static_cast<double>(st.readout_cycles) /
+                                                       static_cast<double>(st.settle_cycles))}});
+  }
+  if (!o.codes_out.empty()) {
+    // the codes of every settle, x fastest, one map-sized plane a settle (dirichlet before neumann)
+    const Index mw = req.map.shape().extent(0), mh = req.map.shape().extent(1);
+    std::vector<double> planes;
+    for (const CosimSettle& st : rep.settles) planes.insert(planes.end(), st.codes.begin(), st.codes.end());
+    const GridShape shape = rep.settles.size() == 1
+                                ? GridShape({mw, mh})
+                                : GridShape({mw, mh, static_cast<Index>(rep.settles.size())});
+    write_npy_field(o.codes_out, shape, planes);
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json out = {{"cycles", rep.cycles},
@@ -90,6 +106,7 @@ int run_cosim_cmd(const CosimOptions& o, const CLI::App& cmd) {
                         {"wall_s", wall_s},
                         {"array", rep.info.width},
                         {"adc_bits", rep.info.adc_bits},
+                        {"adcs", rep.info.adc_lanes},
                         {"bc", to_string(req.mix)},
                         {"mode", co.mode},
                         {"model", co.model},
@@ -124,6 +141,8 @@ void add_cosim_command(CLI::App& app, std::function<int()>& run) {
                   "Downscale the map by F first (a coarse cell is blocked if any of its F x F is)")
       ->capture_default_str();
   cmd->add_option("--trace", o->traces, "Trace this cell's analog voltage into the VCD (X,Y, repeatable)");
+  cmd->add_option("--codes", o->codes_out,
+                  "Write the codes read as a float64 .npy (one map-sized plane a settle; x fastest)");
   add_chip_options(*cmd, o->chip, true);
   cmd->add_flag("--json", o->json, "Print the result as JSON on stdout");
   cmd->callback([o, cmd, &run] { run = [o, cmd] { return run_cosim_cmd(*o, *cmd); }; });

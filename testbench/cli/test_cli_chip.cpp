@@ -74,6 +74,47 @@ TEST(CliChip, CosimBadInputExits2) {
   EXPECT_NE(big.err.find("--scale"), std::string::npos) << big.err;
 }
 
+// Parallel converters read the same settled array: the codes of K = 1, K = 8 and K = N (a whole
+// row at once) agree exactly, each within an LSB of the CHOLMOD solution, and the read-out takes
+// fewer cycles with more converters (FIFO_PACKED: two codes a bus read).
+TEST(CliChip, ParallelConvertersReadTheSameCodesAsOne) {
+  std::vector<std::string> files;
+  std::vector<long> readout;
+  for (const unsigned k : {1u, 8u, 64u}) {
+    const auto codes = temp_dir() / ("codes_k" + std::to_string(k) + ".npy");
+    const auto r = run_cli("cosim --map " + small_map() +
+                           " --goal 20,8 --bc mixed --array 64 --ideal-clamps --settle-margin 2 --adcs " +
+                           std::to_string(k) + " --codes " + codes.string() + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["adcs"].get<unsigned>(), k);
+    EXPECT_LE(j["max_lsb_error_vs_reference"].get<double>(), 1.0) << r.out;
+    ASSERT_EQ(j["settles"].size(), 2u);
+    readout.push_back(j["settles"][0]["readout_cycles"].get<long>());
+    files.push_back(slurp(codes));
+    ASSERT_GT(files.back().size(), 2u * 24 * 16 * 8) << "two 24x16 planes of float64";
+  }
+  EXPECT_EQ(files[0], files[1]) << "K = 8 read other codes than K = 1";
+  EXPECT_EQ(files[0], files[2]) << "K = 64 read other codes than K = 1";
+  // 384 nodes: one converter needs 15 cycles a node; 8 and 64 are limited by the bus (2 codes a
+  // transfer of at least 2 cycles)
+  EXPECT_GE(readout[0], 384 * 15);
+  EXPECT_LT(readout[1] * 3, readout[0]) << readout[1] << " vs " << readout[0];
+  EXPECT_LE(readout[2], readout[1]);
+  EXPECT_GE(readout[2], 384);
+}
+
+TEST(CliChip, BadConverterCountsExit2NamingTheOption) {
+  for (const std::string k : {"0", "3", "300", "128"}) {
+    const auto r = run_cli("cosim --map " + small_map() + " --goal 20,8 --array 64 --adcs " + k);
+    EXPECT_EQ(r.code, 2) << k << "\n" << r.err;
+    EXPECT_NE(r.err.find("--adcs"), std::string::npos) << k << "\n" << r.err;
+  }
+  const auto p = run_cli("plan --map " + small_map() + " --start 2,2 --goal 20,2 --adcs 4");
+  EXPECT_EQ(p.code, 2) << p.err;
+  EXPECT_NE(p.err.find("--backend chip"), std::string::npos) << p.err;
+}
+
 TEST(CliChip, PlanThroughTheChipReachesTheGoal) {
   const auto r = run_cli("plan --map " + tiny_map() +
                          " --start 2,2 --goal 12,2 --bc neumann --backend chip --array 16 --json");

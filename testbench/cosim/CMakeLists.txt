@@ -32,6 +32,20 @@ foreach(_bc dirichlet neumann)
     COMMAND tb_cosim --scenario scoreboard --array 256 --bc ${_bc} --map ${_movingai}/Berlin_1_256.map)
   list(APPEND _cosim_tests cosim_scoreboard_256x256_time_${_bc}_berlin)
 endforeach()
+# Parallel converters: a whole row at once (K = N) on the large arrays, a few on 64 x 64 (the burst
+# through FIFO_DATA here; the driver's FIFO_PACKED path is tested through the CLI).
+foreach(_run IN ITEMS 64:8:dirichlet 100:100:neumann 128:32:dirichlet)
+  string(REPLACE ":" ";" _parts "${_run}")
+  list(GET _parts 0 _n)
+  list(GET _parts 1 _k)
+  list(GET _parts 2 _bc)
+  add_test(NAME cosim_scoreboard_${_n}x${_n}_k${_k}_time_${_bc}
+    COMMAND tb_cosim --scenario scoreboard --array ${_n} --adcs ${_k} --bc ${_bc} --seed 5)
+  list(APPEND _cosim_tests cosim_scoreboard_${_n}x${_n}_k${_k}_time_${_bc})
+endforeach()
+add_test(NAME cosim_scoreboard_256x256_k256_time_neumann_berlin
+  COMMAND tb_cosim --scenario scoreboard --array 256 --adcs 256 --bc neumann --map ${_movingai}/Berlin_1_256.map)
+list(APPEND _cosim_tests cosim_scoreboard_256x256_k256_time_neumann_berlin)
 # The other ADC widths.
 add_test(NAME cosim_scoreboard_16x16_adc8_time_neumann
   COMMAND tb_cosim --scenario scoreboard --array 16 --adc-bits 8 --bc neumann --seed 2)

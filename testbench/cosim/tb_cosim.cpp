@@ -43,6 +43,7 @@ namespace rm = rtl::regmap;
 struct Options {
   std::string scenario = "scoreboard";
   unsigned array = 16, bits = 12;
+  unsigned adcs = 1;  ///< SAR converters working in parallel
   std::string mode = "time", bc = "dirichlet", model = "linear", process = "2um";
   long long mismatch = -1, noise = -1;
   bool finite_clamps = false;
@@ -82,6 +83,7 @@ cosim::CosimConfig make_config(const Options& o) {
   cosim::CosimConfig c;
   c.array = o.array;
   c.adc_bits = o.bits;
+  c.adc_lanes = o.adcs;
   c.mode = cosim::parse_step_mode(o.mode);
   c.analog.process = emulator::process_preset(o.process);
   c.analog.model = emulator::parse_channel_model(o.model);
@@ -256,7 +258,17 @@ int run_scoreboard(const Options& o, bool realistic) {
   check(chip.engine().stats().integrations == integ1, "a readout of a quiescent array integrates nothing (" +
                                                           std::to_string(integ1 - integ0) +
                                                           " in the first burst)");
-  if (o.noise < 0) check(burst2.code == burst.code, "second burst = first burst");
+  if (o.noise < 0 && o.adcs == 1) check(burst2.code == burst.code, "second burst = first burst");
+  if (o.noise < 0 && o.adcs > 1) {
+    // K converters read the array K times sooner, before it is quiescent: the first burst is
+    // within the settle tolerance (half an LSB, so one code at most) of the quiescent second one.
+    long worst = 0;
+    for (std::size_t i = 0; i < burst.code.size() && i < burst2.code.size(); ++i)
+      worst =
+          std::max(worst, std::labs(static_cast<long>(burst.code[i]) - static_cast<long>(burst2.code[i])));
+    check(burst2.code.size() == burst.code.size() && worst <= 1,
+          "second burst within one code of the first (" + std::to_string(worst) + ")");
+  }
 
   // Single conversions of a few nodes give the burst's codes (without noise: the array is still).
   for (Index c : {Index{0}, cells / 3, cells / 2 + 5, cells - 1}) {
@@ -527,6 +539,7 @@ int main(int argc, char** argv) {
   const std::vector<unsigned> bits(std::begin(rtl::kBuiltAdcBits), std::end(rtl::kBuiltAdcBits));
   app.add_option("--array", o.array)->check(CLI::IsMember(arrays));
   app.add_option("--adc-bits", o.bits)->check(CLI::IsMember(bits));
+  app.add_option("--adcs", o.adcs, "SAR converters working in parallel (1..256, dividing the array)");
   app.add_option("--map", o.map, "MovingAI street map of array x array cells (scoreboard)");
   app.add_option("--mode", o.mode)->check(CLI::IsMember({"time", "cycle"}));
   app.add_option("--bc", o.bc)->check(CLI::IsMember({"dirichlet", "neumann"}));

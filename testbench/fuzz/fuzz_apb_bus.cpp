@@ -122,6 +122,7 @@ constexpr RoleEntry kRoles[] = {
     {rm::kGateDac, Role::Storage, false, rm::kGateDac, V::NonZero},
     {rm::kClampDac, Role::Storage, false, rm::kClampDac, V::NonZero},
     {rm::kSettleCycles, Role::Storage, false, rm::kSettleCycles, V::NonZero},
+    {rm::kCapsReadout, Role::Constant, false, rm::kCapsReadout, V::Any},
     {rm::kCellAddr, Role::Pointer, true, rm::kCellAddr, V::Any},
     {rm::kCellData, Role::CellWindow, true, rm::kCellData, V::Any},
     {rm::kAdcNode, Role::StartNode, false, rm::kAdcNode, V::Any},
@@ -129,6 +130,7 @@ constexpr RoleEntry kRoles[] = {
     {rm::kBurstOrigin, Role::Storage, false, rm::kBurstOrigin, V::Corner},
     {rm::kBurstEnd, Role::Storage, false, rm::kBurstEnd, V::Corner},
     {rm::kFifoData, Role::Fifo, false, rm::kFifoData, V::Any},
+    {rm::kFifoPacked, Role::Fifo, false, rm::kFifoPacked, V::Any},
     {rm::kDescNode, Role::StartNode, false, rm::kDescNode, V::Any},
     {rm::kDescResult, Role::Result, false, rm::kDescResult, V::Any},
     {rm::kDescCodes, Role::Result, false, rm::kDescCodes, V::Any},
@@ -218,7 +220,7 @@ class BusHarness : public sc_core::sc_module {
   /// sampled at its closing rising edge. The pins change 1 ns after an edge.
   Sample cycle(const Pins& pins, bool reset_n, bool comp) {
     pins_.presetn.write(reset_n);
-    pins_.comp.write(comp);
+    pins_.comp[0].write(comp);
     pins_.psel.write(pins.psel);
     pins_.penable.write(pins.penable);
     pins_.pwrite.write(pins.pwrite);
@@ -511,6 +513,9 @@ class Model {
                                          get(rd, field(r.offset, "FIFO_DEPTH")) != rm::kFifoDepth ||
                                          get(rd, field(r.offset, "CELLS_PER_WORD")) != rm::kCellsPerWord))
           fail_transfer(t, "CAPS_ADC is not the chip's ADC, FIFO and CELL_DATA word");
+        if (r.offset == rm::kCapsReadout && (get(rd, field(r.offset, "LANES")) != 1 ||
+                                             get(rd, field(r.offset, "FIFO_DEPTH")) != rm::fifo_depth(1)))
+          fail_transfer(t, "CAPS_READOUT is not the chip's one converter and FIFO");
         break;
       case Role::Command:
         if (rd != 0) fail_transfer(t, std::string(r.name) + " is write-only: reads return 0");
@@ -536,6 +541,19 @@ class Model {
           fail_transfer(t, "the ADC code does not fit the ADC's bits");
         break;
       case Role::Fifo:
+        if (r.offset == rm::kFifoPacked) {
+          namespace fp = rm::fifo_packed;
+          // VALID0 always; VALID1 only with VALID0; the codes fit the ADC; nothing outside the fields.
+          if ((rd & fp::kValid0) == 0) fail_transfer(t, "a FIFO_PACKED read without VALID0");
+          if (get(rd, field(rm::kFifoPacked, "CODE0")) >= (1u << adc_bits()) ||
+              get(rd, field(rm::kFifoPacked, "CODE1")) >= (1u << adc_bits()))
+            fail_transfer(t, "a FIFO_PACKED code does not fit the ADC's bits");
+          if ((rd & fp::kValid1) == 0 && (rd >> 16) != 0)
+            fail_transfer(t, "FIFO_PACKED holds a second code without VALID1");
+          if ((rd & ~rm::all_fields(rm::kFifoPacked)) != 0)
+            fail_transfer(t, "FIFO_PACKED sets reserved bits");
+          break;
+        }
         if (get(rd, field(rm::kFifoData, "NODE")) >= cell_count())
           fail_transfer(t, "a FIFO entry's node is outside the array");
         if (get(rd, field(rm::kFifoData, "CODE")) >= (1u << adc_bits()))
@@ -739,7 +757,8 @@ class Driver {
   /// model's checks; reset_note values are learned the first time).
   void reset_sweep() {
     for (const rm::Register& r : rm::kRegisters)
-      if (r.offset != rm::kFifoData && r.offset != rm::kCellData) (void)read_ok(r.offset);
+      if (r.offset != rm::kFifoData && r.offset != rm::kFifoPacked && r.offset != rm::kCellData)
+        (void)read_ok(r.offset);
   }
   /// The end of an input: the chip still answers, and every register and cell agrees with the model.
   void final_sweep() {

@@ -25,7 +25,7 @@ add_executable(regmap_doc regmap_doc.cpp)
 target_link_libraries(regmap_doc PRIVATE hfgrid::rtl_interface)  # no SystemC: as the host sees it
 hfgrid_target_warnings(regmap_doc)
 
-set(_rtl_scenarios protocol reset irq bad_input cells autoinc shadow adc burst descent)
+set(_rtl_scenarios protocol reset irq bad_input cells autoinc shadow adc burst packed descent)
 # Every scenario on the six small configurations and on two of the large ones (the paper's 100 x 100,
 # and 256 x 256, the size of the shared street maps and the largest the 16-bit node fields allow).
 set(_rtl_chips 16x16-adc8 16x16-adc10 16x16-adc12 64x64-adc8 64x64-adc10 64x64-adc12 100x100-adc10
@@ -36,6 +36,21 @@ foreach(_chip IN LISTS _rtl_chips)
     set_tests_properties(rtl_${_scn}_${_chip} PROPERTIES LABELS "rtl" TIMEOUT 120)
   endforeach()
 endforeach()
+# Parallel converters (--adcs K): the scenarios that convert, on a few K per size, K = W included
+# (a whole row at once).
+set(_rtl_lane_scenarios protocol bad_input adc burst packed descent)
+foreach(_run IN ITEMS 16x16-adc8:4 16x16-adc12:16 64x64-adc10:8 64x64-adc12:64 100x100-adc10:100
+    256x256-adc12:256)
+  string(REPLACE ":" ";" _parts "${_run}")
+  list(GET _parts 0 _chip)
+  list(GET _parts 1 _k)
+  foreach(_scn IN LISTS _rtl_lane_scenarios)
+    add_test(NAME rtl_${_scn}_${_chip}_k${_k} COMMAND tb_chip --chip ${_chip} --adcs ${_k} --test ${_scn})
+    set_tests_properties(rtl_${_scn}_${_chip}_k${_k} PROPERTIES LABELS "rtl" TIMEOUT 120)
+  endforeach()
+endforeach()
+add_test(NAME rtl_bad_adcs COMMAND tb_chip --chip 100x100-adc10 --adcs 8 --test adc)
+set_tests_properties(rtl_bad_adcs PROPERTIES LABELS "rtl" WILL_FAIL TRUE)
 add_test(NAME rtl_sar_adc COMMAND tb_sar_adc)
 add_test(NAME rtl_vcd COMMAND tb_chip --chip 16x16-adc8 --test irq --vcd ${CMAKE_CURRENT_BINARY_DIR}/rtl_irq.vcd)
 add_test(NAME rtl_subset COMMAND rtl_subset_check ${PROJECT_SOURCE_DIR}/rtl)

@@ -1,4 +1,5 @@
-// Chip-level testbench driver: tb_chip --chip WxH-adcB --test NAME [--vcd FILE] [--seed N]
+// Chip-level testbench driver:
+//   tb_chip --chip WxH-adcB --test NAME [--adcs K] [--vcd FILE] [--seed N]
 // Runs one scenario (tb_scenarios_*.cpp) on one chip configuration; exit 0 when every check
 // passed, 1 when one failed, 2 on bad arguments.
 #include <cstdlib>
@@ -21,8 +22,12 @@ std::string base_name(const std::string& vcd) {
 }
 
 template <unsigned W, unsigned H, unsigned B>
-int run(Scenario scenario, const std::string& vcd, unsigned long seed) {
-  hfgrid::tb::TbTop<W, H, B> top("tb", scenario);
+int run(Scenario scenario, unsigned lanes, const std::string& vcd, unsigned long seed) {
+  if (!hfgrid::rtl::regmap::adc_lanes_valid(W, lanes)) {
+    std::cerr << "tb_chip: --adcs " << lanes << ": expected 1..256 dividing the width " << W << "\n";
+    return 2;
+  }
+  hfgrid::tb::TbTop<W, H, B> top("tb", scenario, lanes);
   top.rng.seed(seed);
   sc_core::sc_trace_file* tf = nullptr;
   if (!vcd.empty()) {
@@ -46,7 +51,7 @@ int run(Scenario scenario, const std::string& vcd, unsigned long seed) {
 int usage(const char* msg) {
   std::cerr << "tb_chip: " << msg
             << "\nusage: tb_chip --chip {16x16,64x64}-adc{8,10,12}|100x100-adc10|256x256-adc12 --test NAME\n"
-               "               [--vcd FILE] [--seed N]\n"
+               "               [--adcs K] [--vcd FILE] [--seed N]\n"
                "scenarios:";
   for (const auto& s : hfgrid::tb::scenarios()) std::cerr << "\n  " << s.name << "  " << s.what;
   std::cerr << "\n";
@@ -58,6 +63,7 @@ int usage(const char* msg) {
 int sc_main(int argc, char* argv[]) {
   std::string chip, test, vcd;
   unsigned long seed = 12345;
+  unsigned long lanes = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (i + 1 >= argc) return usage(("missing value after " + a).c_str());
@@ -69,7 +75,11 @@ int sc_main(int argc, char* argv[]) {
       vcd = argv[++i];
     else if (a == "--seed")
       seed = std::strtoul(argv[++i], nullptr, 10);
-    else
+    else if (a == "--adcs") {
+      char* end = nullptr;
+      lanes = std::strtoul(argv[++i], &end, 10);
+      if (end == argv[i] || *end != '\0' || lanes > 65535) return usage("--adcs: expected a number");
+    } else
       return usage(("unknown option " + a).c_str());
   }
   Scenario scenario = nullptr;
@@ -77,13 +87,13 @@ int sc_main(int argc, char* argv[]) {
     if (test == s.name) scenario = s.run;
   if (scenario == nullptr) return usage(("unknown --test '" + test + "'").c_str());
   sc_core::sc_report_handler::set_actions("/IEEE_Std_1666/deprecated", sc_core::SC_DO_NOTHING);
-  if (chip == "16x16-adc8") return run<16, 16, 8>(scenario, vcd, seed);
-  if (chip == "16x16-adc10") return run<16, 16, 10>(scenario, vcd, seed);
-  if (chip == "16x16-adc12") return run<16, 16, 12>(scenario, vcd, seed);
-  if (chip == "64x64-adc8") return run<64, 64, 8>(scenario, vcd, seed);
-  if (chip == "64x64-adc10") return run<64, 64, 10>(scenario, vcd, seed);
-  if (chip == "64x64-adc12") return run<64, 64, 12>(scenario, vcd, seed);
-  if (chip == "100x100-adc10") return run<100, 100, 10>(scenario, vcd, seed);
-  if (chip == "256x256-adc12") return run<256, 256, 12>(scenario, vcd, seed);
+  if (chip == "16x16-adc8") return run<16, 16, 8>(scenario, static_cast<unsigned>(lanes), vcd, seed);
+  if (chip == "16x16-adc10") return run<16, 16, 10>(scenario, static_cast<unsigned>(lanes), vcd, seed);
+  if (chip == "16x16-adc12") return run<16, 16, 12>(scenario, static_cast<unsigned>(lanes), vcd, seed);
+  if (chip == "64x64-adc8") return run<64, 64, 8>(scenario, static_cast<unsigned>(lanes), vcd, seed);
+  if (chip == "64x64-adc10") return run<64, 64, 10>(scenario, static_cast<unsigned>(lanes), vcd, seed);
+  if (chip == "64x64-adc12") return run<64, 64, 12>(scenario, static_cast<unsigned>(lanes), vcd, seed);
+  if (chip == "100x100-adc10") return run<100, 100, 10>(scenario, static_cast<unsigned>(lanes), vcd, seed);
+  if (chip == "256x256-adc12") return run<256, 256, 12>(scenario, static_cast<unsigned>(lanes), vcd, seed);
   return usage(("unknown --chip '" + chip + "'").c_str());
 }

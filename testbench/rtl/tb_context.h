@@ -44,7 +44,11 @@ class TbContext {
   virtual unsigned width() const = 0;
   virtual unsigned height() const = 0;
   virtual unsigned adc_bits() const = 0;
+  /// SAR converters working in parallel (K).
+  virtual unsigned adc_lanes() const = 0;
   unsigned cells() const { return width() * height(); }
+  /// Entries of the burst FIFO.
+  unsigned fifo_depth() const { return rtl::regmap::fifo_depth(adc_lanes()); }
 
   virtual rtl::BusInterface& bus() = 0;
   virtual ApbMaster& apb() = 0;

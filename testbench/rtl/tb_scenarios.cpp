@@ -13,6 +13,7 @@ const std::vector<ScenarioEntry>& scenarios() {
       {"shadow", scenario_shadow, "shadow cell memory: APPLY, SETTLE applies, writes while busy, CLEAR"},
       {"adc", scenario_adc, "single conversions: ramp, code boundaries, full scale, timing"},
       {"burst", scenario_burst, "burst readout order, FIFO back-pressure, rectangles"},
+      {"packed", scenario_packed, "FIFO_PACKED: two codes a read, odd counts, CAPS_READOUT, read-out time"},
       {"descent", scenario_descent, "descent step unit against a software reference on random fields"},
       {"speed", scenario_speed, "simulation speed (cycles/s), idle and burst readout; not a ctest test"},
   };

@@ -14,6 +14,7 @@ void scenario_autoinc(TbContext& ctx);
 void scenario_shadow(TbContext& ctx);
 void scenario_adc(TbContext& ctx);
 void scenario_burst(TbContext& ctx);
+void scenario_packed(TbContext& ctx);
 void scenario_descent(TbContext& ctx);
 void scenario_speed(TbContext& ctx);
 

@@ -129,18 +129,37 @@ void scenario_burst(TbContext& ctx) {
     }
     ctx.check(wrong_order == 0, what + ": " + std::to_string(wrong_order) + " results out of raster order");
     ctx.check(wrong_code == 0, what + ": " + std::to_string(wrong_code) + " codes wrong");
-    // The analog side saw the same order, one conversion every S + B + 1 cycles.
+    // The analog side saw the same order in rounds of up to K consecutive nodes of a row, all of
+    // a round sampled together; one converter: one conversion every S + B + 1 cycles, K
+    // converters: rounds at least that far apart (the FIFO may hold the next one back).
     ctx.check(an.samples.size() - first_sample == order.size(), what + ": one sample per node");
-    unsigned bad_spacing = 0, bad_node = 0;
-    for (std::size_t i = 0; i < order.size() && first_sample + i < an.samples.size(); ++i) {
-      const SampleRecord& s = an.samples[first_sample + i];
-      if (s.node != order[i]) ++bad_node;
-      if (i > 0 && s.start - an.samples[first_sample + i - 1].start != rm::kSampleCycles + b + 1)
-        ++bad_spacing;
-    }
+    std::vector<SampleRecord> seen(an.samples.begin() + static_cast<std::ptrdiff_t>(first_sample),
+                                   an.samples.end());
+    std::stable_sort(seen.begin(), seen.end(), [](const SampleRecord& a, const SampleRecord& c) {
+      return a.start != c.start ? a.start < c.start : a.node < c.node;
+    });
+    const unsigned k = ctx.adc_lanes(), period = rm::kSampleCycles + b + 1;
+    unsigned bad_spacing = 0, bad_node = 0, bad_round = 0;
+    std::size_t i = 0;
+    std::uint64_t prev_start = 0;
+    for (unsigned y = r.y0; y <= r.y1; ++y)
+      for (unsigned x = r.x0; x <= r.x1; x += k) {
+        const unsigned n = std::min(k, r.x1 - x + 1);
+        for (unsigned j = 0; j < n && i + j < seen.size(); ++j) {
+          if (seen[i + j].node != order[i + j]) ++bad_node;
+          if (seen[i + j].start != seen[i].start) ++bad_round;
+        }
+        if (i > 0 && i < seen.size()) {
+          const std::uint64_t gap = seen[i].start - prev_start;
+          if (k == 1 ? gap != period : gap < period) ++bad_spacing;
+        }
+        if (i < seen.size()) prev_start = seen[i].start;
+        i += n;
+      }
     ctx.check(bad_node == 0, what + ": mux order");
-    ctx.check(bad_spacing == 0,
-              what + ": " + std::to_string(bad_spacing) + " conversions not S + B + 1 apart");
+    ctx.check(bad_round == 0, what + ": " + std::to_string(bad_round) + " conversions not with their round");
+    ctx.check(bad_spacing == 0, what + ": " + std::to_string(bad_spacing) + " rounds not S + B + 1 apart" +
+                                    (k == 1 ? "" : " or more"));
     const std::uint32_t st = rd(ctx, rm::kStatus);
     ctx.check((st & rm::status::kBurstActive) == 0 && (st & rm::status::kFifoEmpty) != 0,
               what + ": done, FIFO empty");
@@ -152,12 +171,13 @@ void scenario_burst(TbContext& ctx) {
   wr(ctx, rm::kBurstEnd, (w - 1) | ((h - 1) << 16));
   const std::size_t first_sample = an.samples.size();
   wr(ctx, rm::kCtrl, rm::ctrl::kBurst);
-  ctx.wait_cycles(4 * rm::kFifoDepth * (rm::kSampleCycles + b + 1));
+  const unsigned depth = ctx.fifo_depth();
+  ctx.wait_cycles(4 * (depth / ctx.adc_lanes() + 1) * (rm::kSampleCycles + b + 1));
   std::uint32_t st = rd(ctx, rm::kStatus);
-  ctx.check((st & rm::status::kFifoFull) != 0 && ((st >> 16) & 0xFF) == rm::kFifoDepth,
-            "FIFO full, level 16");
+  ctx.check((st & rm::status::kFifoFull) != 0 && ((st >> 16) & 0xFFFFu) == depth,
+            "FIFO full, level " + std::to_string(depth));
   ctx.check((st & rm::status::kBurstActive) != 0, "burst still active while stalled");
-  ctx.check(an.samples.size() - first_sample == rm::kFifoDepth, "no conversion without room in the FIFO");
+  ctx.check(an.samples.size() - first_sample == depth, "no conversion without room in the FIFO");
   unsigned wrong = 0;
   ctx.apb().set_idle_between(5);  // a slow reader: the burst alternates between full and not
   for (unsigned node = 0; node < w * h; ++node) {
@@ -179,6 +199,92 @@ void scenario_burst(TbContext& ctx) {
   const std::uint32_t d = rd(ctx, rm::kFifoData);
   ctx.check((d >> 16) == 5 + w && (d & 0xFFFFu) == ref[5 + w], "new burst flushed the FIFO");
   expect_slverr(ctx, false, rm::kFifoData, 0, rm::error::kFifoEmpty, "flushed FIFO holds one entry");
+}
+
+void scenario_packed(TbContext& ctx) {
+  AnalogState& an = ctx.analog();
+  namespace fp = rm::fifo_packed;
+  const unsigned w = ctx.width(), h = ctx.height(), b = ctx.adc_bits(), k = ctx.adc_lanes();
+  // What the chip says it has.
+  const std::uint32_t caps = rd(ctx, rm::kCapsReadout);
+  ctx.check((caps & 0xFFFFu) == k && (caps >> 16) == ctx.fifo_depth(),
+            "CAPS_READOUT = K | D << 16: " + hex(caps));
+  ctx.check((rd(ctx, rm::kCapsFeatures) & rm::caps::kFeatReadout) != 0, "CAPS_FEATURES.READOUT");
+  ctx.check(((rd(ctx, rm::kCapsAdc) >> 16) & 0xFFu) == std::min(ctx.fifo_depth(), 255u),
+            "CAPS_ADC.FIFO_DEPTH = min(D, 255)");
+  set_random_voltages(ctx, 0.0, an.v_high_volt());
+  const std::vector<unsigned> ref = reference_codes(ctx);
+  struct Rect {
+    unsigned x0, y0, x1, y1;
+  };
+  // Whole array, one row, an odd count (the last word holds one code), a single node, a
+  // rectangle that starts mid-round.
+  std::vector<Rect> rects = {
+      {0, 0, w - 1, h - 1}, {0, 3, w - 1, 3}, {1, 1, 3, 1}, {5, 2, 5, 2}, {w / 2 - 1, 1, w - 1, h / 2}};
+  std::uniform_int_distribution<unsigned> ux(0, w - 1), uy(0, h - 1);
+  for (int i = 0; i < 4; ++i) {
+    const unsigned x0 = ux(ctx.rng), x1 = ux(ctx.rng), y0 = uy(ctx.rng), y1 = uy(ctx.rng);
+    rects.push_back({std::min(x0, x1), std::min(y0, y1), std::max(x0, x1), std::max(y0, y1)});
+  }
+  for (const Rect& r : rects) {
+    const std::string what = "packed rect (" + std::to_string(r.x0) + "," + std::to_string(r.y0) + ")-(" +
+                             std::to_string(r.x1) + "," + std::to_string(r.y1) + ")";
+    std::vector<unsigned> order;
+    for (unsigned y = r.y0; y <= r.y1; ++y)
+      for (unsigned x = r.x0; x <= r.x1; ++x) order.push_back(x + w * y);
+    wr(ctx, rm::kIrqStatus, rm::irq::kMask);
+    wr(ctx, rm::kBurstOrigin, r.x0 | (r.y0 << 16));
+    wr(ctx, rm::kBurstEnd, r.x1 | (r.y1 << 16));
+    const std::uint64_t c0 = ctx.cycle();
+    wr(ctx, rm::kCtrl, rm::ctrl::kBurst);
+    unsigned wrong = 0, bad_valid = 0;
+    for (std::size_t i = 0; i < order.size(); i += 2) {
+      const std::uint32_t d = rd(ctx, rm::kFifoPacked);
+      const bool two = i + 1 < order.size();
+      if ((d & fp::kValid0) == 0 || ((d & fp::kValid1) != 0) != two) ++bad_valid;
+      if ((d & 0x3FFFu) != ref[order[i]]) ++wrong;
+      if (two && ((d >> 16) & 0x3FFFu) != ref[order[i + 1]]) ++wrong;
+      if (!two && (d >> 16) != 0) ++bad_valid;
+    }
+    const std::uint64_t cycles = ctx.cycle() - c0;
+    ctx.check(wrong == 0, what + ": " + std::to_string(wrong) + " codes wrong");
+    ctx.check(bad_valid == 0, what + ": " + std::to_string(bad_valid) + " words with wrong VALID flags");
+    const std::uint32_t st = rd(ctx, rm::kStatus);
+    ctx.check((st & rm::status::kBurstActive) == 0 && (st & rm::status::kFifoEmpty) != 0,
+              what + ": done, FIFO empty");
+    ctx.check((rd(ctx, rm::kIrqStatus) & rm::irq::kBurstDone) != 0, what + ": BURST_DONE");
+    expect_slverr(ctx, false, rm::kFifoPacked, 0, rm::error::kFifoEmpty, what + ": read past the end");
+    if (r.x0 == 0 && r.y0 == 0 && r.x1 == w - 1 && r.y1 == h - 1) {
+      // The read-out time of the whole array: K conversions every S + B + 1 cycles at best, and
+      // the bus at two codes a transfer of at least 2 cycles.
+      const double conv = static_cast<double>(w) * h / k * (rm::kSampleCycles + b + 1);
+      const double bus = static_cast<double>(w) * h;
+      ctx.check(static_cast<double>(cycles) >= std::max(conv, bus) * 0.99,
+                what + ": " + std::to_string(cycles) + " cycles, faster than conversions and bus allow");
+      std::cout << "packed: " << w << "x" << h << ", " << k << " converters: whole array in " << cycles
+                << " cycles (" << static_cast<double>(cycles) / (static_cast<double>(w) * h) << " a node)\n";
+    }
+  }
+  // FIFO_DATA and FIFO_PACKED pop the same FIFO: mixing them keeps raster order.
+  wr(ctx, rm::kBurstOrigin, 0);
+  wr(ctx, rm::kBurstEnd, (w - 1) | (1u << 16));
+  wr(ctx, rm::kCtrl, rm::ctrl::kBurst);
+  unsigned wrong = 0;
+  for (unsigned i = 0; i < 2 * w;) {
+    if ((i / 2) % 3 == 0) {
+      const std::uint32_t d = rd(ctx, rm::kFifoData);
+      wrong += (d >> 16) != i || (d & 0xFFFFu) != ref[i];
+      i += 1;
+    } else {
+      const std::uint32_t d = rd(ctx, rm::kFifoPacked);
+      wrong += (d & 0x3FFFu) != ref[i];
+      if (i + 1 < 2 * w) wrong += ((d >> 16) & 0x3FFFu) != ref[i + 1] || (d & fp::kValid1) == 0;
+      i += 2;
+    }
+  }
+  ctx.check(wrong == 0, "FIFO_DATA and FIFO_PACKED mixed: " + std::to_string(wrong) + " wrong");
+  expect_slverr(ctx, true, rm::kFifoPacked, 0, rm::error::kReadOnly, "FIFO_PACKED is read-only");
+  expect_slverr(ctx, true, rm::kCapsReadout, 0, rm::error::kReadOnly, "CAPS_READOUT is read-only");
 }
 
 void scenario_descent(TbContext& ctx) {

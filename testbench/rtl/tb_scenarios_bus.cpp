@@ -1,5 +1,7 @@
 // Bus-level scenarios: APB protocol compliance, reset values, interrupts, settle timing, and
 // every PSLVERR / bad-input case.
+#include <algorithm>
+
 #include "tb_scenarios.h"
 
 #include "tb_util.h"
@@ -13,7 +15,9 @@ namespace {
 std::uint32_t expected_reset(TbContext& ctx, const rm::Register& r) {
   switch (r.offset) {  // the configuration-dependent ones, from the testbench's own knowledge
     case rm::kCapsArray: return ctx.width() | (ctx.height() << 16);
-    case rm::kCapsAdc: return ctx.adc_bits() | (2u << 8) | (16u << 16) | (8u << 24);
+    case rm::kCapsAdc:
+      return ctx.adc_bits() | (2u << 8) | (std::min(ctx.fifo_depth(), 255u) << 16) | (8u << 24);
+    case rm::kCapsReadout: return ctx.adc_lanes() | (ctx.fifo_depth() << 16);
     case rm::kBurstEnd: return (ctx.width() - 1) | ((ctx.height() - 1) << 16);
     default: return r.reset;
   }
@@ -21,10 +25,12 @@ std::uint32_t expected_reset(TbContext& ctx, const rm::Register& r) {
 
 void check_reset_values(TbContext& ctx, const std::string& when) {
   for (const rm::Register& r : rm::kRegisters) {
-    if (r.offset == rm::kFifoData) continue;  // reading pops; checked below (empty -> PSLVERR)
+    if (r.offset == rm::kFifoData || r.offset == rm::kFifoPacked) continue;  // reading pops; see below
     ctx.check(rd(ctx, r.offset) == expected_reset(ctx, r), when + ": reset value of " + r.name);
   }
   expect_slverr(ctx, false, rm::kFifoData, 0, rm::error::kFifoEmpty, when + ": FIFO_DATA empty after reset");
+  expect_slverr(ctx, false, rm::kFifoPacked, 0, rm::error::kFifoEmpty,
+                when + ": FIFO_PACKED empty after reset");
   const Cells cells = read_cells(ctx);
   ctx.check(std::all_of(cells.begin(), cells.end(), [](std::uint8_t c) { return c == 0; }),
             when + ": cells free");
@@ -129,7 +135,7 @@ void scenario_protocol(TbContext& ctx) {
   // Every PSLVERR cause, with ERROR, ERROR_ADDR and IRQ_STATUS.ERROR.
   namespace er = rm::error;
   const unsigned n = ctx.cells();
-  expect_slverr(ctx, false, 0x038, 0, er::kAddr, "read of an unmapped address");
+  expect_slverr(ctx, false, 0x03C, 0, er::kAddr, "read of an unmapped address");
   expect_slverr(ctx, true, 0x07C, 1, er::kAddr, "write to an unmapped address");
   expect_slverr(ctx, false, 0x1000, 0, er::kAddr, "read beyond the register window");
   expect_slverr(ctx, true, 0xFFFFFFFCu, 0, er::kAddr, "write at the top of the address space");
@@ -227,7 +233,7 @@ void scenario_irq(TbContext& ctx) {
   ctx.check(rd(ctx, rm::kIrqStatus) == ir::kDescentDone && ctx.irq(), "DESCENT_DONE");
   wr(ctx, rm::kIrqStatus, ir::kDescentDone);
   wr(ctx, rm::kIrqEnable, ir::kError);
-  ctx.check(ctx.bus().read(0x038).status == rtl::BusStatus::SlaveError, "error transfer");
+  ctx.check(ctx.bus().read(0x03C).status == rtl::BusStatus::SlaveError, "error transfer");
   ctx.check(rd(ctx, rm::kIrqStatus) == ir::kError && ctx.irq(), "ERROR interrupt");
   wr(ctx, rm::kIrqStatus, ir::kError);
   wr(ctx, rm::kError, rm::error::kAddr);

@@ -20,16 +20,21 @@ class TbTop : public sc_core::sc_module, public TbContext {
   using Node = typename Chip::Node;
 
   SC_HAS_PROCESS(TbTop);
-  TbTop(const sc_core::sc_module_name& name, Scenario scenario)
-      : sc_core::sc_module(name), scenario_(scenario), model_("analog", W * H) {
+  TbTop(const sc_core::sc_module_name& name, Scenario scenario, unsigned adc_lanes)
+      : sc_core::sc_module(name),
+        scenario_(scenario),
+        pins_(adc_lanes),
+        chip_("chip", adc_lanes),
+        model_("analog", W * H, W, adc_lanes) {
     pins_.bind(chip_, clk_);
     master_.pclk(clk_), master_.psel(pins_.psel), master_.penable(pins_.penable),
         master_.pwrite(pins_.pwrite);
     master_.paddr(pins_.paddr), master_.pwdata(pins_.pwdata), master_.prdata(pins_.prdata),
         master_.pready(pins_.pready);
     master_.pslverr(pins_.pslverr);
-    model_.clk(clk_), model_.mux(pins_.adc_mux), model_.sample(pins_.adc_sample), model_.dac(pins_.sar_dac);
-    model_.clamp_dac(pins_.clamp_dac), model_.comp(pins_.comp);
+    model_.clk(clk_), model_.mux.bind(pins_.adc_mux), model_.sample.bind(pins_.adc_sample),
+        model_.dac.bind(pins_.sar_dac);
+    model_.clamp_dac(pins_.clamp_dac), model_.comp.bind(pins_.comp);
     SC_THREAD(run);
   }
 
@@ -39,6 +44,7 @@ class TbTop : public sc_core::sc_module, public TbContext {
   unsigned width() const override { return W; }
   unsigned height() const override { return H; }
   unsigned adc_bits() const override { return B; }
+  unsigned adc_lanes() const override { return chip_.adc_lanes(); }
   rtl::BusInterface& bus() override { return master_; }
   ApbMaster& apb() override { return master_; }
   AnalogState& analog() override { return model_; }
@@ -73,7 +79,7 @@ class TbTop : public sc_core::sc_module, public TbContext {
   bool finished_ = false;
   sc_core::sc_clock clk_{"clk", 10, sc_core::SC_NS};
   rtl::ChipPins<W, H, B> pins_;
-  Chip chip_{"chip"};
+  Chip chip_;
   ApbMaster master_{"apb_master"};
   AnalogModel<B, Chip::kNodeBits> model_;
 

@@ -84,7 +84,7 @@ const char* to_string(StepMode mode) { return mode == StepMode::Time ? "time" : 
 
 AnalogEngine::AnalogEngine(unsigned width, unsigned height, unsigned adc_bits,
                            const emulator::EmulatorParams& params, std::optional<std::uint64_t> noise_seed,
-                           double comparator_offset_volt, bool record_samples)
+                           double comparator_offset_volt, bool record_samples, unsigned adc_lanes)
     : width_(width),
       height_(height),
       adc_bits_(adc_bits),
@@ -98,6 +98,11 @@ AnalogEngine::AnalogEngine(unsigned width, unsigned height, unsigned adc_bits,
       v_gate_volt_(gate_dac_volt(params, gate_code_)),
       v_high_volt_(clamp_dac_volt(params, clamp_code_)),
       emulator_(make_emulator(grid_, reset_state(), params)) {
+  if (!rtl::regmap::adc_lanes_valid(width, adc_lanes))
+    throw InputError("adc_lanes (--adcs): " + std::to_string(adc_lanes) + " converters for a " +
+                     std::to_string(width) + "-cell-wide array (expected 1.." +
+                     std::to_string(rtl::regmap::kMaxAdcLanes) + " dividing the width)");
+  held_volt_.assign(adc_lanes, 0.0);
   if (!std::isfinite(comparator_offset_volt))
     throw InputError("comparator_offset_volt (--comp-offset): must be finite");
   if (params.process.v_high_volt <= 0.0)
@@ -225,14 +230,20 @@ void AnalogEngine::configure(double t_s, const Grid& grid, unsigned gate_code, u
   frozen_ = true;
 }
 
-void AnalogEngine::hold(double t_s, Index node) {
+void AnalogEngine::hold(double t_s, Index node, unsigned lane) {
   if (node < 0 || node >= static_cast<Index>(width_) * height_)
-    throw Error("analog core: adc_mux selects node " + std::to_string(node) + ", outside the array");
+    throw Error("analog core: adc_mux[" + std::to_string(lane) + "] selects node " + std::to_string(node) +
+                ", outside the array");
+  const unsigned lanes = adc_lanes();
+  if (lane >= lanes || rtl::regmap::adc_lane(static_cast<unsigned>(node % width_), lanes) != lane)
+    throw Error("analog core: adc_mux[" + std::to_string(lane) + "] selects node " + std::to_string(node) +
+                ", which is not in that converter's columns (x mod " + std::to_string(lanes) + ")");
   advance(t_s);
   ++stats_.samples;
   const double v = emulator_.voltage(node);
-  held_volt_ = noise_seed_ ? v + kt_c_noise_volt(node) : v;
-  if (record_samples_) samples_.push_back({t_s, node, v, held_volt_});
+  double& held = held_volt_[lane];
+  held = noise_seed_ ? v + kt_c_noise_volt(node) : v;
+  if (record_samples_) samples_.push_back({t_s, node, v, held, lane});
 }
 
 double AnalogEngine::kt_c_noise_volt(Index node) {
@@ -251,9 +262,9 @@ double AnalogEngine::kt_c_noise_volt(Index node) {
   return sigma * emulator::standard_normal(draw, static_cast<std::uint64_t>(node));
 }
 
-bool AnalogEngine::compare(unsigned code) {
+bool AnalogEngine::compare(unsigned code, unsigned lane) {
   ++stats_.comparisons;
-  return held_volt_ >= sar_dac_volt(v_high_volt_, code, adc_bits_) + comparator_offset_volt_;
+  return held_volt_.at(lane) >= sar_dac_volt(v_high_volt_, code, adc_bits_) + comparator_offset_volt_;
 }
 
 double AnalogEngine::lsb_volt() const { return v_high_volt_ / static_cast<double>(1u << adc_bits_); }

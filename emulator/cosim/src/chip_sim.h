@@ -39,6 +39,8 @@ class ChipSimT : public sc_core::sc_module, public ChipSim {
            AnalogEngine& engine)
       : sc_core::sc_module(name),
         clk_("pclk", period, 0.5, sc_core::SC_ZERO_TIME, true),
+        pins_(cfg.adc_lanes),
+        chip_("chip", cfg.adc_lanes),
         transport_("apb_master", period, cfg.max_wait_states),
         core_("analog", engine,
               cfg.mode == StepMode::Cycle ? 1u : (cfg.traced_nodes.empty() ? 0u : cfg.trace_every_cycles),
@@ -54,8 +56,8 @@ class ChipSimT : public sc_core::sc_module, public ChipSim {
     core_.pclk(clk_), core_.clamp_hi(pins_.clamp_hi), core_.clamp_lo(pins_.clamp_lo),
         core_.h_edge_en(pins_.h_edge_en);
     core_.v_edge_en(pins_.v_edge_en), core_.gate_dac(pins_.gate_dac), core_.clamp_dac(pins_.clamp_dac);
-    core_.adc_mux(pins_.adc_mux), core_.adc_sample(pins_.adc_sample), core_.sar_dac(pins_.sar_dac),
-        core_.comp(pins_.comp);
+    core_.adc_mux.bind(pins_.adc_mux), core_.adc_sample.bind(pins_.adc_sample),
+        core_.sar_dac.bind(pins_.sar_dac), core_.comp.bind(pins_.comp);
   }
 
   ApbTransport& transport() override { return transport_; }
@@ -74,7 +76,7 @@ class ChipSimT : public sc_core::sc_module, public ChipSim {
  private:
   sc_core::sc_clock clk_;
   rtl::ChipPins<W, H, B> pins_;
-  Chip chip_{"chip"};
+  Chip chip_;
   ApbTransport transport_;
   AnalogCore<W, H, B> core_;
 };

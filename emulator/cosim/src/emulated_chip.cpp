@@ -91,9 +91,9 @@ EmulatedChip::EmulatedChip(const CosimConfig& config) : impl_(std::make_unique<I
   m.cfg = config;
   // The analog engine first (no SystemC): every parameter error is an InputError before the
   // process's one elaboration is used up.
-  m.engine =
-      std::make_unique<AnalogEngine>(config.array, config.array, config.adc_bits, config.analog,
-                                     config.noise_seed, config.comparator_offset_volt, config.record_samples);
+  m.engine = std::make_unique<AnalogEngine>(config.array, config.array, config.adc_bits, config.analog,
+                                            config.noise_seed, config.comparator_offset_volt,
+                                            config.record_samples, config.adc_lanes);
   if (g_elaborated.exchange(true))
     throw Error(
         "EmulatedChip: one emulated chip per process (SystemC elaborates one design per process and "

@@ -27,8 +27,9 @@ std::string ChipInfo::to_string() const {
   return "chip " + hex(id) + " v" + std::to_string(version >> 16) + "." + std::to_string(version & 0xFFFF) +
          ": " + std::to_string(width) + "x" + std::to_string(height) + " cells, " + std::to_string(adc_bits) +
          "-bit ADC (" + std::to_string(sample_cycles) + " sample cycles), FIFO " +
-         std::to_string(fifo_depth) + ", gate DAC " + std::to_string(gate_dac_bits) + " bits, clamp DAC " +
-         std::to_string(clamp_dac_bits) + " bits";
+         std::to_string(fifo_depth) + ", " + std::to_string(adc_lanes) +
+         (adc_lanes == 1 ? " converter" : " converters") + ", gate DAC " + std::to_string(gate_dac_bits) +
+         " bits, clamp DAC " + std::to_string(clamp_dac_bits) + " bits";
 }
 
 std::string ChipDriver::decode_error(std::uint32_t flags) {
@@ -75,13 +76,20 @@ ChipDriver::ChipDriver(rtl::BusInterface& bus, ChipIrq* irq, ChipDriverParams pa
   info_.descent = feat & rm::caps::kFeatDescent;
   info_.fixed_ring = feat & rm::caps::kFeatFixedRing;
   info_.shadow = feat & rm::caps::kFeatShadow;
+  info_.readout = (info_.version & 0xFFFFu) >= 1 && (feat & rm::caps::kFeatReadout) != 0;
+  if (info_.readout) {
+    const std::uint32_t ro = rd(rm::kCapsReadout);
+    info_.adc_lanes = bits(ro, rm::caps::kLanesLsb, rm::caps::kLanesBits);
+    info_.fifo_depth = bits(ro, rm::caps::kReadoutDepthLsb, rm::caps::kReadoutDepthBits);
+  }
   info_.gate_dac_bits = bits(feat, rm::caps::kGateDacBitsLsb, 8);
   info_.clamp_dac_bits = bits(feat, rm::caps::kClampDacBitsLsb, 8);
   const bool sane = info_.dims == 2 && info_.width >= 2 && info_.height >= 2 &&
                     info_.cells() <= Index{rm::kMaxCells} && info_.cells_per_word == rm::kCellsPerWord &&
                     info_.cells() % rm::kCellsPerWord == 0 && info_.adc_bits >= rm::kMinAdcBits &&
                     info_.adc_bits <= rm::kMaxAdcBits && info_.fifo_depth > 0 && info_.burst &&
-                    info_.descent && info_.fixed_ring && info_.shadow;
+                    rm::adc_lanes_valid(info_.width, info_.adc_lanes) && info_.descent && info_.fixed_ring &&
+                    info_.shadow;
   if (!sane)
     throw ChipBusError("chip: unsupported capabilities (CAPS_ARRAY " + hex(arr) + ", CAPS_ADC " + hex(adc) +
                            ", CAPS_FEATURES " + hex(feat) +
@@ -267,8 +275,23 @@ std::vector<std::uint32_t> ChipDriver::burst(unsigned x0, unsigned y0, unsigned 
   wr(rm::kBurstOrigin, (x0 << rm::rect::kXLsb) | (y0 << rm::rect::kYLsb));
   wr(rm::kBurstEnd, (x1 << rm::rect::kXLsb) | (y1 << rm::rect::kYLsb));
   wr(rm::kCtrl, rm::ctrl::kBurst);
+  const std::size_t n = std::size_t{x1 - x0 + 1} * (y1 - y0 + 1);
   std::vector<std::uint32_t> codes;
-  codes.reserve(std::size_t{x1 - x0 + 1} * (y1 - y0 + 1));
+  codes.reserve(n);
+  if (info_.readout && params_.packed_readout) {
+    namespace fp = rm::fifo_packed;
+    while (codes.size() < n) {
+      const std::uint32_t w = rd(rm::kFifoPacked);  // waits while the burst fills the FIFO
+      const bool second = codes.size() + 1 < n;     // every word holds two codes but the odd last
+      if ((w & fp::kValid0) == 0 || ((w & fp::kValid1) != 0) != second)
+        throw ChipBusError("chip: FIFO_PACKED word " + hex(w) + " after " + std::to_string(codes.size()) +
+                               " of " + std::to_string(n) + " codes: expected " + (second ? "two" : "one"),
+                           0, 0);
+      codes.push_back(bits(w, fp::kCode0Lsb, fp::kCodeBits));
+      if (second) codes.push_back(bits(w, fp::kCode1Lsb, fp::kCodeBits));
+    }
+    return codes;
+  }
   for (unsigned y = y0; y <= y1; ++y)
     for (unsigned x = x0; x <= x1; ++x) {
       const std::uint32_t e = rd(rm::kFifoData);  // waits while the burst fills the FIFO

@@ -63,7 +63,10 @@ CosimReport run_cosim(ChipSession& s, const CosimRequest& req) {
     rep.settle_cycles += st.settle_cycles;
     const auto mw = static_cast<unsigned>(map.shape().extent(0)),
                mh = static_cast<unsigned>(map.shape().extent(1));
+    const std::uint64_t c_burst = s.chip().cycles();
     const std::vector<std::uint32_t> codes = drv.burst(0, 0, mw - 1, mh - 1);
+    st.readout_cycles = s.chip().cycles() - c_burst;
+    st.codes = codes;
     // the emulator on its own: when is the array within half an LSB of its DC state?
     const double lsb_v = s.v_high_volt() / full;
     const double t_alone_s = s.chip().standalone_settling_time_s(0.5 * lsb_v, t_irq_s + 1e-3);

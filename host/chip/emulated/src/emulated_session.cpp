@@ -9,6 +9,7 @@
 #include "hfgrid/cosim/emulated_chip.h"
 #include "hfgrid/emulator/process.h"
 #include "hfgrid/rtl/built_chips.h"
+#include "hfgrid/rtl/register_map.h"
 
 namespace hfgrid {
 
@@ -66,6 +67,10 @@ ChipSession::ChipSession(const EmulatedChipOptions& o) : options_(o) {
   if (!rtl::is_built_adc_bits(o.adc_bits))
     throw InputError("--adc-bits: " + std::to_string(o.adc_bits) + " is not built (" +
                      rtl::built_adc_bits_text() + ")");
+  if (!rtl::regmap::adc_lanes_valid(o.array, o.adcs))
+    throw InputError("--adcs: " + std::to_string(o.adcs) + " converters for the " + std::to_string(o.array) +
+                     "-cell-wide array (expected 1.." + std::to_string(rtl::regmap::kMaxAdcLanes) +
+                     " dividing " + std::to_string(o.array) + ")");
   if (!(o.clock_hz > 0.0) || !std::isfinite(o.clock_hz))
     throw InputError("--clock-hz: must be a positive frequency, got " + std::to_string(o.clock_hz));
   if (o.gate_code < 1 || o.gate_code > 255)
@@ -77,6 +82,7 @@ ChipSession::ChipSession(const EmulatedChipOptions& o) : options_(o) {
   cosim::CosimConfig cfg;
   cfg.array = o.array;
   cfg.adc_bits = o.adc_bits;
+  cfg.adc_lanes = o.adcs;
   cfg.mode = cosim::parse_step_mode(o.mode, "--mode");
   cfg.clock_hz = o.clock_hz;
   cfg.analog = emulated_analog_params(o);

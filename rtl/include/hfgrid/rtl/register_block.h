@@ -19,7 +19,7 @@ class RegisterBlock : public sc_module {
   using Addr = sc_uint<G::kNodeBits + 1>;
   using Node = sc_uint<G::kNodeBits>;
   using Code = sc_uint<B>;
-  using Level = sc_uint<bits_for(regmap::kFifoDepth - 1) + 1>;
+  using Level = FifoLevel;
   using ErrorFlags = sc_uint<bits_for(regmap::error::kMask)>;
   using IrqFlags = sc_uint<bits_for(regmap::irq::kMask)>;
 
@@ -58,6 +58,7 @@ class RegisterBlock : public sc_module {
   sc_out<bool> end_we{"end_we"};
   sc_out<bool> burst_start{"burst_start"};
   sc_out<bool> fifo_pop{"fifo_pop"};
+  sc_out<bool> fifo_pop_pair{"fifo_pop_pair"};  ///< with fifo_pop: a FIFO_PACKED read pops two
   sc_in<bool> single_busy{"single_busy"};
   sc_in<bool> single_done{"single_done"};
   sc_in<Code> single_result{"single_result"};
@@ -69,6 +70,7 @@ class RegisterBlock : public sc_module {
   sc_in<Word> burst_end{"burst_end"};
   sc_in<Level> fifo_level{"fifo_level"};
   sc_in<Word> fifo_head{"fifo_head"};
+  sc_in<Word> fifo_head2{"fifo_head2"};
   // descent unit
   sc_out<bool> desc_start{"desc_start"};
   sc_in<bool> desc_busy{"desc_busy"};
@@ -80,14 +82,16 @@ class RegisterBlock : public sc_module {
   sc_out<bool> irq{"irq"};
 
   SC_HAS_PROCESS(RegisterBlock);
-  explicit RegisterBlock(const sc_module_name& name) : sc_module(name) {
+  /// `lanes` SAR converters and a burst FIFO of `fifo_depth` entries (CAPS_READOUT).
+  RegisterBlock(const sc_module_name& name, unsigned lanes, unsigned fifo_depth)
+      : sc_module(name), lanes_(lanes), fifo_depth_(fifo_depth) {
     SC_METHOD(comb);
     sensitive << req_sel << req_write << req_addr << req_wdata << cell_rdata << has_goal << cell_pending
               << gate_dac << clamp_dac << settle_cycles << settle_busy << settle_done << single_busy
               << single_done << single_result << single_valid << single_node << burst_active << burst_done
-              << burst_origin << burst_end << fifo_level << fifo_head << desc_busy << desc_done << desc_centre
-              << desc_result << desc_codes << cell_addr_ << error_ << error_addr_ << irq_enable_
-              << irq_status_ << settled_;
+              << burst_origin << burst_end << fifo_level << fifo_head << fifo_head2 << desc_busy << desc_done
+              << desc_centre << desc_result << desc_codes << cell_addr_ << error_ << error_addr_
+              << irq_enable_ << irq_status_ << settled_;
     SC_METHOD(outputs);
     sensitive << cell_addr_ << irq_enable_ << irq_status_;
     SC_CTHREAD(regs, clk.pos());
@@ -105,6 +109,8 @@ class RegisterBlock : public sc_module {
   }
 
  private:
+  const unsigned lanes_;
+  const unsigned fifo_depth_;
   sc_signal<Addr> cell_addr_{"cell_addr_q"}, cell_addr_next_{"cell_addr_next"};
   sc_signal<ErrorFlags> error_{"error"}, error_next_{"error_next"};
   sc_signal<Word> error_addr_{"error_addr"}, error_addr_next_{"error_addr_next"};
@@ -141,7 +147,7 @@ class RegisterBlock : public sc_module {
     s |= has_goal.read() ? st::kGoalPresent : 0u;
     s |= error_flags != 0 ? st::kError : 0u;
     s |= level == 0 ? st::kFifoEmpty : 0u;
-    s |= level == regmap::kFifoDepth ? st::kFifoFull : 0u;
+    s |= level == fifo_depth_ ? st::kFifoFull : 0u;
     s |= cell_pending.read() ? st::kPending : 0u;
     s |= level << st::kFifoLevelLsb;
     return s;
@@ -163,7 +169,7 @@ class RegisterBlock : public sc_module {
     bool s_cell_we = false, s_clear = false, s_apply = false, s_gate = false, s_clamp = false,
          s_cycles = false;
     bool s_settle = false, s_single = false, s_origin = false, s_end = false, s_burst = false;
-    bool s_pop = false, s_desc = false;
+    bool s_pop = false, s_pair = false, s_desc = false;
     unsigned ptr_n = ptr;
     std::uint32_t error_n = error_.read().to_uint();
     std::uint32_t irq_en_n = irq_enable_.read().to_uint();
@@ -182,11 +188,15 @@ class RegisterBlock : public sc_module {
             err = er::kReadOnly;
           } else {
             rdata = (B << rm::caps::kAdcBitsLsb) | (rm::kSampleCycles << rm::caps::kSampleCyclesLsb) |
-                    (rm::kFifoDepth << rm::caps::kFifoDepthLsb) |
+                    ((fifo_depth_ < 255 ? fifo_depth_ : 255u) << rm::caps::kFifoDepthLsb) |
                     (rm::kCellsPerWord << rm::caps::kCellsPerWordLsb);
           }
           break;
         case rm::kCapsFeatures: wr ? err = er::kReadOnly : rdata = rm::caps::kFeaturesValue; break;
+        case rm::kCapsReadout:
+          wr ? err = er::kReadOnly
+             : rdata = (lanes_ << rm::caps::kLanesLsb) | (fifo_depth_ << rm::caps::kReadoutDepthLsb);
+          break;
         case rm::kCtrl:
           if (!wr || wd == 0) break;  // reads return 0; writing 0 is a no-op
           if (busy) {
@@ -334,6 +344,28 @@ class RegisterBlock : public sc_module {
             s_pop = true;
           }
           break;
+        case rm::kFifoPacked:
+          // Two codes a read, the older in [15:0]. With one entry left it waits for the next while
+          // the burst runs, and returns it alone (VALID1 = 0) once the burst is done.
+          if (wr) {
+            err = er::kReadOnly;
+          } else if (fifo_level.read() == 0 && !burst_active.read()) {
+            err = er::kFifoEmpty;
+          } else if (fifo_level.read() < 2 && burst_active.read()) {
+            ready = false;
+          } else {
+            namespace fp = rm::fifo_packed;
+            const std::uint32_t code_mask = (1u << fp::kCodeBits) - 1;
+            rdata = ((fifo_head.read().to_uint() >> rm::fifo_data::kCodeLsb) & code_mask) << fp::kCode0Lsb |
+                    fp::kValid0;
+            if (fifo_level.read() >= 2)
+              rdata |= ((fifo_head2.read().to_uint() >> rm::fifo_data::kCodeLsb) & code_mask)
+                           << fp::kCode1Lsb |
+                       fp::kValid1;
+            s_pop = true;
+            s_pair = true;
+          }
+          break;
         case rm::kDescNode:
           if (!wr)
             rdata = desc_centre.read().to_uint();
@@ -358,7 +390,7 @@ class RegisterBlock : public sc_module {
     }
     if (err != 0) {  // a rejected transfer: no strobe, no pointer move, no register change
       s_cell_we = s_clear = s_apply = s_gate = s_clamp = s_cycles = s_settle = false;
-      s_single = s_origin = s_end = s_burst = s_pop = s_desc = false;
+      s_single = s_origin = s_end = s_burst = s_pop = s_pair = s_desc = false;
       ptr_n = ptr;
       error_n = error_.read().to_uint() | err;
       irq_en_n = irq_enable_.read().to_uint();
@@ -388,6 +420,7 @@ class RegisterBlock : public sc_module {
     end_we.write(commit && s_end);
     burst_start.write(commit && s_burst);
     fifo_pop.write(commit && s_pop);
+    fifo_pop_pair.write(commit && s_pair);
     desc_start.write(commit && s_desc);
     cell_addr_next_.write(Addr(commit ? ptr_n : ptr));
     error_next_.write(ErrorFlags(error_n));

@@ -19,11 +19,28 @@ inline constexpr unsigned kCellsPerWord = 32 / kCellFieldBits;  ///< 8 cells per
 inline constexpr unsigned kGateDacBits = 8;       ///< gate DAC resolution (channel on-conductance)
 inline constexpr unsigned kClampDacBits = 10;     ///< clamp DAC resolution (V_high = ADC full scale)
 inline constexpr unsigned kSettleCycleBits = 24;  ///< width of SETTLE_CYCLES
-inline constexpr unsigned kFifoDepth = 16;        ///< burst FIFO entries
+inline constexpr unsigned kFifoDepth = 16;        ///< burst FIFO entries of a one-converter chip
 inline constexpr unsigned kSampleCycles = 2;      ///< SAR sample (track) phase, clock cycles
 inline constexpr unsigned kMinAdcBits = 6;
 inline constexpr unsigned kMaxAdcBits = 14;
 inline constexpr unsigned kMaxCells = 1u << 16;  ///< node indices travel in 16-bit fields
+inline constexpr unsigned kMaxAdcLanes = 256;    ///< SAR converters working in parallel, at most
+
+/// Entries of the burst FIFO of a chip with `lanes` converters: a whole number of rounds of
+/// conversions, at least two (one being read while the next is converted) and at least kFifoDepth.
+constexpr unsigned fifo_depth(unsigned lanes) {
+  const unsigned rounds = lanes == 0 ? 0 : (kFifoDepth + lanes - 1) / lanes;
+  return lanes * (rounds > 2 ? rounds : 2);
+}
+/// The converters one node belongs to: lane x mod K of a chip with K lanes (column-parallel:
+/// converter j serves the columns x with x mod K == j, so K consecutive nodes of a row are
+/// converted at once).
+constexpr unsigned adc_lane(unsigned x, unsigned lanes) { return x % lanes; }
+/// Whether a chip `width` cells wide can have `lanes` converters: 1..kMaxAdcLanes, dividing the
+/// width (every converter serves the same number of columns).
+constexpr bool adc_lanes_valid(unsigned width, unsigned lanes) {
+  return lanes >= 1 && lanes <= kMaxAdcLanes && lanes <= width && width % lanes == 0;
+}
 
 /// Access type of a register.
 enum class Access : std::uint8_t {
@@ -49,6 +66,7 @@ inline constexpr std::uint32_t kVersion = 0x004;
 inline constexpr std::uint32_t kCapsArray = 0x008;
 inline constexpr std::uint32_t kCapsAdc = 0x00C;
 inline constexpr std::uint32_t kCapsFeatures = 0x010;
+inline constexpr std::uint32_t kCapsReadout = 0x038;
 inline constexpr std::uint32_t kCtrl = 0x014;
 inline constexpr std::uint32_t kStatus = 0x018;
 inline constexpr std::uint32_t kError = 0x01C;
@@ -65,6 +83,7 @@ inline constexpr std::uint32_t kAdcData = 0x054;
 inline constexpr std::uint32_t kBurstOrigin = 0x060;
 inline constexpr std::uint32_t kBurstEnd = 0x064;
 inline constexpr std::uint32_t kFifoData = 0x068;
+inline constexpr std::uint32_t kFifoPacked = 0x06C;
 inline constexpr std::uint32_t kDescNode = 0x070;
 inline constexpr std::uint32_t kDescResult = 0x074;
 inline constexpr std::uint32_t kDescCodes = 0x078;
@@ -72,8 +91,9 @@ inline constexpr std::uint32_t kDescCodes = 0x078;
 // ---- fixed values ----
 inline constexpr std::uint32_t kIdValue = 0x48464752;  ///< ASCII "HFGR"
 /// Major 2: CELL_DATA writes the shadow cell memory, which reaches the array at CTRL.APPLY or
-/// CTRL.SETTLE (in major 1 every write reconfigured the array at once).
-inline constexpr std::uint32_t kVersionValue = 0x00020000;
+/// CTRL.SETTLE (in major 1 every write reconfigured the array at once). Minor 1: K converters
+/// in parallel (CAPS_READOUT), FIFO_PACKED, STATUS.FIFO_LEVEL 16 bits wide.
+inline constexpr std::uint32_t kVersionValue = 0x00020001;
 inline constexpr std::uint32_t kGateDacReset = 0x80;
 inline constexpr std::uint32_t kClampDacReset = 0x3FF;
 inline constexpr std::uint32_t kSettleCyclesReset = 1024;
@@ -93,7 +113,7 @@ inline constexpr unsigned kWidthLsb = 0, kWidthBits = 16, kHeightLsb = 16, kHeig
 inline constexpr unsigned kAdcBitsLsb = 0, kSampleCyclesLsb = 8, kFifoDepthLsb = 16, kCellsPerWordLsb = 24;
 inline constexpr unsigned kDimsLsb = 0;
 inline constexpr unsigned kFeatNeumannBit = 8, kFeatBurstBit = 9, kFeatDescentBit = 10,
-                          kFeatFixedRingBit = 11, kFeatShadowBit = 12;
+                          kFeatFixedRingBit = 11, kFeatShadowBit = 12, kFeatReadoutBit = 13;
 /// Neumann obstacle cells supported
 inline constexpr std::uint32_t kFeatNeumann = bit_mask(kFeatNeumannBit);
 inline constexpr std::uint32_t kFeatBurst = bit_mask(kFeatBurstBit);      ///< burst readout through the FIFO
@@ -102,10 +122,13 @@ inline constexpr std::uint32_t kFeatDescent = bit_mask(kFeatDescentBit);  ///< d
 inline constexpr std::uint32_t kFeatFixedRing = bit_mask(kFeatFixedRingBit);
 /// Cell writes go to a shadow memory and reach the array at CTRL.APPLY / CTRL.SETTLE
 inline constexpr std::uint32_t kFeatShadow = bit_mask(kFeatShadowBit);
+/// CAPS_READOUT and FIFO_PACKED exist (parallel converters, two codes a bus read)
+inline constexpr std::uint32_t kFeatReadout = bit_mask(kFeatReadoutBit);
 inline constexpr unsigned kGateDacBitsLsb = 16, kClampDacBitsLsb = 24;
+inline constexpr unsigned kLanesLsb = 0, kLanesBits = 16, kReadoutDepthLsb = 16, kReadoutDepthBits = 16;
 inline constexpr std::uint32_t kFeaturesValue =
     (kDims << kDimsLsb) | kFeatNeumann | kFeatBurst | kFeatDescent | kFeatFixedRing | kFeatShadow |
-    (kGateDacBits << kGateDacBitsLsb) | (kClampDacBits << kClampDacBitsLsb);
+    kFeatReadout | (kGateDacBits << kGateDacBitsLsb) | (kClampDacBits << kClampDacBitsLsb);
 }  // namespace caps
 
 namespace ctrl {
@@ -136,7 +159,7 @@ inline constexpr std::uint32_t kFifoEmpty = bit_mask(kFifoEmptyBit);
 inline constexpr std::uint32_t kFifoFull = bit_mask(kFifoFullBit);
 /// The shadow cell memory differs from the array (written since the last apply)
 inline constexpr std::uint32_t kPending = bit_mask(kPendingBit);
-inline constexpr unsigned kFifoLevelLsb = 16, kFifoLevelBits = 8;
+inline constexpr unsigned kFifoLevelLsb = 16, kFifoLevelBits = 16;
 inline constexpr std::uint32_t kReset = kFifoEmpty;
 }  // namespace status
 
@@ -151,7 +174,7 @@ inline constexpr std::uint32_t kCode = bit_mask(kCodeBit);
 inline constexpr std::uint32_t kRange = bit_mask(kRangeBit);    ///< node, cell or rectangle outside the array
 inline constexpr std::uint32_t kBusy = bit_mask(kBusyBit);      ///< array or ADC access while busy
 inline constexpr std::uint32_t kNoGoal = bit_mask(kNoGoalBit);  ///< settle started with no goal cell
-/// FIFO_DATA read with the FIFO empty and no burst
+/// FIFO_DATA or FIFO_PACKED read with the FIFO empty and no burst
 inline constexpr std::uint32_t kFifoEmpty = bit_mask(kFifoEmptyBit);
 inline constexpr std::uint32_t kMask = kAddr | kReadOnly | kCode | kRange | kBusy | kNoGoal | kFifoEmpty;
 }  // namespace error
@@ -184,6 +207,11 @@ inline constexpr std::uint32_t kValid = bit_mask(kValidBit);
 namespace fifo_data {
 inline constexpr unsigned kCodeLsb = 0, kNodeLsb = 16;
 }
+namespace fifo_packed {  // FIFO_PACKED: two codes, the older in [15:0]; bit 15 of a half: valid
+inline constexpr unsigned kCode0Lsb = 0, kValid0Bit = 15, kCode1Lsb = 16, kValid1Bit = 31, kCodeBits = 14;
+inline constexpr std::uint32_t kValid0 = bit_mask(kValid0Bit);
+inline constexpr std::uint32_t kValid1 = bit_mask(kValid1Bit);
+}  // namespace fifo_packed
 namespace desc {
 inline constexpr unsigned kNextLsb = 0, kNextBits = 16, kDirLsb = 16, kDirBits = 2;
 inline constexpr unsigned kLowerBit = 24, kNoneBit = 25, kAtGoalBit = 26, kValidBit = 31;
@@ -219,7 +247,7 @@ inline constexpr Register kRegisters[] = {
     {kId, "ID", Access::ReadOnly, kIdValue, nullptr, "chip identifier, ASCII \"HFGR\""},
     {kVersion, "VERSION", Access::ReadOnly, kVersionValue, nullptr, "register-map version, major in [31:16]"},
     {kCapsArray, "CAPS_ARRAY", Access::ReadOnly, 0, "W | H << 16", "array width and height in cells"},
-    {kCapsAdc, "CAPS_ADC", Access::ReadOnly, 0, "B | 2 << 8 | 16 << 16 | 8 << 24",
+    {kCapsAdc, "CAPS_ADC", Access::ReadOnly, 0, "B | 2 << 8 | min(D, 255) << 16 | 8 << 24",
      "ADC bits, sample cycles, FIFO depth, cells per CELL_DATA word"},
     {kCapsFeatures, "CAPS_FEATURES", Access::ReadOnly, caps::kFeaturesValue, nullptr,
      "dimensions, feature flags, DAC resolutions"},
@@ -238,6 +266,8 @@ inline constexpr Register kRegisters[] = {
      "clamp DAC code (V_high, the ADC full scale), 1..1023"},
     {kSettleCycles, "SETTLE_CYCLES", Access::ReadWrite, kSettleCyclesReset, nullptr,
      "settle time in clock cycles, 1..2^24-1"},
+    {kCapsReadout, "CAPS_READOUT", Access::ReadOnly, 0, "K | D << 16",
+     "SAR converters working in parallel (K), burst FIFO depth (D)"},
     {kCellAddr, "CELL_ADDR", Access::ReadWrite, 0, nullptr,
      "linear index of the next cell accessed through CELL_DATA"},
     {kCellData, "CELL_DATA", Access::ReadWrite, 0, nullptr,
@@ -251,6 +281,8 @@ inline constexpr Register kRegisters[] = {
      "last corner (x1, y1) of the burst rectangle, inclusive"},
     {kFifoData, "FIFO_DATA", Access::ReadOnly, 0, nullptr,
      "pops one burst result (waits while a burst fills it)"},
+    {kFifoPacked, "FIFO_PACKED", Access::ReadOnly, 0, nullptr,
+     "pops two burst results, codes only (waits while a burst fills it)"},
     {kDescNode, "DESC_NODE", Access::ReadWrite, 0, nullptr,
      "centre node of a descent step; a write starts it"},
     {kDescResult, "DESC_RESULT", Access::ReadOnly, 0, nullptr,
@@ -264,7 +296,7 @@ inline constexpr Field kFields[] = {
     {kCapsArray, "HEIGHT", caps::kHeightLsb, caps::kHeightBits, "array height H (cells along y)"},
     {kCapsAdc, "ADC_BITS", caps::kAdcBitsLsb, 8, "SAR resolution B (6..14)"},
     {kCapsAdc, "SAMPLE_CYCLES", caps::kSampleCyclesLsb, 8, "sample phase of a conversion, cycles"},
-    {kCapsAdc, "FIFO_DEPTH", caps::kFifoDepthLsb, 8, "burst FIFO entries"},
+    {kCapsAdc, "FIFO_DEPTH", caps::kFifoDepthLsb, 8, "burst FIFO entries, 255 if more (CAPS_READOUT)"},
     {kCapsAdc, "CELLS_PER_WORD", caps::kCellsPerWordLsb, 8, "cells per CELL_DATA word"},
     {kCapsFeatures, "DIMS", caps::kDimsLsb, 8, "array dimensions (2)"},
     {kCapsFeatures, "NEUMANN", caps::kFeatNeumannBit, 1, "Neumann obstacle cells"},
@@ -272,6 +304,7 @@ inline constexpr Field kFields[] = {
     {kCapsFeatures, "DESCENT", caps::kFeatDescentBit, 1, "descent step unit"},
     {kCapsFeatures, "FIXED_RING", caps::kFeatFixedRingBit, 1, "border ring hard-wired to V_high"},
     {kCapsFeatures, "SHADOW", caps::kFeatShadowBit, 1, "cell writes wait in a shadow memory for APPLY"},
+    {kCapsFeatures, "READOUT", caps::kFeatReadoutBit, 1, "CAPS_READOUT and FIFO_PACKED"},
     {kCapsFeatures, "GATE_DAC_BITS", caps::kGateDacBitsLsb, 8, "gate DAC resolution"},
     {kCapsFeatures, "CLAMP_DAC_BITS", caps::kClampDacBitsLsb, 8, "clamp DAC resolution"},
     {kCtrl, "CLEAR", ctrl::kClearBit, 1, "every cell free, shadow memory and array (1 cycle)"},
@@ -301,7 +334,7 @@ inline constexpr Field kFields[] = {
      "write to CTRL, a DAC, SETTLE_CYCLES, BURST_*, ADC_NODE or DESC_NODE while BUSY"},
     {kError, "NO_GOAL", error::kNoGoalBit, 1, "CTRL.SETTLE with no goal cell"},
     {kError, "FIFO_EMPTY", error::kFifoEmptyBit, 1,
-     "FIFO_DATA read with the FIFO empty and no burst running"},
+     "FIFO_DATA or FIFO_PACKED read with the FIFO empty and no burst running"},
     {kIrqStatus, "SETTLED", irq::kSettledBit, 1, "settle completed"},
     {kIrqStatus, "ADC_DONE", irq::kAdcDoneBit, 1, "single conversion completed"},
     {kIrqStatus, "BURST_DONE", irq::kBurstDoneBit, 1, "last burst result pushed into the FIFO"},
@@ -310,6 +343,9 @@ inline constexpr Field kFields[] = {
     {kGateDac, "CODE", 0, kGateDacBits, "gate DAC code; 0 is invalid (channels off)"},
     {kClampDac, "CODE", 0, kClampDacBits, "clamp DAC code; 0 is invalid (zero full scale)"},
     {kSettleCycles, "CYCLES", 0, kSettleCycleBits, "settle time; 0 is invalid"},
+    {kCapsReadout, "LANES", caps::kLanesLsb, caps::kLanesBits,
+     "K: SAR converters; converter x mod K converts the nodes of column x"},
+    {kCapsReadout, "FIFO_DEPTH", caps::kReadoutDepthLsb, caps::kReadoutDepthBits, "D: burst FIFO entries"},
     {kCellAddr, "INDEX", cell_addr::kLsb, cell_addr::kBits,
      "x + W * y, < W * H when written; W * H after the last word's access"},
     {kCellData, "CELL0..CELL7", 0, 32, "nibble i: kind code of cell CELL_ADDR + i (bit 3 reserved)"},
@@ -322,6 +358,12 @@ inline constexpr Field kFields[] = {
     {kBurstEnd, "Y1", rect::kYLsb, rect::kCoordBits, "< H, >= Y0 at CTRL.BURST"},
     {kFifoData, "CODE", fifo_data::kCodeLsb, 16, "ADC code"},
     {kFifoData, "NODE", fifo_data::kNodeLsb, 16, "node the code belongs to"},
+    {kFifoPacked, "CODE0", fifo_packed::kCode0Lsb, fifo_packed::kCodeBits, "ADC code of the older result"},
+    {kFifoPacked, "VALID0", fifo_packed::kValid0Bit, 1, "CODE0 holds a result"},
+    {kFifoPacked, "CODE1", fifo_packed::kCode1Lsb, fifo_packed::kCodeBits,
+     "ADC code of the next result (raster order)"},
+    {kFifoPacked, "VALID1", fifo_packed::kValid1Bit, 1,
+     "CODE1 holds a result (0: the burst's last result was CODE0)"},
     {kDescNode, "NODE", node::kLsb, node::kBits, "x + W * y, < W * H"},
     {kDescResult, "NEXT", desc::kNextLsb, desc::kNextBits, "chosen neighbour (the centre if NONE)"},
     {kDescResult, "DIR", desc::kDirLsb, desc::kDirBits, "0 -y, 1 -x, 2 +x, 3 +y (ascending index)"},
@@ -395,9 +437,14 @@ static_assert(one_bit_fields(kStatus) ==
                    status::kBurstActive | status::kDescentBusy | status::kGoalPresent | status::kError |
                    status::kFifoEmpty | status::kFifoFull | status::kPending),
               "STATUS: kFields and status:: differ");
-static_assert(one_bit_fields(kCapsFeatures) == (caps::kFeatNeumann | caps::kFeatBurst | caps::kFeatDescent |
-                                                caps::kFeatFixedRing | caps::kFeatShadow),
+static_assert(one_bit_fields(kCapsFeatures) ==
+                  (caps::kFeatNeumann | caps::kFeatBurst | caps::kFeatDescent | caps::kFeatFixedRing |
+                   caps::kFeatShadow | caps::kFeatReadout),
               "CAPS_FEATURES: kFields and caps::kFeat* differ");
+static_assert(one_bit_fields(kFifoPacked) == (fifo_packed::kValid0 | fifo_packed::kValid1),
+              "FIFO_PACKED: kFields and fifo_packed:: differ");
+static_assert(kMaxAdcBits <= fifo_packed::kCodeBits, "FIFO_PACKED holds every code");
+static_assert(fifo_depth(kMaxAdcLanes) < (1u << status::kFifoLevelBits), "STATUS.FIFO_LEVEL holds D");
 static_assert(one_bit_fields(kAdcData) == adc_data::kValid, "ADC_DATA: kFields and adc_data:: differ");
 static_assert(one_bit_fields(kDescResult) == (desc::kLower | desc::kNone | desc::kAtGoal | desc::kValid),
               "DESC_RESULT: kFields and desc:: differ");

@@ -19,6 +19,8 @@ using sc_dt::sc_bv;
 using sc_dt::sc_uint;
 
 using Word = sc_uint<32>;  ///< one APB data word
+/// Entries in the burst FIFO, as STATUS.FIFO_LEVEL reports them.
+using FifoLevel = sc_uint<regmap::status::kFifoLevelBits>;
 
 /// Traces a signal or port under its hierarchical name; a null file traces nothing.
 template <typename S>

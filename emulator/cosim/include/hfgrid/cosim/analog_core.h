@@ -5,10 +5,10 @@
 // Processes:
 //  - config: sensitive to clamp_hi, clamp_lo, h_edge_en, v_edge_en, gate_dac, clamp_dac. Decodes
 //    the ports into a grid and reconfigures the array at the present time.
-//  - adc: sensitive to adc_sample, sar_dac and a configuration change. On the falling edge of adc_sample the
-//  S/H
-//    holds the node on adc_mux; comp = V_held >= V_dac(sar_dac) (+ offset) is rewritten on every
-//    change of the held voltage, the DAC code or V_high.
+//  - adc: sensitive to every converter's adc_sample and sar_dac and to a configuration change.
+//    On the falling edge of adc_sample[j], lane j's S/H holds the node on adc_mux[j];
+//    comp[j] = V_held[j] >= V_dac(sar_dac[j]) (+ offset) is rewritten on every change of that
+//    lane's held voltage or DAC code, and for every lane when V_high changes.
 //  - step (StepMode::Cycle, or a trace period): at rising PCLK edges, advances the array.
 // An exception inside a process (an emulator failure) is stored, the simulation is paused, and
 // the owner rethrows it from take_error(): no exception crosses the SystemC kernel.
@@ -38,13 +38,15 @@ class AnalogCore : public sc_core::sc_module {
   sc_core::sc_in<sc_dt::sc_bv<G::kVEdges>> v_edge_en{"v_edge_en"};
   sc_core::sc_in<sc_dt::sc_uint<rtl::regmap::kGateDacBits>> gate_dac{"gate_dac"};
   sc_core::sc_in<sc_dt::sc_uint<rtl::regmap::kClampDacBits>> clamp_dac{"clamp_dac"};
-  sc_core::sc_in<Node> adc_mux{"adc_mux"};
-  sc_core::sc_in<bool> adc_sample{"adc_sample"};
-  sc_core::sc_in<sc_dt::sc_uint<B>> sar_dac{"sar_dac"};
-  sc_core::sc_out<bool> comp{"comp"};
+  // one element per converter (engine.adc_lanes() of them)
+  sc_core::sc_vector<sc_core::sc_in<Node>> adc_mux{"adc_mux"};
+  sc_core::sc_vector<sc_core::sc_in<bool>> adc_sample{"adc_sample"};
+  sc_core::sc_vector<sc_core::sc_in<sc_dt::sc_uint<B>>> sar_dac{"sar_dac"};
+  sc_core::sc_vector<sc_core::sc_out<bool>> comp{"comp"};
 
-  /// `engine` outlives the module. `step_every_cycles` > 0 adds an advance every that many
-  /// rising edges (1 = StepMode::Cycle); `traced` are the nodes whose voltages are traced.
+  /// `engine` outlives the module; the module has one converter lane per engine S/H.
+  /// `step_every_cycles` > 0 adds an advance every that many rising edges (1 = StepMode::Cycle);
+  /// `traced` are the nodes whose voltages are traced.
   SC_HAS_PROCESS(AnalogCore);
   AnalogCore(const sc_core::sc_module_name& name, AnalogEngine& engine, unsigned step_every_cycles,
              const std::vector<Index>& traced)
@@ -58,11 +60,15 @@ class AnalogCore : public sc_core::sc_module {
           return new Volt(n.c_str());
         }) {
     hi_.assign(G::kCells, 0), lo_.assign(G::kCells, 0), h_.assign(G::kHEdges, 0), v_.assign(G::kVEdges, 0);
+    const unsigned lanes = engine.adc_lanes();
+    adc_mux.init(lanes), adc_sample.init(lanes), sar_dac.init(lanes), comp.init(lanes);
+    sampling_.assign(lanes, 0);
     SC_METHOD(on_config);
     sensitive << clamp_hi << clamp_lo << h_edge_en << v_edge_en << gate_dac << clamp_dac;
     dont_initialize();
     SC_METHOD(on_adc);
-    sensitive << adc_sample << sar_dac << config_changed_;
+    for (unsigned j = 0; j < lanes; ++j) sensitive << adc_sample[j] << sar_dac[j];
+    sensitive << config_changed_;
     dont_initialize();
     if (!traced_nodes_.empty()) {
       SC_METHOD(on_publish);
@@ -111,7 +117,8 @@ class AnalogCore : public sc_core::sc_module {
   sc_core::sc_signal<bool> quiescent_{"quiescent"};
   sc_core::sc_event config_changed_, publish_;
   std::vector<std::uint8_t> hi_, lo_, h_, v_;
-  bool sampling_ = false;
+  std::vector<std::uint8_t> sampling_;  // lane j's S/H tracks
+  bool compare_all_ = true;             // V_high changed: every comparator decides again
   std::exception_ptr error_;
 
   static double now_s() { return sc_core::sc_time_stamp().to_seconds(); }
@@ -133,7 +140,7 @@ class AnalogCore : public sc_core::sc_module {
     v_high_.write(engine_.v_high_volt());
     v_gate_.write(engine_.v_gate_volt());
     v_held_.write(engine_.held_volt());
-    v_dac_.write(engine_.v_high_volt() * sar_dac.read().to_uint() / static_cast<double>(1u << B));
+    v_dac_.write(engine_.v_high_volt() * sar_dac[0].read().to_uint() / static_cast<double>(1u << B));
     quiescent_.write(e.quiescent());
   }
 
@@ -151,6 +158,7 @@ class AnalogCore : public sc_core::sc_module {
       const Grid grid = AnalogEngine::decode(W, H, hi_, lo_, h_, v_);
       engine_.configure(now_s(), grid, gate_dac.read().to_uint(), clamp_dac.read().to_uint());
       publish();
+      compare_all_ = true;
       config_changed_.notify(sc_core::SC_ZERO_TIME);  // V_high may have changed: comp again
     } catch (...) {
       fail();
@@ -159,22 +167,20 @@ class AnalogCore : public sc_core::sc_module {
 
   void on_adc() {
     try {
-      const bool s = adc_sample.read();
-      if (sampling_ && !s) {  // the falling edge: hold
-        engine_.hold(now_s(), static_cast<Index>(adc_mux.read().to_uint()));
-        publish();
+      const bool all = compare_all_;
+      compare_all_ = false;
+      for (unsigned j = 0; j < sampling_.size(); ++j) {
+        const bool s = adc_sample[j].read();
+        const bool held = sampling_[j] != 0 && !s;
+        if (held)  // the falling edge: hold
+          engine_.hold(now_s(), static_cast<Index>(adc_mux[j].read().to_uint()), j);
+        sampling_[j] = s ? 1 : 0;
+        if (all || held || sar_dac[j].event()) comp[j].write(engine_.compare(sar_dac[j].read().to_uint(), j));
       }
-      sampling_ = s;
-      update_comp();
+      publish();
     } catch (...) {
       fail();
     }
-  }
-
-  void update_comp() {
-    const unsigned code = sar_dac.read().to_uint();
-    comp.write(engine_.compare(code));
-    publish();
   }
 
   void on_step() {

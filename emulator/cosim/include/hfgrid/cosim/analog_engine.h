@@ -49,6 +49,7 @@ struct SampleRecord {
   Index node = 0;            ///< the multiplexed node
   double v_node_volt = 0.0;  ///< the node's voltage at t_s (noise-free)
   double v_held_volt = 0.0;  ///< what the S/H holds (with kT/C noise when enabled)
+  unsigned lane = 0;         ///< the converter (its own S/H) that sampled
 };
 
 /// One cell whose kind a configuration change set.
@@ -95,9 +96,12 @@ struct AnalogStats {
 class AnalogEngine {
  public:
   /// A width x height array in the chip's reset state (every cell free, GATE_DAC and CLAMP_DAC
-  /// at their reset codes) at t = 0. Throws InputError on invalid parameters.
+  /// at their reset codes) at t = 0, with `adc_lanes` converters, each with its own S/H and
+  /// comparator (lane j samples the columns x with x mod K == j; rtl/readout.h). Throws
+  /// InputError on invalid parameters.
   AnalogEngine(unsigned width, unsigned height, unsigned adc_bits, const emulator::EmulatorParams& params,
-               std::optional<std::uint64_t> noise_seed, double comparator_offset_volt, bool record_samples);
+               std::optional<std::uint64_t> noise_seed, double comparator_offset_volt, bool record_samples,
+               unsigned adc_lanes = 1);
 
   /// The grid the port bits stand for (cell linear index x + W y). clamp_hi -> DirichletObstacle,
   /// clamp_lo -> Goal, an unclamped cell with every channel off -> NeumannObstacle, else Free.
@@ -113,13 +117,16 @@ class AnalogEngine {
   /// Applies a configuration at t_s: integrates to t_s, then changes whatever differs. A DAC code
   /// 0 (only before the reset's first clock edge; the register block rejects 0) is ignored.
   void configure(double t_s, const Grid& grid, unsigned gate_code, unsigned clamp_code);
-  /// The S/H's falling edge at t_s: holds `node` (plus kT/C noise when enabled).
-  void hold(double t_s, Index node);
-  /// comp for SAR DAC `code`: V_held >= V_high * code / 2^B + offset.
-  bool compare(unsigned code);
+  /// The falling edge of lane `lane`'s S/H at t_s: it holds `node` (plus kT/C noise when
+  /// enabled). Throws hfgrid::Error when the node is outside the array or not in the lane's
+  /// columns (its multiplexer cannot reach it).
+  void hold(double t_s, Index node, unsigned lane = 0);
+  /// comp of lane `lane` for SAR DAC `code`: V_held >= V_high * code / 2^B + offset.
+  bool compare(unsigned code, unsigned lane = 0);
 
   double time_s() const { return emulator_.time_s(); }
-  double held_volt() const { return held_volt_; }
+  double held_volt(unsigned lane = 0) const { return held_volt_.at(lane); }
+  unsigned adc_lanes() const { return static_cast<unsigned>(held_volt_.size()); }
   double v_high_volt() const { return v_high_volt_; }
   double v_gate_volt() const { return v_gate_volt_; }
   unsigned gate_code() const { return gate_code_; }
@@ -152,7 +159,7 @@ class AnalogEngine {
   unsigned gate_code_, clamp_code_;
   double v_gate_volt_, v_high_volt_;
   emulator::Emulator emulator_;
-  double held_volt_ = 0.0;
+  std::vector<double> held_volt_;  // one S/H a lane
   std::vector<SampleRecord> samples_;
   ConfigLog log_;
   AnalogStats stats_;

@@ -28,8 +28,11 @@
 namespace hfgrid::cosim {
 
 struct CosimConfig {
-  unsigned array = 64;              ///< array x array cells: a built size (rtl/built_chips.h)
-  unsigned adc_bits = 12;           ///< 8, 10 or 12
+  unsigned array = 64;     ///< array x array cells: a built size (rtl/built_chips.h)
+  unsigned adc_bits = 12;  ///< 8, 10 or 12
+  /// SAR converters working in parallel (K; 1..256 dividing `array`): converter x mod K serves
+  /// column x (rtl/readout.h).
+  unsigned adc_lanes = 1;
   StepMode mode = StepMode::Time;   ///< see analog_engine.h
   double clock_hz = 100e6;          ///< PCLK, hertz; the period is rounded to the 1 ps time resolution
   emulator::EmulatorParams analog;  ///< process, model (linear/mosfet), mismatch, ideal clamps...

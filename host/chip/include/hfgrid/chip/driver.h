@@ -42,7 +42,9 @@ struct ChipInfo {
   unsigned width = 0, height = 0;  ///< array size, cells
   unsigned adc_bits = 0, sample_cycles = 0, fifo_depth = 0, cells_per_word = 0;
   unsigned dims = 0, gate_dac_bits = 0, clamp_dac_bits = 0;
+  unsigned adc_lanes = 1;  ///< SAR converters working in parallel (CAPS_READOUT; 1 without it)
   bool neumann = false, burst = false, descent = false, fixed_ring = false, shadow = false;
+  bool readout = false;  ///< CAPS_READOUT and FIFO_PACKED exist
 
   Index cells() const { return Index{width} * height; }
   std::uint32_t top_code() const { return (1u << adc_bits) - 1u; }
@@ -66,6 +68,9 @@ struct ChipDriverParams {
   /// register map). For comparisons and benchmarks only: the settled result is the same, the
   /// analog array reconfigures once a word.
   bool apply_every_word = false;
+  /// Burst results through FIFO_PACKED (two codes a bus read) when the chip has it; false reads
+  /// FIFO_DATA (one code and its node a read, every node checked).
+  bool packed_readout = true;
   std::uint64_t poll_limit = 0;         ///< STATUS polls before a wait gives up (0: from the settle length)
   std::uint64_t irq_slack_cycles = 64;  ///< beyond SETTLE_CYCLES + 1 before a missing irq is an error
 };
@@ -107,8 +112,10 @@ class ChipDriver {
 
   /// One single conversion (ADC_NODE, ADC_DATA).
   std::uint32_t convert(Index node);
-  /// Burst over the inclusive rectangle (x0, y0)..(x1, y1), raster order (x fastest); every FIFO
-  /// entry's node field is checked against the expected node.
+  /// Burst over the inclusive rectangle (x0, y0)..(x1, y1), raster order (x fastest). Through
+  /// FIFO_PACKED when the chip has it and packed_readout is set (the count of codes and their
+  /// VALID flags are checked), else through FIFO_DATA (every entry's node field is checked
+  /// against the expected node).
   std::vector<std::uint32_t> burst(unsigned x0, unsigned y0, unsigned x1, unsigned y1);
   /// The whole array by burst.
   std::vector<std::uint32_t> read_all() { return burst(0, 0, info_.width - 1, info_.height - 1); }

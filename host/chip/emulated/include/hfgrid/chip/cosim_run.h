@@ -27,6 +27,10 @@ struct CosimSettle {
       0.0;                      ///< last change -> the emulator alone within 1/2 LSB, seconds (NaN: never)
   double max_lsb_error = 0.0;   ///< max |code + 1/2 - 2^bits phi_ref| over reachable free cells, LSB
   double max_code_error = 0.0;  ///< max |code - floor(2^bits phi_ref)|, codes
+  /// The burst read-out of the map's cells (conversions and bus, from CTRL.BURST to the last
+  /// code read), clock cycles; the chip's converters (ChipInfo::adc_lanes) work in parallel.
+  std::uint64_t readout_cycles = 0;
+  std::vector<std::uint32_t> codes;  ///< the codes read, the map's cells in raster order (x fastest)
 };
 
 struct CosimReport {

@@ -26,6 +26,7 @@ namespace hfgrid {
 struct EmulatedChipOptions {
   unsigned array = 64;           ///< array size N (N x N cells): a built size (rtl/built_chips.h)
   unsigned adc_bits = 12;        ///< 8, 10 or 12
+  unsigned adcs = 1;             ///< SAR converters working in parallel: 1..256 dividing `array`
   std::string mode = "time";     ///< analog core stepping: time | cycle
   double clock_hz = 100e6;       ///< PCLK, hertz
   std::string model = "linear";  ///< channel model: linear | mosfet
