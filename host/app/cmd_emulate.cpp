@@ -185,7 +185,7 @@ void add_emulate_command(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--rtol", o->rtol, "CVODE relative tolerance")->capture_default_str();
   cmd->add_option("--atol", o->atol, "CVODE absolute tolerance, volt")->capture_default_str();
   cmd->add_option("--solver", o->solver,
-                  "Linear solver: auto|klu|krylov (auto: krylov from 8192 state nodes)")
+                  "Linear solver: auto|klu|krylov (auto: krylov from 1024 state nodes)")
       ->capture_default_str();
   cmd->add_option("--noise", o->noise_seed, "Add kT/C sampling noise (seeded) to the --out voltages");
   cmd->add_option("--out", o->out,

@@ -234,7 +234,7 @@ std::vector<double> cholmod_dc_from_zero(const Network& net) {
   return v;
 }
 
-// A Neumann map with obstacles on the Krylov path (the automatic choice from 8192 state
+// A Neumann map with obstacles on the Krylov path (the automatic choice from 1024 state
 // nodes) at 12- and 14-bit tolerances (half an LSB: 61 and 15 uV at 0.5 V), the configuration
 // of chip-limits' not_settled rows (N = 96, random 20%, 65nm). The Neumann obstacle nodes and
 // enclosed regions float; the W-cycle's coarse correction used to drift them by up to 7e-5 V, so

@@ -57,8 +57,10 @@ struct EmulatorParams {
   double rtol = 1e-5;                          ///< CVODE relative tolerance
   double atol_volt = 1e-6;  ///< CVODE absolute tolerance, volts (1/1000 of the 1 mV settling tolerance)
   enum class LinearSolver { Auto, Klu, Krylov } linear_solver = LinearSolver::Auto;
-  long krylov_min_nodes =
-      8192;  ///< Auto picks the Krylov path from this many state nodes on (faster than KLU from about 100^2)
+  /// Auto picks the Krylov path from this many state nodes on (docs/analog-model.md: as fast as
+  /// KLU at 16^2, 1.7x faster at 32^2, 3.5x at 64^2, 5.6x at 100^2), and the DC point by multigrid
+  /// from min(this, 4096) on.
+  long krylov_min_nodes = 1024;
   /// OpenMP threads of the Krylov path (kernels and vectors); 0 = automatic: OpenMP's default
   /// from 2^18 state nodes on when a core is free (load average <= processors - 1), else one.
   int threads = 0;
