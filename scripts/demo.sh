@@ -2,8 +2,9 @@
 # The main demo (`make run`): harmonic fields of a shipped street map by the digital solvers, and
 # paths planned on them for k = 0, 0.5 and 1 (eq. 9), with pictures; then the same map on the
 # emulated chip (rtl + analog array in one SystemC co-simulation, docs/cosim.md): the host driver
-# programs the 64x64 array with the map scaled down 4x, lets it settle, reads every node through
-# the 12-bit ADC, and plans paths on the read-out field (docs/chip-driver.md).
+# programs the 256x256 array with the map at its own size, lets it settle, reads every node
+# through sixteen 12-bit converters working in parallel, and plans paths on the read-out field
+# (docs/chip-driver.md).
 set -euo pipefail
 build="${1:-build}"
 hfgrid="$build/bin/hfgrid"
@@ -27,16 +28,15 @@ done
 echo "-- 30 benchmark scenarios of the map's .scen file (k = 0.5)"
 "$hfgrid" plan --map "$map" --scen data/maps/Berlin_1_256.map.scen --sample 30 --seed 1 --bc mixed --k 0.5 --json \
   | head -c 300; echo
-echo "-- the emulated chip: Berlin scaled 4x down to the 64x64 array (a coarse cell is blocked if any"
-echo "   of its 4x4 cells is), Neumann obstacles, 12-bit ADC; settle, read out, score against the digital field"
+echo "-- the emulated chip: Berlin at its own size on the 256x256 array, Neumann obstacles, sixteen"
+echo "   12-bit SAR converters in parallel; settle, read out, score against the digital field"
 chip_goal="126,130"
-"$hfgrid" cosim --map "$map" --goal "$chip_goal" --scale 4 --bc neumann --adc-bits 12 --ideal-clamps --json \
-  > "$out/chip_cosim.json"
-grep -o '"cycles":[0-9]*\|"settle_cycles":[0-9]*\|"max_lsb_error_vs_reference":[0-9.e-]*' "$out/chip_cosim.json" | head -n 3
-echo "-- paths planned through the chip (its read-out field) from the starts that stay free after scaling"
-# (33,247) is dropped: its 4x4 block holds an obstacle, so the scaled start would lie in one
-grep -v '^33,247$' "$out/starts.txt" > "$out/chip_starts.txt"
-"$hfgrid" plan --map "$map" --starts "$out/chip_starts.txt" --goal "$chip_goal" --backend chip --scale 4 --bc neumann \
-  --adc-bits 12 --png "$out/paths_chip.png" --json > "$out/paths_chip.json"
+"$hfgrid" cosim --map "$map" --goal "$chip_goal" --array 256 --adcs 16 --bc neumann --adc-bits 12 --ideal-clamps \
+  --json > "$out/chip_cosim.json"
+grep -o '"cycles":[0-9]*\|"settle_cycles":[0-9]*\|"readout_cycles":[0-9]*\|"max_lsb_error_vs_reference":[0-9.e-]*' \
+  "$out/chip_cosim.json" | head -n 4
+echo "-- paths planned through the chip (its read-out field, switch-clamped array) from the same starts"
+"$hfgrid" plan --map "$map" --starts "$out/starts.txt" --goal "$chip_goal" --backend chip --array 256 --adcs 16 \
+  --bc neumann --adc-bits 12 --png "$out/paths_chip.png" --json > "$out/paths_chip.json"
 grep -o '"reached":[a-z]*' "$out/paths_chip.json" | sort | uniq -c
 echo "pictures and fields written to $out/"

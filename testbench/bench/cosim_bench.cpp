@@ -2,7 +2,8 @@
 // (12-bit ADC, time-stepped analog core) through the emulated chip's APB transport; the idle
 // chip for comparison; and programming a whole 64x64 map through the host driver, once with the
 // shadow memory applied once per map (what the driver does) and once applied after every
-// CELL_DATA word (a chip without a shadow memory: the array reconfigures 512 times), side by side.
+// CELL_DATA word (a chip without a shadow memory: the array reconfigures 512 times), side by side;
+// and the driver's read-out through FIFO_DATA against FIFO_PACKED.
 // One EmulatedChip per process, so every case shares one chip, programmed and settled once; the
 // programming cases run last. Rates are per wall second (UseRealTime) and per CPU second.
 //
@@ -78,6 +79,40 @@ void BM_CosimIdle(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(n * state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_CosimIdle)->Unit(benchmark::kMillisecond)->UseRealTime()->Name("BM_CosimIdle/wall");
+
+// The whole settled array read through the host driver (ChipDriver::read_all): arg 0 one
+// FIFO_DATA read per node (code and node, every node checked), arg 1 one FIFO_PACKED read per two
+// nodes (what the driver does on a chip of register map 2.1). chip_cycles: PCLK cycles of one
+// read-out (chip time), transfers: APB transfers of one read-out.
+void BM_CosimDriverReadout(benchmark::State& state) {
+  cosim::EmulatedChip& chip = settled_chip();
+  ChipDriverParams params;
+  params.packed_readout = state.range(0) != 0;
+  ChipDriver drv(chip, &chip, params);
+  std::uint64_t cycles = 0, transfers = 0;
+  for (auto _ : state) {
+    const std::uint64_t c0 = chip.cycles(), t0 = drv.transfers();
+    const std::vector<std::uint32_t> codes = drv.read_all();
+    benchmark::DoNotOptimize(codes.data());
+    cycles += chip.cycles() - c0;
+    transfers += drv.transfers() - t0;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["chip_cycles"] = static_cast<double>(cycles) / n;
+  state.counters["transfers"] = static_cast<double>(transfers) / n;
+  state.counters["cycles_per_s"] =
+      benchmark::Counter(static_cast<double>(cycles), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_CosimDriverReadout)
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Name("BM_CosimDriverReadout/fifo_data/wall");
+BENCHMARK(BM_CosimDriverReadout)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Name("BM_CosimDriverReadout/fifo_packed/wall");
 
 // One whole map per iteration, programmed into an array at rest: two 30% random maps with a goal
 // take turns (about 500 of the 512 words differ between them), each written, read back and
