@@ -133,6 +133,14 @@ Index Network::node_of_cell(Index cell) const {
   return grid_[cell] == CellKind::Goal ? ground_node() : high_node();
 }
 
+Index Network::terminal_of_cell(Index cell) const {
+  // The rail topology: a channel's end at a clamped cell is switched to that cell's supply rail,
+  // not to its node (docs/analog-model.md, "Clamp topology"); with ideal clamps the two coincide.
+  if (cell >= 0 && params_.clamp_topology == ClampTopology::Rail && is_clamped(grid_[cell]))
+    return grid_[cell] == CellKind::Goal ? ground_node() : high_node();
+  return node_of_cell(cell);
+}
+
 double Network::clamp_voltage(Index cell) const { return grid_[cell] == CellKind::Goal ? 0.0 : v_high_volt_; }
 
 void Network::add_channel(Index cell_a, Index cell_b, double dvt_volt) {
@@ -140,8 +148,8 @@ void Network::add_channel(Index cell_a, Index cell_b, double dvt_volt) {
   ch.dvt_volt = dvt_volt;
   ch.cell_a = cell_a;
   ch.cell_b = cell_b;
-  ch.a = node_of_cell(cell_a);
-  ch.b = node_of_cell(cell_b);
+  ch.a = terminal_of_cell(cell_a);
+  ch.b = terminal_of_cell(cell_b);
   ch.on = grid_[cell_a] != CellKind::NeumannObstacle &&
           (cell_b < 0 || grid_[cell_b] != CellKind::NeumannObstacle);
   // Keep the state terminal first.

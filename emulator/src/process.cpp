@@ -41,7 +41,26 @@ ChannelModel parse_channel_model(const std::string& text, const std::string& wha
 
 const char* to_string(ChannelModel model) { return model == ChannelModel::Linear ? "linear" : "mosfet"; }
 
+ClampTopology parse_clamp_topology(const std::string& text, const std::string& what) {
+  if (text == "rail") return ClampTopology::Rail;
+  if (text == "node") return ClampTopology::Node;
+  throw InputError(what + ": unknown clamp topology '" + text + "' (expected rail|node)");
+}
+
+const char* to_string(ClampTopology topology) { return topology == ClampTopology::Rail ? "rail" : "node"; }
+
 std::vector<std::string> process_preset_names() { return {"2um", "65nm"}; }
+
+bool design_rule_ok(const EmulatorParams& params) {
+  return params.ideal_clamps || params.clamp_topology == ClampTopology::Rail;
+}
+
+std::string design_rule_warning(const EmulatorParams& params) {
+  if (design_rule_ok(params)) return {};
+  return "warning: --clamp-topology node with finite clamp switches: an obstacle cell's node conducts "
+         "between its free neighbours, so the settled array can have local minima other than the "
+         "goals (docs/analog-model.md, \"Clamp topology\"); --clamp-topology rail keeps them out";
+}
 
 ProcessParams process_preset(const std::string& name, const std::string& what) {
   ProcessParams p;  // the defaults are the 2um preset

@@ -35,8 +35,9 @@ void write_spice_netlist(std::ostream& os, const Network& net, const std::vector
   os << std::setprecision(12);
   os << "* " << o.title << "\n";
   os << "* grid " << net.shape().to_string() << ", model " << to_string(p.model) << ", process " << pr.name
-     << (p.ideal_clamps ? ", ideal clamps" : ", clamp switches") << (p.mismatch_seed ? ", mismatch" : "")
-     << (p.leakage ? ", leakage" : "") << "\n";
+     << (p.ideal_clamps ? ", ideal clamps" : ", clamp switches") << ", clamp topology "
+     << to_string(p.clamp_topology) << (p.mismatch_seed ? ", mismatch" : "") << (p.leakage ? ", leakage" : "")
+     << "\n";
   os << "* written by hfgrid (emulator/src/spice_export.cpp); node n<cell> is cell x + W*(y + H*z...)\n";
   const std::vector<char> anchored = net.anchored();
   const bool floating = std::find(anchored.begin(), anchored.end(), 0) != anchored.end();
@@ -63,7 +64,12 @@ void write_spice_netlist(std::ostream& os, const Network& net, const std::vector
   long k = 0;
   for (const auto& ch : net.channels()) {
     ++k;
-    const std::string na = spice_node(net, ch.cell_a), nb = spice_node(net, ch.cell_b);
+    // the channel's own terminals: with the rail topology an end at a clamped cell is its rail
+    auto node_name = [&](Index node) {
+      if (node < net.states()) return "n" + std::to_string(net.cell_of_state(node));
+      return std::string(node == net.ground_node() ? "0" : "vh");
+    };
+    const std::string na = node_name(ch.a), nb = node_name(ch.b);
     if (!ch.on) {
       if (!p.leakage) continue;
       if (!mos) {

@@ -21,6 +21,9 @@ void add_chip_options(CLI::App& cmd, EmulatedChipOptions& o, bool vcd) {
   cmd.add_option("--process", o.process, "Process preset: 2um|65nm")->capture_default_str();
   cmd.add_option("--mismatch-seed", o.mismatch_seed, "Pelgrom V_t mismatch of every transistor, seeded");
   cmd.add_flag("--ideal-clamps", o.ideal_clamps, "Clamp nodes ideally (no switch resistance)");
+  cmd.add_option("--clamp-topology", o.clamp_topology,
+                 "Channels at a clamped cell end at its supply rail (rail) or its node (node)")
+      ->capture_default_str();
   cmd.add_option("--gate-code", o.gate_code, "GATE_DAC code the driver programs (1..255)")
       ->capture_default_str();
   cmd.add_option(
@@ -36,9 +39,9 @@ void add_chip_options(CLI::App& cmd, EmulatedChipOptions& o, bool vcd) {
 
 void reject_chip_options(const CLI::App& cmd, std::initializer_list<const char*> extra) {
   static constexpr const char* kChipOptions[] = {
-      "--array",         "--adc-bits",      "--adcs",          "--mode",         "--clock-hz",
-      "--model",         "--process",       "--mismatch-seed", "--ideal-clamps", "--gate-code",
-      "--settle-cycles", "--settle-margin", "--plateau-search"};
+      "--array",     "--adc-bits",      "--adcs",          "--mode",          "--clock-hz",
+      "--model",     "--process",       "--mismatch-seed", "--ideal-clamps",  "--clamp-topology",
+      "--gate-code", "--settle-cycles", "--settle-margin", "--plateau-search"};
   for (const char* opt : kChipOptions)
     if (cmd.count(opt)) throw InputError(std::string(opt) + ": goes with --backend chip");
   for (const char* opt : extra)

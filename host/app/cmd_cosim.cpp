@@ -59,6 +59,8 @@ int run_cosim_cmd(const CosimOptions& o, const CLI::App& cmd) {
   }
 
   ChipSession s(co);
+  const emulator::EmulatorParams analog = emulated_analog_params(co);
+  if (!emulator::design_rule_ok(analog)) note(emulator::design_rule_warning(analog));
   note(s.driver().info().to_string());
   const CosimReport rep = run_cosim(s, req);
   nlohmann::json settles = nlohmann::json::array();
@@ -111,6 +113,8 @@ int run_cosim_cmd(const CosimOptions& o, const CLI::App& cmd) {
                         {"mode", co.mode},
                         {"model", co.model},
                         {"process", co.process},
+                        {"clamp_topology", to_string(analog.clamp_topology)},
+                        {"design_rule_ok", emulator::design_rule_ok(analog)},
                         {"transfers", rep.transfers},
                         {"settle_vs_emulator_ratio", num(rep.settle_vs_emulator_ratio)},
                         {"settles", settles}};

@@ -21,6 +21,7 @@ struct EmulateOptions {
   std::string model = "linear";
   std::string process = "2um";
   std::string solver = "auto";
+  std::string clamp_topology = "node";
   double r_on = 0, c_node = 0, v_high = 0, v_gate = 0, r_switch = 0, g_off = 0, vt0 = 0, kp = 0, l_um = 0,
          lambda = 0, gamma = 0, phi = 0, a_vt = 0, temperature = 0, gmin = 0;
   bool ideal_clamps = false, leakage = false, no_body = false;
@@ -70,6 +71,7 @@ int run_emulate(const EmulateOptions& o, const CLI::App& cmd) {
   over("--temperature", o.temperature, p.process.temperature_kelvin);
   over("--gmin", o.gmin, p.process.gmin_siemens);
   p.ideal_clamps = o.ideal_clamps;
+  p.clamp_topology = parse_clamp_topology(o.clamp_topology, "--clamp-topology");
   p.leakage = o.leakage;
   p.body_effect = !o.no_body;
   if (cmd.count("--mismatch")) p.mismatch_seed = o.mismatch;
@@ -95,6 +97,7 @@ int run_emulate(const EmulateOptions& o, const CLI::App& cmd) {
     for (const auto& w : warnings) note("warning: " + w);
   }
 
+  if (!design_rule_ok(p)) note(design_rule_warning(p));
   Emulator emu(grid, p);
   const std::vector<double> v0 = emu.voltages();
   const double t_cap = has_t_end ? o.t_end : o.t_max;
@@ -132,6 +135,8 @@ int run_emulate(const EmulateOptions& o, const CLI::App& cmd) {
                 {"max_error_v", r.max_error_volt},
                 {"model", to_string(p.model)},
                 {"process", p.process.name},
+                {"clamp_topology", to_string(p.clamp_topology)},
+                {"design_rule_ok", design_rule_ok(p)},
                 {"linear_solver", emu.linear_solver_name()},
                 {"dc_s", st.dc_s},
                 {"rhs_evals", st.rhs_evals},
@@ -175,6 +180,11 @@ void add_emulate_command(CLI::App& app, std::function<int()>& run) {
   cmd->add_flag("--no-body-effect", o->no_body, "MOSFET threshold independent of the source voltage");
   cmd->add_flag("--leakage", o->leakage, "Off channels leak (subthreshold conduction, --g-off)");
   cmd->add_flag("--ideal-clamps", o->ideal_clamps, "Clamp nodes ideally instead of through switches");
+  cmd->add_option(
+         "--clamp-topology", o->clamp_topology,
+         "Channels at a clamped cell end at its supply rail (rail: no spurious minima) or at its node "
+         "(node)")
+      ->capture_default_str();
   cmd->add_option("--mismatch", o->mismatch, "Pelgrom Vt mismatch of every transistor, drawn from SEED");
   cmd->add_option("--init", o->init, "Initial voltage of every unclamped node, volt")->capture_default_str();
   cmd->add_option("--t-end", o->t_end, "Integrate to this time, seconds");

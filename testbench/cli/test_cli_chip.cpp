@@ -115,6 +115,31 @@ TEST(CliChip, BadConverterCountsExit2NamingTheOption) {
   EXPECT_NE(p.err.find("--backend chip"), std::string::npos) << p.err;
 }
 
+// The clamp topology (docs/analog-model.md): the node topology with finite switches reports
+// design_rule_ok false and warns; the rail topology reports true, does not warn, and with the
+// same finite switches reads the ideal reference within an LSB (its free cells see the
+// ideal-clamp network), where the node topology's leaky goal is hundreds of LSB off.
+TEST(CliChip, ClampTopologyDesignRule) {
+  const std::string base = "cosim --map " + tiny_map() + " --goal 12,4 --array 16 --adc-bits 10 --json";
+  const auto node = run_cli(base);
+  ASSERT_EQ(node.code, 0) << node.err;
+  const auto jn = nlohmann::json::parse(node.out);
+  EXPECT_EQ(jn["clamp_topology"], "node");
+  EXPECT_FALSE(jn["design_rule_ok"].get<bool>());
+  EXPECT_NE(node.err.find("warning: --clamp-topology node"), std::string::npos) << node.err;
+  EXPECT_GT(jn["max_lsb_error_vs_reference"].get<double>(), 10.0);
+  const auto rail = run_cli(base + " --clamp-topology rail");
+  ASSERT_EQ(rail.code, 0) << rail.err;
+  const auto jr = nlohmann::json::parse(rail.out);
+  EXPECT_EQ(jr["clamp_topology"], "rail");
+  EXPECT_TRUE(jr["design_rule_ok"].get<bool>());
+  EXPECT_EQ(rail.err.find("warning: --clamp-topology"), std::string::npos) << rail.err;
+  EXPECT_LE(jr["max_lsb_error_vs_reference"].get<double>(), 1.0) << rail.out;
+  const auto bad = run_cli(base + " --clamp-topology wire");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--clamp-topology"), std::string::npos) << bad.err;
+}
+
 TEST(CliChip, PlanThroughTheChipReachesTheGoal) {
   const auto r = run_cli("plan --map " + tiny_map() +
                          " --start 2,2 --goal 12,2 --bc neumann --backend chip --array 16 --json");

@@ -7,13 +7,16 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <thread>
 
 #include "expect_error.h"
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/grid_algorithms.h"
 #include "hfgrid/core/laplace_system.h"
 #include "hfgrid/core/map_generator.h"
+#include "hfgrid/core/map_io.h"
 #include "hfgrid/core/npy.h"
 #include "hfgrid/emulator/emulator.h"
 #include "hfgrid/emulator/spice_export.h"
@@ -674,6 +677,182 @@ TEST(EmulateCli, JsonAndExitCodes) {
   EXPECT_EQ(run_cli("emulate --map " + map + " --t-end 1e-8 --until-settled"), 2);  // both
   EXPECT_EQ(run_cli("emulate --map " + map + " --t-end 1e-8 --goal 99,1"), 2);
   EXPECT_EQ(run_cli("emulate --map /nonexistent.map --t-end 1e-8"), 2);
+}
+
+// ---- The design rule (docs/analog-model.md, "Clamp topology") ----
+
+/// The depth of the deepest strict local minimum that is not a goal: max over such cells of the
+/// smallest rise to a free or goal neighbour (volts; 0 when there is none).
+double deepest_spurious_minimum(const Grid& g, const std::vector<double>& v) {
+  const std::vector<char> reach = reachable_from(g, cells_of_kind(g, CellKind::Goal));
+  double deepest = 0.0;
+  for (Index c = 0; c < g.size(); ++c) {
+    if (g[c] != CellKind::Free || !reach[uz(c)]) continue;
+    double rise = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < g.dims(); ++a)
+      for (int d : {-1, +1}) {
+        const Index nb = g.shape().neighbor(c, a, d);
+        if (nb < 0 || nb == c || (g[nb] != CellKind::Free && g[nb] != CellKind::Goal)) continue;
+        rise = std::min(rise, v[uz(nb)] - v[uz(c)]);
+      }
+    if (std::isfinite(rise)) deepest = std::max(deepest, rise);
+  }
+  return deepest;
+}
+
+/// Strict local minima of the settled array other than goals: reachable free cells (4-connected
+/// to a goal through free cells) whose every free or goal neighbour is higher by more than
+/// `eps_volt`. `v` per cell.
+Index spurious_minima(const Grid& g, const std::vector<double>& v, double eps_volt) {
+  const std::vector<char> reach = reachable_from(g, cells_of_kind(g, CellKind::Goal));
+  Index count = 0;
+  for (Index c = 0; c < g.size(); ++c) {
+    if (g[c] != CellKind::Free || !reach[uz(c)]) continue;
+    bool lower_or_equal = false, any = false;
+    for (int a = 0; a < g.dims(); ++a)
+      for (int d : {-1, +1}) {
+        const Index nb = g.shape().neighbor(c, a, d);
+        if (nb < 0 || nb == c || (g[nb] != CellKind::Free && g[nb] != CellKind::Goal)) continue;
+        any = true;
+        if (v[uz(nb)] <= v[uz(c)] + eps_volt) lower_or_equal = true;
+      }
+    if (any && !lower_or_equal) ++count;
+  }
+  return count;
+}
+
+/// The exact DC voltage of every cell: CHOLMOD on the network's own nodal equations (linear
+/// model), or the emulator's Newton DC point (MOSFET model, converged to 1e-10 V steps).
+std::vector<double> exact_dc_per_cell(const Grid& g, const EmulatorParams& p) {
+  if (p.model == ChannelModel::Mosfet) {
+    Emulator e(g, p);
+    return e.dc_voltages();
+  }
+  const Network net(g, p, channel_w_um(p.process, p.body_effect), p.process.v_gate_volt,
+                    p.process.v_high_volt);
+  const std::vector<double> vs = cholmod_dc_from_zero(net);
+  std::vector<double> v(uz(g.size()));
+  for (Index c = 0; c < g.size(); ++c) {
+    const Index s = net.state_of_cell(c);
+    v[uz(c)] = s >= 0 ? vs[uz(s)] : net.clamp_voltage(c);
+  }
+  return v;
+}
+
+Grid street_map(const std::string& name, Index scale) {
+  Grid g = read_movingai_map(std::string(HFGRID_MOVINGAI_DIR) + "/" + name);
+  if (scale > 1) g = downscale_any_blocked(g, scale);
+  g.set_obstacle_kind(CellKind::DirichletObstacle);
+  return g;
+}
+
+/// A goal at the free cell nearest the centre.
+void place_central_goal(Grid& g) {
+  const Index w = g.shape().extent(0), h = g.shape().extent(1);
+  Index best = -1, best_d = 0;
+  for (Index c = 0; c < g.size(); ++c) {
+    if (g[c] != CellKind::Free) continue;
+    const Index d = std::abs(c % w - w / 2) + std::abs(c / w - h / 2);
+    if (best < 0 || d < best_d) best = c, best_d = d;
+  }
+  ASSERT_GE(best, 0);
+  g[best] = CellKind::Goal;
+}
+
+/// How deep the MOSFET model's junction leakage can make a dip (volts): GMIN from each of a node's
+/// at most 2n channel terminals to the bulk (0 V) draws at most 2n GMIN V_high, which the node's
+/// channels must bring in; one channel of conductance g_min carries it with a drop of
+/// 2n GMIN V_high / g_min, the deepest a strict minimum can be (KCL at the node). g_min: the level-1
+/// conductance at Vds = 0 at the top of the range (V_s = V_high) with a 4-sigma threshold.
+double leakage_dip_bound_volt(const EmulatorParams& p, int dims) {
+  if (p.model != ChannelModel::Mosfet || p.process.gmin_siemens <= 0.0) return 0.0;
+  const ProcessParams& pp = p.process;
+  const double w_um = channel_w_um(pp, p.body_effect);
+  double vov = pp.v_gate_volt - pp.v_high_volt - threshold_volt(pp, p.body_effect, pp.v_high_volt);
+  if (p.mismatch_seed) vov -= 4.0 * pp.a_vt_volt_um / std::sqrt(w_um * pp.l_um);
+  const double g_min = pp.kp_amp_per_volt2 * w_um / pp.l_um * vov;
+  return 2.0 * dims * pp.gmin_siemens * pp.v_high_volt / g_min;
+}
+
+// With the rail topology and finite clamp switches, no reachable free cell but a
+// goal is a strict local minimum of the exact DC solution (by more than its error, 1e-9 V, and,
+// for the MOSFET model, the dip its junction leakage to the bulk can make: below 1e-7 V here,
+// 1/2000 of an LSB at 12 bits): on the four street maps at their own
+// size (256) and scaled to 128 and 64, and random maps at N = 16..256; both presets, linear and
+// MOSFET models, with and without Pelgrom mismatch (the MOSFET model on a subset: its Newton DC
+// point costs seconds at 256^2).
+TEST(EmulatorDesignRule, RailTopologyHasNoSpuriousMinima) {
+  std::vector<std::pair<std::string, Grid>> maps;
+  for (const char* m : {"Berlin_1_256.map", "Boston_2_256.map", "Denver_2_256.map", "Milan_2_256.map"})
+    for (Index scale : {1, 2, 4})
+      maps.emplace_back(std::string(m) + "/" + std::to_string(scale), street_map(m, scale));
+  for (Index n : {16, 64, 128, 256}) {
+    Grid g = generate_random({n, n}, 0.25, static_cast<std::uint64_t>(n));
+    g.set_obstacle_kind(CellKind::DirichletObstacle);
+    maps.emplace_back("random " + std::to_string(n), g);
+  }
+  for (auto& [what, g] : maps) {
+    if (g.count(CellKind::Goal) == 0) place_central_goal(g);
+    const Index n = g.shape().extent(0);
+    for (const std::string preset : {"2um", "65nm"})
+      for (ChannelModel model : {ChannelModel::Linear, ChannelModel::Mosfet})
+        for (bool mismatch : {false, true}) {
+          if (model == ChannelModel::Mosfet && n > 64 && !(mismatch && preset == "2um" && what[0] == 'B'))
+            continue;
+          EmulatorParams p;
+          p.clamp_topology = ClampTopology::Rail;
+          p.process = process_preset(preset);
+          p.model = model;
+          if (mismatch) p.mismatch_seed = 3;
+          ASSERT_TRUE(design_rule_ok(p));
+          const std::vector<double> v = exact_dc_per_cell(g, p);
+          const double eps = 1e-9 + leakage_dip_bound_volt(p, 2);
+          ASSERT_LT(eps, 1e-7);
+          EXPECT_EQ(spurious_minima(g, v, eps), 0)
+              << what << ", " << preset << ", " << to_string(model) << (mismatch ? ", mismatch" : "");
+        }
+  }
+}
+
+// The node topology with the same finite switches has such minima (the check can fail): behind
+// the thin walls of a maze an obstacle node, pulled down by the free cells on one side, pulls
+// the cells on the other side below their neighbours.
+TEST(EmulatorDesignRule, NodeTopologyHasSpuriousMinimaBehindThinWalls) {
+  Grid g = generate_maze({64, 64}, 2, 5);
+  g.set_obstacle_kind(CellKind::DirichletObstacle);
+  place_central_goal(g);
+  EmulatorParams p;
+  p.clamp_topology = ClampTopology::Node;
+  ASSERT_FALSE(design_rule_ok(p));
+  const std::vector<double> vn = exact_dc_per_cell(g, p);
+  const Index node = spurious_minima(g, vn, 1e-9);
+  EXPECT_GT(node, 0);
+  // real minima, not rounding: deeper than a 12-bit LSB (0.24 mV at V_high = 1 V)
+  const double depth = deepest_spurious_minimum(g, vn);
+  EXPECT_GT(depth, 0.25e-3);
+  std::printf("node topology, 64x64 maze, 2um: %ld spurious minima, the deepest %.2f mV\n",
+              static_cast<long>(node), depth * 1e3);
+  p.clamp_topology = ClampTopology::Rail;
+  EXPECT_EQ(spurious_minima(g, exact_dc_per_cell(g, p), 1e-9), 0);
+  // Ideal clamps: the two topologies are one network.
+  p.ideal_clamps = true;
+  EXPECT_TRUE(design_rule_ok(p));
+  EXPECT_EQ(spurious_minima(g, exact_dc_per_cell(g, p), 1e-9), 0);
+}
+
+// The rail topology's free cells see the ideal-clamp network: the exact DC solutions agree to
+// round-off, and a goal cell reads 0 V (its node is held by its switch alone).
+TEST(EmulatorDesignRule, RailTopologyEqualsIdealClampsOnFreeCells) {
+  Grid g = street_map("Boston_2_256.map", 4);
+  place_central_goal(g);
+  EmulatorParams rail, ideal;
+  rail.clamp_topology = ClampTopology::Rail;
+  ideal.ideal_clamps = true;
+  const std::vector<double> vr = exact_dc_per_cell(g, rail), vi = exact_dc_per_cell(g, ideal);
+  double worst = 0.0;
+  for (Index c = 0; c < g.size(); ++c) worst = std::max(worst, std::fabs(vr[uz(c)] - vi[uz(c)]));
+  EXPECT_LE(worst, 1e-12);
+  for (Index c : cells_of_kind(g, CellKind::Goal)) EXPECT_NEAR(vr[uz(c)], 0.0, 1e-12);
 }
 
 }  // namespace

@@ -141,6 +141,20 @@ TEST(EmulatorVsNgspice, Mosfet16MismatchLeakageNeumann) {
   compare_with_ngspice(g, p, "mos16", 1e-5);
 }
 
+// The rail clamp topology (docs/analog-model.md): channels at obstacles and goals end at the
+// supply rails in the netlist too; linear and MOSFET, with switches and mismatch.
+TEST(EmulatorVsNgspice, RailTopologyLinearAndMosfetWithMismatch) {
+  const Grid g = test::random_grid({16, 16}, {false, false}, 0.12, 3, CellKind::DirichletObstacle, 1);
+  for (const ChannelModel model : {ChannelModel::Linear, ChannelModel::Mosfet}) {
+    EmulatorParams p;
+    p.clamp_topology = ClampTopology::Rail;
+    p.model = model;
+    if (model == ChannelModel::Mosfet) p.mismatch_seed = 99;
+    compare_with_ngspice(g, p, model == ChannelModel::Linear ? "rail16" : "railmos16",
+                         model == ChannelModel::Linear ? 1e-6 : 1e-5);
+  }
+}
+
 TEST(EmulatorVsNgspice, Mosfet32IdealClamps) {
   Grid g{GridShape({32, 32})};
   g.set(Coord{20, 12}, CellKind::Goal);

@@ -29,8 +29,11 @@ SettleBound settle_bound(const std::vector<CellKind>& cells, unsigned width, uns
     throw InputError(
         "settle bound: chip spec needs r_on_ohm, c_node_farad, clock_hz > 0 and r_switch_ohm >= 0");
   if (!(error_lsb > 0.0)) throw InputError("settle bound: error_lsb must be positive");
-  const bool ideal = spec.r_switch_ohm == 0.0;
-  const double g_switch = ideal ? 0.0 : spec.r_on_ohm / spec.r_switch_ohm;  // units of 1/R_on
+  // With rail clamps the free cells form the ideal-clamp network; each clamped node is an RC of
+  // its own (eigenvalue g_switch in units of 1/R_on), taken into lambda_min at the end.
+  const bool ideal = spec.r_switch_ohm == 0.0 || spec.rail_clamps;
+  const double g_switch =
+      spec.r_switch_ohm == 0.0 ? 0.0 : spec.r_on_ohm / spec.r_switch_ohm;  // units of 1/R_on
 
   // state nodes: every non-Neumann cell (ideal clamps: every unclamped one)
   auto is_node = [&](Index c) {
@@ -91,7 +94,7 @@ SettleBound settle_bound(const std::vector<CellKind>& cells, unsigned width, uns
   for (Index c = 0; c < n; ++c) {
     const Index r = row[static_cast<std::size_t>(c)];
     if (r < 0) continue;
-    double diag = is_clamped(cells[static_cast<std::size_t>(c)]) ? g_switch : 0.0;
+    double diag = !ideal && is_clamped(cells[static_cast<std::size_t>(c)]) ? g_switch : 0.0;
     Index nb[4];
     neighbours(c, nb);
     for (Index b : nb) {
@@ -131,6 +134,10 @@ SettleBound settle_bound(const std::vector<CellKind>& cells, unsigned width, uns
     out.iterations = it;
     for (Index i = 0; i < m; ++i) x[i] = y[i] / cymax[slot[static_cast<std::size_t>(i)]];
     if (best_rho <= rho_ray * (1.0 + 1e-4)) break;
+  }
+  if (spec.rail_clamps && g_switch > 0.0) {  // the clamped nodes' own decay (docs/chip-driver.md §2)
+    best_rho = std::max(best_rho, 1.0 / g_switch);
+    rho_ray = std::max(rho_ray, 1.0 / g_switch);
   }
   out.lambda_min = 1.0 / best_rho;
   out.lambda_ray = 1.0 / rho_ray;

@@ -61,7 +61,8 @@ SweepSettings parse_settings(const Ctx& c, const json& root) {
   if (!root.contains("settings")) return st;
   const json& s = root["settings"];
   if (!s.is_object()) c.fail("settings", "expected an object, got " + type_name(s));
-  check_keys(c, s, "settings", {"t_max_s", "kt_c_noise", "noise_seed", "ideal_clamps", "solver"});
+  check_keys(c, s, "settings",
+             {"t_max_s", "kt_c_noise", "noise_seed", "ideal_clamps", "clamp_topology", "solver"});
   if (s.contains("t_max_s")) {
     st.t_max_s = get_number(c, s["t_max_s"], "settings.t_max_s");
     if (!(st.t_max_s > 0.0)) c.fail("settings.t_max_s", "must be a time > 0 s");
@@ -69,6 +70,11 @@ SweepSettings parse_settings(const Ctx& c, const json& root) {
   if (s.contains("kt_c_noise")) st.kt_c_noise = get_bool(c, s["kt_c_noise"], "settings.kt_c_noise");
   if (s.contains("noise_seed")) st.noise_seed = get_seed(c, s["noise_seed"], "settings.noise_seed");
   if (s.contains("ideal_clamps")) st.ideal_clamps = get_bool(c, s["ideal_clamps"], "settings.ideal_clamps");
+  if (s.contains("clamp_topology")) {
+    using CT = emulator::ClampTopology;
+    st.clamp_topology =
+        get_choice(c, s["clamp_topology"], "settings.clamp_topology", "clamp topology", {CT::Rail, CT::Node});
+  }
   using LS = emulator::EmulatorParams::LinearSolver;
   if (s.contains("solver"))
     st.solver = get_choice(c, s["solver"], "settings.solver", "solver", {LS::Auto, LS::Klu, LS::Krylov});
@@ -273,6 +279,7 @@ emulator::EmulatorParams emulator_params(const RunSpec& run, const SweepSettings
   p.model = run.model;
   p.leakage = run.leakage;
   p.ideal_clamps = settings.ideal_clamps;
+  p.clamp_topology = settings.clamp_topology;
   p.linear_solver = settings.solver;
   p.init_volt = 0.0;
   // CVODE's tolerances at the level a settle run to the finest ADC (kMaxAdcBits) ties them to

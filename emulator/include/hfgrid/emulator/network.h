@@ -100,6 +100,8 @@ class Network {
   /// Current from b into a and its partial derivatives.
   void eval(const Channel& ch, double va, double vb, double& i, double& di_dva, double& di_dvb) const;
   Index node_of_cell(Index cell) const;
+  /// Where a channel's end at `cell` connects: its node, or (rail topology) its supply rail.
+  Index terminal_of_cell(Index cell) const;
 
   Grid grid_;
   GridShape shape_;

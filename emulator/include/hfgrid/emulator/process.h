@@ -20,6 +20,23 @@ enum class ChannelModel {
 ChannelModel parse_channel_model(const std::string& text, const std::string& what = "--model");
 const char* to_string(ChannelModel model);
 
+/// How a channel that ends at a clamped cell (obstacle, source, goal) is connected there
+/// (docs/analog-model.md, "Clamp topology").
+enum class ClampTopology {
+  /// To the clamped cell's node, which its clamp switch holds near the supply: with finite
+  /// switches that node conducts between its free neighbours, and the settled array can have
+  /// local minima other than the goals.
+  Node,
+  /// To the cell's supply rail, through a selector at the channel's end (V_high for an obstacle
+  /// or source, ground for a goal): every free node is a positive-weighted mean of its free
+  /// neighbours and the rails, so its only minima are next to goals. The selectors are ideal
+  /// switches in the model.
+  Rail,
+};
+
+ClampTopology parse_clamp_topology(const std::string& text, const std::string& what = "--clamp-topology");
+const char* to_string(ClampTopology topology);
+
 /// One process: device, node and supply parameters (SI units, lengths in micrometres).
 struct ProcessParams {
   std::string name = "2um";
@@ -50,8 +67,11 @@ struct EmulatorParams {
   ProcessParams process;
   ChannelModel model = ChannelModel::Linear;
   bool ideal_clamps = false;  ///< clamp nodes ideally (eliminated) instead of through switches
-  bool body_effect = true;    ///< MOSFET threshold depends on the source-bulk voltage
-  bool leakage = false;       ///< off channels conduct (subthreshold leakage, g_off)
+  /// Node by default for now: the reactive planner's Fig. 8 Neumann run stalls on the field of
+  /// the rail topology, as it does with ideal clamps (docs/analog-model.md, "Clamp topology").
+  ClampTopology clamp_topology = ClampTopology::Node;
+  bool body_effect = true;                     ///< MOSFET threshold depends on the source-bulk voltage
+  bool leakage = false;                        ///< off channels conduct (subthreshold leakage, g_off)
   std::optional<std::uint64_t> mismatch_seed;  ///< Pelgrom mismatch of every transistor's Vt
   double init_volt = 0.0;                      ///< initial voltage of every unclamped node
   double rtol = 1e-5;                          ///< CVODE relative tolerance
@@ -65,6 +85,13 @@ struct EmulatorParams {
   /// from 2^18 state nodes on when a core is free (load average <= processors - 1), else one.
   int threads = 0;
 };
+
+/// Whether the settled array can have no local minimum other than a goal (docs/analog-model.md,
+/// "Clamp topology"): true for the rail topology and for ideal clamps, false for the node
+/// topology with finite clamp switches.
+bool design_rule_ok(const EmulatorParams& params);
+/// The stderr warning for a configuration that breaks the design rule.
+std::string design_rule_warning(const EmulatorParams& params);
 
 /// Throws InputError naming the offending field (e.g. "c_node_farad (--c-node)") for negative or
 /// zero capacitances and resistances, NaN or infinite values, and a gate voltage below the

@@ -19,6 +19,7 @@ emulator::EmulatorParams emulated_analog_params(const EmulatedChipOptions& o) {
   p.model = emulator::parse_channel_model(o.model, "--model");
   p.mismatch_seed = o.mismatch_seed;
   p.ideal_clamps = o.ideal_clamps;
+  p.clamp_topology = emulator::parse_clamp_topology(o.clamp_topology, "--clamp-topology");
   p.linear_solver = o.solver;
   emulator::validate(p);
   return p;
@@ -56,6 +57,7 @@ ChipAnalogSpec emulated_chip_spec(const emulator::EmulatorParams& p, unsigned co
   s.r_on_ohm = pp.r_on_ohm * vov_preset / vov_worst;
   s.c_node_farad = pp.c_node_farad;
   s.r_switch_ohm = p.ideal_clamps ? 0.0 : pp.r_switch_ohm;
+  s.rail_clamps = p.clamp_topology == emulator::ClampTopology::Rail;
   s.clock_hz = clock_hz;
   return s;
 }

@@ -35,7 +35,11 @@ struct ChipAnalogSpec {
                                  ///< over the operating range (MOSFET: largest over V_s, V_ds, mismatch)
   double c_node_farad = 50e-15;  ///< node capacitance to ground
   double r_switch_ohm = 0.0;     ///< clamp switch on-resistance; 0 = ideal clamps
-  double clock_hz = 100e6;       ///< PCLK frequency
+  /// The rail clamp topology (docs/analog-model.md): channels at a clamped cell end at its supply
+  /// rail, so the free cells settle as with ideal clamps and each clamped node on its own
+  /// through its switch (time constant r_switch C).
+  bool rail_clamps = false;
+  double clock_hz = 100e6;  ///< PCLK frequency
   double rc_s() const { return r_on_ohm * c_node_farad; }
 };
 

@@ -86,6 +86,9 @@ struct SweepSettings {
   bool kt_c_noise = true;  ///< sample with kT/C noise (Emulator::sample)
   std::uint64_t noise_seed = 1;
   bool ideal_clamps = false;  ///< clamp nodes ideally instead of through switches
+  /// Where channels at clamped cells end (docs/analog-model.md, "Clamp topology"). Runs keyed
+  /// before the setting existed were the node topology: their keys stay theirs.
+  emulator::ClampTopology clamp_topology = emulator::ClampTopology::Node;
   emulator::EmulatorParams::LinearSolver solver = emulator::EmulatorParams::LinearSolver::Auto;
 };
 
