@@ -59,7 +59,7 @@ int run_cosim_cmd(const CosimOptions& o, const CLI::App& cmd) {
   }
 
   ChipSession s(co);
-  const emulator::EmulatorParams analog = emulated_analog_params(co);
+  const emulator::EmulatorParams& analog = s.analog_params();
   if (!emulator::design_rule_ok(analog)) note(emulator::design_rule_warning(analog));
   note(s.driver().info().to_string());
   const CosimReport rep = run_cosim(s, req);

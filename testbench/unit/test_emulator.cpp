@@ -681,44 +681,40 @@ TEST(EmulateCli, JsonAndExitCodes) {
 
 // ---- The design rule (docs/analog-model.md, "Clamp topology") ----
 
-/// The depth of the deepest strict local minimum that is not a goal: max over such cells of the
-/// smallest rise to a free or goal neighbour (volts; 0 when there is none).
-double deepest_spurious_minimum(const Grid& g, const std::vector<double>& v) {
+/// For each reachable free cell (4-connected to a goal through free cells) that is not a goal:
+/// the smallest rise from it to a free or goal neighbour, volts (positive: a strict local
+/// minimum of the settled array). Other cells, and cells without such neighbours: NaN.
+std::vector<double> smallest_rise(const Grid& g, const std::vector<double>& v) {
   const std::vector<char> reach = reachable_from(g, cells_of_kind(g, CellKind::Goal));
-  double deepest = 0.0;
+  std::vector<double> rise(uz(g.size()), std::numeric_limits<double>::quiet_NaN());
   for (Index c = 0; c < g.size(); ++c) {
     if (g[c] != CellKind::Free || !reach[uz(c)]) continue;
-    double rise = std::numeric_limits<double>::infinity();
+    double r = std::numeric_limits<double>::infinity();
     for (int a = 0; a < g.dims(); ++a)
       for (int d : {-1, +1}) {
         const Index nb = g.shape().neighbor(c, a, d);
         if (nb < 0 || nb == c || (g[nb] != CellKind::Free && g[nb] != CellKind::Goal)) continue;
-        rise = std::min(rise, v[uz(nb)] - v[uz(c)]);
+        r = std::min(r, v[uz(nb)] - v[uz(c)]);
       }
-    if (std::isfinite(rise)) deepest = std::max(deepest, rise);
+    if (std::isfinite(r)) rise[uz(c)] = r;
   }
-  return deepest;
+  return rise;
 }
 
-/// Strict local minima of the settled array other than goals: reachable free cells (4-connected
-/// to a goal through free cells) whose every free or goal neighbour is higher by more than
-/// `eps_volt`. `v` per cell.
+/// Strict local minima other than goals: cells whose every free or goal neighbour is higher by
+/// more than `eps_volt`.
 Index spurious_minima(const Grid& g, const std::vector<double>& v, double eps_volt) {
-  const std::vector<char> reach = reachable_from(g, cells_of_kind(g, CellKind::Goal));
   Index count = 0;
-  for (Index c = 0; c < g.size(); ++c) {
-    if (g[c] != CellKind::Free || !reach[uz(c)]) continue;
-    bool lower_or_equal = false, any = false;
-    for (int a = 0; a < g.dims(); ++a)
-      for (int d : {-1, +1}) {
-        const Index nb = g.shape().neighbor(c, a, d);
-        if (nb < 0 || nb == c || (g[nb] != CellKind::Free && g[nb] != CellKind::Goal)) continue;
-        any = true;
-        if (v[uz(nb)] <= v[uz(c)] + eps_volt) lower_or_equal = true;
-      }
-    if (any && !lower_or_equal) ++count;
-  }
+  for (double r : smallest_rise(g, v)) count += r > eps_volt ? 1 : 0;  // NaN compares false
   return count;
+}
+
+/// The depth of the deepest such minimum (volts; 0 when there is none).
+double deepest_spurious_minimum(const Grid& g, const std::vector<double>& v) {
+  double deepest = 0.0;
+  for (double r : smallest_rise(g, v))
+    if (r > deepest) deepest = r;
+  return deepest;
 }
 
 /// The exact DC voltage of every cell: CHOLMOD on the network's own nodal equations (linear

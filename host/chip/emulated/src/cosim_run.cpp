@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "hfgrid/chip/array_map.h"
 #include "hfgrid/core/error.h"
@@ -42,7 +43,6 @@ CosimReport run_cosim(ChipSession& s, const CosimRequest& req) {
   if (req.mix != BoundaryMix::Dirichlet) obstacles.push_back(CellKind::NeumannObstacle);
 
   double worst_margin = std::numeric_limits<double>::infinity();
-  std::vector<std::vector<std::uint32_t>> codes_per;
   std::vector<std::vector<double>> ref_per;
   // the cells scored: free cells of a component that holds a goal (4-connected, non-periodic)
   const std::vector<char> scored = reachable_from(map, cells_of_kind(map, CellKind::Goal));
@@ -64,9 +64,9 @@ CosimReport run_cosim(ChipSession& s, const CosimRequest& req) {
     const auto mw = static_cast<unsigned>(map.shape().extent(0)),
                mh = static_cast<unsigned>(map.shape().extent(1));
     const std::uint64_t c_burst = s.chip().cycles();
-    const std::vector<std::uint32_t> codes = drv.burst(0, 0, mw - 1, mh - 1);
+    st.codes = drv.burst(0, 0, mw - 1, mh - 1);
     st.readout_cycles = s.chip().cycles() - c_burst;
-    st.codes = codes;
+    const std::vector<std::uint32_t>& codes = st.codes;
     // the emulator on its own: when is the array within half an LSB of its DC state?
     const double lsb_v = s.v_high_volt() / full;
     const double t_alone_s = s.chip().standalone_settling_time_s(0.5 * lsb_v, t_irq_s + 1e-3);
@@ -88,8 +88,7 @@ CosimReport run_cosim(ChipSession& s, const CosimRequest& req) {
     st.emulator_half_lsb_s = t_alone_s - t_settle_start_s;
     if (!std::isnan(t_alone_s))
       worst_margin = std::min(worst_margin, st.settle_s / std::max(st.emulator_half_lsb_s, 1e-18));
-    rep.settles.push_back(st);
-    codes_per.push_back(codes);
+    rep.settles.push_back(std::move(st));
     ref_per.push_back(phi);
   }
   // the host's superposition k phi_D + (1 - k) phi_N (eq. 9) against the reference's
@@ -101,7 +100,7 @@ CosimReport run_cosim(ChipSession& s, const CosimRequest& req) {
       const auto a = static_cast<std::size_t>(array_node(map, c, info.width));
       const auto i = static_cast<std::size_t>(c);
       const double chip_phi =
-          (req.k * (codes_per[0][i] + 0.5) + (1.0 - req.k) * (codes_per[1][i] + 0.5)) / full;
+          (req.k * (rep.settles[0].codes[i] + 0.5) + (1.0 - req.k) * (rep.settles[1].codes[i] + 0.5)) / full;
       const double ref = req.k * ref_per[0][a] + (1.0 - req.k) * ref_per[1][a];
       rep.mixed_lsb_error = std::max(rep.mixed_lsb_error, full * std::abs(chip_phi - ref));
     }

@@ -68,6 +68,8 @@ class ChipSession {
   ChipDriver& driver() { return *driver_; }
   ChipFieldSource& source() { return *source_; }
   const ChipAnalogSpec& spec() const { return spec_; }
+  /// The analog parameters the chip was built with (emulated_analog_params of the options).
+  const emulator::EmulatorParams& analog_params() const { return analog_; }
   const EmulatedChipOptions& options() const { return options_; }
   /// V_high of the programmed clamp DAC code, volts.
   double v_high_volt() const;
@@ -80,6 +82,7 @@ class ChipSession {
   std::unique_ptr<ChipDriver> driver_;
   std::unique_ptr<ChipFieldSource> source_;
   ChipAnalogSpec spec_;
+  emulator::EmulatorParams analog_;
 };
 
 }  // namespace hfgrid
