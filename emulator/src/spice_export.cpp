@@ -61,14 +61,14 @@ void write_spice_netlist(std::ostream& os, const Network& net, const std::vector
   };
   if (mos && !p.mismatch_seed) model_card("NCH", pr.vt0_volt);
   const double ut = thermal_voltage(pr);
+  // A channel's own terminals: with the rail topology an end at a clamped cell is its rail.
+  auto node_name = [&](Index node) {
+    if (node < net.states()) return "n" + std::to_string(net.cell_of_state(node));
+    return std::string(node == net.ground_node() ? "0" : "vh");
+  };
   long k = 0;
   for (const auto& ch : net.channels()) {
     ++k;
-    // the channel's own terminals: with the rail topology an end at a clamped cell is its rail
-    auto node_name = [&](Index node) {
-      if (node < net.states()) return "n" + std::to_string(net.cell_of_state(node));
-      return std::string(node == net.ground_node() ? "0" : "vh");
-    };
     const std::string na = node_name(ch.a), nb = node_name(ch.b);
     if (!ch.on) {
       if (!p.leakage) continue;

@@ -21,7 +21,7 @@ struct EmulateOptions {
   std::string model = "linear";
   std::string process = "2um";
   std::string solver = "auto";
-  std::string clamp_topology = "node";
+  std::string clamp_topology = emulator::to_string(emulator::EmulatorParams{}.clamp_topology);
   double r_on = 0, c_node = 0, v_high = 0, v_gate = 0, r_switch = 0, g_off = 0, vt0 = 0, kp = 0, l_um = 0,
          lambda = 0, gamma = 0, phi = 0, a_vt = 0, temperature = 0, gmin = 0;
   bool ideal_clamps = false, leakage = false, no_body = false;

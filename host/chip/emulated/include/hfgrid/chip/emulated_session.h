@@ -33,13 +33,14 @@ struct EmulatedChipOptions {
   std::string process = "2um";   ///< process preset: 2um | 65nm
   std::optional<std::uint64_t> mismatch_seed;
   bool ideal_clamps = false;
-  std::string clamp_topology = "node";  ///< node | rail (docs/analog-model.md, "Clamp topology")
-  unsigned gate_code = 255;             ///< GATE_DAC code the driver programs (255: the preset's R_on)
-  std::uint64_t settle_cycles = 0;      ///< 0: the driver's bound
-  double settle_margin = 1.0;           ///< the driver's bound times this (>= 1)
-  Index plateau_search_cells = 64;      ///< ChipFieldParams::plateau_search_cells
-  std::string vcd;                      ///< VCD file of the run (empty: none)
-  std::vector<Index> traced_nodes;      ///< analog nodes traced into the VCD
+  /// node | rail (docs/analog-model.md, "Clamp topology"); the emulator's default
+  std::string clamp_topology = emulator::to_string(emulator::EmulatorParams{}.clamp_topology);
+  unsigned gate_code = 255;         ///< GATE_DAC code the driver programs (255: the preset's R_on)
+  std::uint64_t settle_cycles = 0;  ///< 0: the driver's bound
+  double settle_margin = 1.0;       ///< the driver's bound times this (>= 1)
+  Index plateau_search_cells = 64;  ///< ChipFieldParams::plateau_search_cells
+  std::string vcd;                  ///< VCD file of the run (empty: none)
+  std::vector<Index> traced_nodes;  ///< analog nodes traced into the VCD
   /// kT/C noise at the sample-and-hold, seeded (CosimConfig::noise_seed); none when empty.
   std::optional<std::uint64_t> noise_seed;
   emulator::EmulatorParams::LinearSolver solver = emulator::EmulatorParams::LinearSolver::Auto;
