@@ -79,6 +79,7 @@ nlohmann::json episode_json(const ReactResult& r, const Grid& known) {
           {"worst_stall_steps", r.worst_stall_steps},
           {"worst_contact_run", r.worst_contact_run},
           {"fallback_directions", r.fallback_directions},
+          {"watchdog_steps", r.watchdog_steps},
           {"path_length", r.path_length},
           {"wall_s", r.wall_s}};
 }
@@ -138,6 +139,7 @@ int run_family(const ReactOptions& o, ReactParams p, const ReactChipParams& cp) 
                 {"worst_stall_steps", fam.worst_stall_steps},
                 {"worst_contact_run", fam.worst_contact_run},
                 {"fallback_directions", fam.fallback_directions},
+                {"watchdog_steps", fam.watchdog_steps},
                 {"steps", fam.steps},
                 {"episodes", episodes},
                 {"chip", chip ? chip_summary(o, st, *session) : nlohmann::json(nullptr)},

@@ -121,14 +121,14 @@ TEST(CliChip, BadConverterCountsExit2NamingTheOption) {
 // ideal-clamp network), where the node topology's leaky goal is hundreds of LSB off.
 TEST(CliChip, ClampTopologyDesignRule) {
   const std::string base = "cosim --map " + tiny_map() + " --goal 12,4 --array 16 --adc-bits 10 --json";
-  const auto node = run_cli(base);
+  const auto node = run_cli(base + " --clamp-topology node");
   ASSERT_EQ(node.code, 0) << node.err;
   const auto jn = nlohmann::json::parse(node.out);
   EXPECT_EQ(jn["clamp_topology"], "node");
   EXPECT_FALSE(jn["design_rule_ok"].get<bool>());
   EXPECT_NE(node.err.find("warning: --clamp-topology node"), std::string::npos) << node.err;
   EXPECT_GT(jn["max_lsb_error_vs_reference"].get<double>(), 10.0);
-  const auto rail = run_cli(base + " --clamp-topology rail");
+  const auto rail = run_cli(base);  // the default
   ASSERT_EQ(rail.code, 0) << rail.err;
   const auto jr = nlohmann::json::parse(rail.out);
   EXPECT_EQ(jr["clamp_topology"], "rail");

@@ -186,6 +186,34 @@ TEST(CliReactChip, RandomFamilyOnOneChip) {
   EXPECT_EQ(j["chip"]["settles"].get<long>(), 2 + j["chip"]["remodels"].get<long>());
 }
 
+// Episodes of the seeded family whose read-out once trapped the controller in a limit cycle
+// (docs/reactive.md, "The chip backend"): a plateau of two equal codes between a wall and the
+// map's edge (ideal clamps, 44), committed slides against a Neumann field and its concave corners
+// (22, 84, 100), and a local maximum of an 8-bit mismatched MOSFET read-out (65). Each must reach
+// its goal through free cells; the progress watchdog must have acted in the last two groups.
+TEST(CliReactChip, FamilyEpisodesThatOnceCycledReachTheGoal) {
+  struct Case {
+    const char* seeds;
+    const char* options;
+    bool watchdog;
+  };
+  for (const Case& c :
+       {Case{"44", "--ideal-clamps", false}, Case{"22", "--chip-bc neumann", false},
+        Case{"84", "--chip-bc neumann", true}, Case{"100", "--chip-bc neumann", true},
+        Case{"65", "--chip-bc neumann --model mosfet --mismatch-seed 3 --adc-bits 8", true}}) {
+    const std::string what = std::string("--random ") + c.seeds + " " + c.options;
+    const auto r = run_cli("react --random " + std::string(c.seeds) + " --backend chip --json " + c.options);
+    ASSERT_EQ(r.code, 0) << what << "\n" << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["reached"], 1) << what;
+    EXPECT_EQ(j["entered_obstacle"], 0) << what;
+    EXPECT_LT(j["steps"].get<long>(), 2000) << what;
+    if (c.watchdog) {
+      EXPECT_GT(j["watchdog_steps"].get<long>(), 0) << what;
+    }
+  }
+}
+
 TEST(CliReactChip, BadInputExits2NamingTheOption) {
   const std::string fig8 = fig_args(kFig8);
   const std::string arm = "react --map-true " + source_path("docs/data/react_arm_true.npy") +

@@ -138,6 +138,11 @@ TEST(EmulatorVsNgspice, Mosfet16MismatchLeakageNeumann) {
   p.mismatch_seed = 1234;
   p.leakage = true;
   p.process.g_off_siemens = 2e-6;  // strong enough that the leaks act within a few RC
+  // The node topology: with the rail topology and leakage the first 20 ps differ by up to
+  // 1.8 mV (the emulator above ngspice at the corners, whose channels run to the V_high rail),
+  // though each alone (rail without leakage, RailTopologyLinearAndMosfetWithMismatch; leakage
+  // with the node topology, here) agrees within 0.7 mV; docs/analog-model.md, "Clamp topology".
+  p.clamp_topology = ClampTopology::Node;
   compare_with_ngspice(g, p, "mos16", 1e-5);
 }
 

@@ -48,7 +48,8 @@ TEST(SweepConfig, RunKeysStayTheKeysOfStoredCsvs) {
   // A CSV resumes by run key, so a run's canonical text and its hash must never change. The keys
   // here were computed from the text by an independent FNV-1a 64 (offset 0xcbf29ce484222325,
   // prime 0x100000001b3, over the text's bytes) outside hfgrid.
-  const auto cfg = parse(R"({"sweep": {"n": [8]}})");
+  // Node-topology runs keep the keys they had before the topology was part of a run.
+  const auto cfg = parse(R"({"sweep": {"n": [8], "clamp_topology": ["node"]}})");
   const std::string text =
       "n=8;bc=dirichlet;map=empty;goal=center;process=2um;model=linear;v_gate=5;c_node=5.0000000000000002e-"
       "14;"
@@ -56,6 +57,36 @@ TEST(SweepConfig, RunKeysStayTheKeysOfStoredCsvs) {
   EXPECT_EQ(canonical_text(cfg.runs.at(0), cfg.settings), text);
   EXPECT_EQ(run_key(cfg.runs.at(0), cfg.settings), "abf06d0e67321e45");
   EXPECT_EQ(group_key(cfg.runs.at(0), cfg.settings), "97edf8f7b3484b9d");
+  // The rail topology, the default, adds clamp=rail (as the setting did before it was a dimension).
+  const auto rail = parse(R"({"sweep": {"n": [8]}})");
+  std::string rail_text = text;
+  rail_text.insert(rail_text.find(";solver="), ";clamp=rail");
+  EXPECT_EQ(canonical_text(rail.runs.at(0), rail.settings), rail_text);
+  EXPECT_EQ(run_key(rail.runs.at(0), rail.settings), "131e6526f5e33a50");
+  EXPECT_EQ(group_key(rail.runs.at(0), rail.settings), "2268ce612eeb0a38");
+}
+
+// The clamp topology is a dimension (docs/sweeps.md): rail by default, both on request, each its
+// own run with its own key and CSV value; the old setting is refused with where it went.
+TEST(SweepConfig, ClampTopologyIsADimension) {
+  const auto one = parse(R"({"sweep": {"n": [8]}})");
+  ASSERT_EQ(one.runs.size(), 1u);
+  EXPECT_EQ(one.runs[0].clamp_topology, emulator::ClampTopology::Rail);
+  EXPECT_EQ(emulator_params(one.runs[0], one.settings).clamp_topology, emulator::ClampTopology::Rail);
+  const auto both = parse(R"({"sweep": {"n": [8], "clamp_topology": ["rail", "node"]}})");
+  ASSERT_EQ(both.runs.size(), 2u);
+  EXPECT_EQ(both.runs[1].clamp_topology, emulator::ClampTopology::Node);
+  EXPECT_EQ(emulator_params(both.runs[1], both.settings).clamp_topology, emulator::ClampTopology::Node);
+  EXPECT_NE(run_key(both.runs[0], both.settings), run_key(both.runs[1], both.settings));
+  const auto& cols = csv_columns();
+  const auto at =
+      static_cast<std::size_t>(std::find(cols.begin(), cols.end(), "clamp_topology") - cols.begin());
+  ASSERT_LT(at, cols.size());
+  EXPECT_EQ(csv_row(both.runs[0], both.settings, RunResult{})[at], "rail");
+  EXPECT_EQ(csv_row(both.runs[1], both.settings, RunResult{})[at], "node");
+  expect_error(R"({"sweep": {"n": [8], "clamp_topology": ["wire"]}})", {"sweep.clamp_topology[0]"});
+  expect_error(R"({"sweep": {"n": [8]}, "settings": {"clamp_topology": "rail"}})",
+               {"settings.clamp_topology", "sweep dimension"});
 }
 
 TEST(SweepConfig, RunKeyDependsOnEveryParameter) {
@@ -406,36 +437,48 @@ TEST(SweepCsv, ASecondSinkOnTheSameFileIsRefused) {
   std::filesystem::remove(path);
 }
 
-TEST(SweepCsv, ACsvWithoutTheAdcColumnIsMigratedOnResume) {
-  const auto path = temp_csv("legacy");
-  std::vector<std::string> legacy = csv_columns();
-  const auto at = static_cast<std::size_t>(std::find(legacy.begin(), legacy.end(), "adc") - legacy.begin());
-  legacy.erase(legacy.begin() + static_cast<std::ptrdiff_t>(at));
-  std::vector<std::string> row(legacy.size());
+/// Writes a CSV of the columns of this version without `missing` (one row of distinct values),
+/// resumes it, and checks by hand that every column came back in place with its fill.
+void expect_migrated(const std::vector<std::pair<std::string, std::string>>& missing,
+                     const std::string& tag) {
+  const auto path = temp_csv(tag);
+  std::vector<std::string> old = csv_columns();
+  for (const auto& [name, fill] : missing) old.erase(std::find(old.begin(), old.end(), name));
+  std::vector<std::string> row(old.size());
   for (std::size_t i = 0; i < row.size(); ++i) row[i] = "v" + std::to_string(i);
   row[0] = "k1";
   {
     std::ofstream o(path);
-    o << csv_line(legacy) << csv_line(row);
+    o << csv_line(old) << csv_line(row);
   }
   {
     CsvSink s(path.string());
-    EXPECT_TRUE(s.migrated());
-    EXPECT_EQ(s.done(), (std::set<std::string>{"k1"}));
+    EXPECT_TRUE(s.migrated()) << tag;
+    EXPECT_EQ(s.done(), (std::set<std::string>{"k1"})) << tag;
   }
   const CsvTable t = read_csv(path.string());
-  EXPECT_EQ(t.header, csv_columns());
-  ASSERT_EQ(t.rows.size(), 1u);
-  // By hand: the old fields in order, "ideal" inserted at the adc column.
-  std::vector<std::string> expect = row;
-  expect.insert(expect.begin() + static_cast<std::ptrdiff_t>(at), "ideal");
-  EXPECT_EQ(t.rows[0], expect);
-  EXPECT_EQ(t.rows[0][t.column("adc_bits")], "v" + std::to_string(at - 1));
+  EXPECT_EQ(t.header, csv_columns()) << tag;
+  ASSERT_EQ(t.rows.size(), 1u) << tag;
+  for (std::size_t i = 0; i < old.size(); ++i)
+    EXPECT_EQ(t.rows[0][t.column(old[i])], row[i]) << tag << " " << old[i];
+  for (const auto& [name, fill] : missing) EXPECT_EQ(t.rows[0][t.column(name)], fill) << tag << " " << name;
   {
     CsvSink s(path.string());  // now of this version: nothing to do
-    EXPECT_FALSE(s.migrated());
+    EXPECT_FALSE(s.migrated()) << tag;
   }
   std::filesystem::remove(path);
+}
+
+TEST(SweepCsv, CsvsOfEarlierVersionsAreMigratedOnResume) {
+  // Before the adc column (and so before clamp_topology), and before clamp_topology alone.
+  expect_migrated({{"adc", "ideal"}, {"clamp_topology", "node"}}, "legacy-v0");
+  expect_migrated({{"clamp_topology", "node"}}, "legacy-v1");
+  // The two added columns are where a reader expects them: adc after adc_bits, the topology
+  // after leakage.
+  const auto& c = csv_columns();
+  const auto at = [&](const char* n) { return std::find(c.begin(), c.end(), n) - c.begin(); };
+  EXPECT_EQ(at("adc"), at("adc_bits") + 1);
+  EXPECT_EQ(at("clamp_topology"), at("leakage") + 1);
 }
 
 TEST(SweepPlots, ExponentFitOfAPowerLaw) {

@@ -58,6 +58,13 @@ class ChipReactField final : public ReactField {
     fallback = false;
     if (resolves(model, p) && live_.direction(p, dir) == DirectionStatus::Ok) return true;
     fallback = true;
+    return fallback_direction(model, p, dir);
+  }
+
+  /// The host's wide field of the model with Dirichlet obstacles, the complete one (a Neumann
+  /// wide field needs plateau escapes in dead ends, docs/planner.md), whichever condition the
+  /// chip's obstacles have.
+  bool fallback_direction(const Grid& model, std::span<const double> p, std::span<double> dir) override {
     if (base_stale_) {
       base_ = PlanningField::compute(model, BoundaryMix::Dirichlet, 1.0);
       base_stale_ = false;
@@ -66,6 +73,7 @@ class ChipReactField final : public ReactField {
   }
 
   std::vector<double> cell_values(const Grid& /*model*/) override { return u_; }
+  double cell_value(const Grid& /*model*/, Index cell) override { return u_[uz(cell)]; }
 
   std::vector<double> frame_values(const Grid& model) override {
     if (since_change_ < target_cycles_) read_all(model);  // a frame shows the whole array now
@@ -143,23 +151,37 @@ class ChipReactField final : public ReactField {
   }
 
   /// Does the read-out field say something at p: every free corner of the interpolation cell is
-  /// the goal or below the top code (1 - phi at least one LSB there)? A corner at the top code
-  /// makes the cell the rim of the saturated region, where the quantised field points back into
-  /// the plateau of the code below the top (measured on Fig. 8 with Dirichlet obstacles: a limit
-  /// cycle between that pull and the fallback), so the rim goes to the fallback as well.
+  /// the goal or below the top code (1 - phi at least one LSB there), and the free corners do not
+  /// all read the same code? A corner at the top code makes the cell the rim of the saturated
+  /// region, where the quantised field points back into the plateau of the code below the top
+  /// (measured on Fig. 8 with Dirichlet obstacles: a limit cycle between that pull and the
+  /// fallback), so the rim goes to the fallback as well. Two or more free corners at one code are
+  /// a read-out plateau: the interpolated gradient there comes only from the blocked corners and
+  /// points across the plateau and back (measured on the seeded family's episode 44 with ideal
+  /// clamps: two cells at one code between a wall and the map's edge, a limit cycle of 20 000
+  /// steps), so a plateau goes to the fallback too.
   bool resolves(const Grid& model, std::span<const double> p) const {
     const std::uint32_t top = driver_.info().top_code();
     const Index fx = static_cast<Index>(std::floor(p[0])), fy = static_cast<Index>(std::floor(p[1]));
-    bool any = false;
+    int free_corners = 0;
+    bool goal = false, distinct = false;
+    std::uint32_t first = 0;
     for (Index y = fy; y <= fy + 1; ++y)
       for (Index x = fx; x <= fx + 1; ++x) {
         if (x < 0 || y < 0 || x >= static_cast<Index>(map_w_) || y >= static_cast<Index>(map_h_)) continue;
         const Index c = x + static_cast<Index>(map_w_) * y;
         if (is_blocked(model[c])) continue;
-        if (model[c] != CellKind::Goal && codes_[uz(c)] >= top) return false;
-        any = true;
+        const std::uint32_t code = codes_[uz(c)];
+        if (model[c] == CellKind::Goal)
+          goal = true;
+        else if (code >= top)
+          return false;
+        if (free_corners++ == 0)
+          first = code;
+        else if (code != first)
+          distinct = true;
       }
-    return any;
+    return free_corners > 0 && (goal || distinct || free_corners == 1);
   }
 
   ChipFieldSource& source_;

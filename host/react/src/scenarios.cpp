@@ -93,6 +93,7 @@ ReactFamilyResult run_react_family(std::uint64_t first, long count, Index size, 
     out.worst_stall_steps = std::max(out.worst_stall_steps, r.worst_stall_steps);
     out.worst_contact_run = std::max(out.worst_contact_run, r.worst_contact_run);
     out.fallback_directions += r.fallback_directions;
+    out.watchdog_steps += r.watchdog_steps;
     out.steps += r.steps;
     out.wall_s += r.wall_s;
     if (on_episode) on_episode(e);

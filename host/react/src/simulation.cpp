@@ -89,11 +89,21 @@ class ModelField final : public ReactField {
     if (live_.interpolate(p).u.to_double() >= kFloor && live_.direction(p, dir) == DirectionStatus::Ok)
       return true;
     fallback = true;
+    return fallback_direction(model, p, dir);
+  }
+
+  bool fallback_direction(const Grid& model, std::span<const double> p, std::span<double> dir) override {
     if (base_stale_) {
       base_ = PlanningField::compute(model, BoundaryMix::Dirichlet, 1.0);
       base_stale_ = false;
     }
     return base_.direction(p, dir) == DirectionStatus::Ok;
+  }
+
+  double cell_value(const Grid& model, Index cell) override {
+    if (model[cell] == CellKind::Goal) return 1.0;
+    const Index i = system_.unknown_of_cell[static_cast<std::size_t>(cell)];
+    return i >= 0 ? u_[i] : 0.0;
   }
 
   /// Below this u = 1 - phi a double solution is rounding noise: CHOLMOD, multigrid and Jacobi
@@ -211,6 +221,17 @@ ReactResult simulate_react(const Grid& truth, const Grid& known, const Coord& st
   // admittance term lifts the effector off the wall; it comes back within a few steps).
   constexpr long kContactMemorySteps = 8;
   std::vector<double> g(static_cast<std::size_t>(n)), w(static_cast<std::size_t>(n)), last_tangent;
+  // Progress watchdog (ReactParams::progress_steps). A descent raises u at the effector's cell;
+  // a limit cycle of the primary field (read-out plateaus, committed slides against the field)
+  // does not. A watchdog episode follows the discrete ascent or the fallback field and ends only
+  // when u rises strictly above its best: over the finitely many cell values of one model, and
+  // the model changes finitely often (each change senses a new cell), the primary field's cycles
+  // cannot recur without end. The fallback is the complete wide field of the model.
+  long progress_limit = params.progress_steps;
+  if (progress_limit <= 0)
+    for (int a = 0; a < n; ++a) progress_limit = std::max(progress_limit, 4 * shape.extent(a));
+  double best_u = -1.0;
+  long since_progress = 0;
   if (frame_every > 0) snapshot(0);
   res.status = ReactStatus::BudgetExhausted;
   for (long step = 1; step <= params.max_steps; ++step) {
@@ -221,8 +242,55 @@ ReactResult simulate_react(const Grid& truth, const Grid& known, const Coord& st
     }
     res.steps = step;
     field.relax(model, p);
+    const double here_u = field.cell_value(model, cell);
+    if (here_u > best_u) {
+      best_u = here_u;
+      since_progress = 0;
+    } else {
+      ++since_progress;
+    }
     bool fallback = false;
-    if (!field.direction(model, p, g, fallback)) {
+    const bool watchdog = since_progress > progress_limit;
+    if (watchdog) {
+      // The discrete ascent of the primary field's cell values: towards the centre of the free
+      // neighbour whose u is highest and above the best so far (a step that ends the episode).
+      // Interpolated directions cut the convex corners of obstacles (a Neumann read-out most of
+      // all) and press into them; a move between cell centres cannot. Without such a neighbour,
+      // the fallback field's direction: a neighbour merely above this cell could be a local
+      // maximum of a quantised, mismatched read-out that the fallback then leaves again
+      // (measured: a two-step cycle with Neumann cells, the MOSFET model and 8 bits).
+      fallback = true;
+      ++res.watchdog_steps;
+      double best_nb = best_u;
+      int best_a = -1, best_d = 0;
+      for (int a = 0; a < n; ++a)
+        for (int d = -1; d <= 1; d += 2) {
+          const Index nb = shape.neighbor(cell, a, d);
+          if (nb < 0 || is_blocked(model[nb])) continue;
+          const double u_nb = field.cell_value(model, nb);
+          if (u_nb > best_nb) {
+            best_nb = u_nb;
+            best_a = a;
+            best_d = d;
+          }
+        }
+      if (best_a >= 0) {
+        const Coord hc = shape.coord(cell);
+        double norm = 0.0;
+        for (int a = 0; a < n; ++a) {
+          double target = static_cast<double>(hc[static_cast<std::size_t>(a)]) + (a == best_a ? best_d : 0);
+          double delta = target - p[static_cast<std::size_t>(a)];
+          if (shape.periodic(a)) delta = std::remainder(delta, static_cast<double>(shape.extent(a)));
+          g[static_cast<std::size_t>(a)] = delta;
+          norm += delta * delta;
+        }
+        for (double& x : g) x /= std::sqrt(norm);
+      } else if (!field.fallback_direction(model, p, g)) {
+        std::fill(g.begin(), g.end(), 0.0);
+      }
+    }
+    if (watchdog ? std::all_of(g.begin(), g.end(), [](double x) { return x == 0.0; })
+                 : !field.direction(model, p, g, fallback)) {
       // No direction from either field (a critical point): the steepest model neighbour.
       std::fill(g.begin(), g.end(), 0.0);
       const std::vector<double> cu = field.cell_values(model);
@@ -262,6 +330,24 @@ ReactResult simulate_react(const Grid& truth, const Grid& known, const Coord& st
     }
     bool contact = !pressed.empty();
 
+    // True when the effector stands at the face towards its (a, d) neighbour and the model knows
+    // that neighbour is blocked: a second wall the slide runs into (a concave corner).
+    const auto at_blocked_face = [&](int a, int d) {
+      const double off =
+          p[static_cast<std::size_t>(a)] - static_cast<double>(cc[static_cast<std::size_t>(a)]);
+      const double rel = shape.periodic(a) ? std::remainder(off, static_cast<double>(shape.extent(a))) : off;
+      if (d * rel < 0.49) return false;
+      const Index nb = shape.neighbor(cell, a, d);
+      return nb < 0 || is_blocked(model[nb]);
+    };
+    const auto pushes_into_blocked_face = [&](const std::vector<double>& u) {
+      for (int a = 0; a < n; ++a) {
+        const double x = u[static_cast<std::size_t>(a)];
+        if (x != 0.0 && at_blocked_face(a, x > 0.0 ? 1 : -1)) return true;
+      }
+      return false;
+    };
+
     std::vector<double> v = g;
     if (params.controller == ReactController::Admittance && contact) {
       double wn = 0.0;
@@ -270,6 +356,29 @@ ReactResult simulate_react(const Grid& truth, const Grid& known, const Coord& st
       v = admittance_velocity(g, w, params.eps_eq);
       for (const auto& [a, d] : pressed)
         if (d * v[static_cast<std::size_t>(a)] > 0.0) v[static_cast<std::size_t>(a)] = 0.0;  // cannot enter
+      // Commitment (hysteresis): while a contact episode lasts, keep the sliding sense chosen at
+      // its start. On a wall met head-on the field's tangential component flips sign across the
+      // symmetry line, and without this the effector would chatter about it. A committed sense
+      // that runs into a second known wall (a concave corner) ends the episode's commitment.
+      if (!last_tangent.empty()) {
+        double along = 0.0;
+        for (std::size_t i = 0; i < v.size(); ++i)
+          if (w[i] == 0.0) along += v[i] * last_tangent[i];
+        if (along < 0.0) {
+          // Against the field's own sense the slide stays on the wall (no lift-off along w):
+          // lifted off, the next free step would follow the field back into the wall, a limit
+          // cycle of two steps (measured on the seeded family with Neumann obstacles).
+          std::vector<double> flipped = v;
+          for (std::size_t i = 0; i < v.size(); ++i) flipped[i] = w[i] == 0.0 ? -flipped[i] : 0.0;
+          if (!pushes_into_blocked_face(flipped)) v = std::move(flipped);
+        }
+        if (pushes_into_blocked_face(last_tangent)) last_tangent.clear();
+      }
+      // The slide cannot enter a wall the effector already stands against.
+      for (int a = 0; a < n; ++a) {
+        double& x = v[static_cast<std::size_t>(a)];
+        if (x != 0.0 && at_blocked_face(a, x > 0.0 ? 1 : -1)) x = 0.0;
+      }
       double vn = 0.0;
       for (double x : v) vn += x * x;
       if (vn < 1e-18) {
@@ -292,18 +401,6 @@ ReactResult simulate_react(const Grid& truth, const Grid& known, const Coord& st
               v[static_cast<std::size_t>(a)] = d;
             }
           }
-      }
-      // Commitment (hysteresis): while a contact episode lasts, keep the sliding sense chosen at
-      // its start. On a wall met head-on the field's tangential component flips sign across the
-      // symmetry line, and without this the effector would chatter about it.
-      if (!last_tangent.empty()) {
-        double along = 0.0;
-        for (std::size_t i = 0; i < v.size(); ++i)
-          if (w[i] == 0.0) along += v[i] * last_tangent[i];
-        if (along < 0.0) {
-          for (std::size_t i = 0; i < v.size(); ++i)
-            if (w[i] == 0.0) v[i] = -v[i];
-        }
       }
       vn = 0.0;
       for (double x : v) vn += x * x;
@@ -367,6 +464,8 @@ ReactResult simulate_react(const Grid& truth, const Grid& known, const Coord& st
     }
     if (changed) {
       if (params.update != ReactUpdate::None) field.remodel(model);
+      best_u = -1.0;  // a new model, new values
+      since_progress = 0;
       if (!grid_connected(model, cell_of(p), goal_cell)) {
         res.status = ReactStatus::Enclosed;
         break;

@@ -43,13 +43,14 @@ struct SweepAxes {
   std::vector<std::uint64_t> mismatch_seeds;
   std::vector<bool> leakages;
   std::vector<AdcPath> adcs;
+  std::vector<emulator::ClampTopology> clamps;
 
   /// The size of the cartesian product (a double: it may be huge).
   double count() const {
     double n = 1.0;
     for (std::size_t s : {ns.size(), boundaries.size(), maps.size(), goals.size(), processes.size(),
                           models.size(), v_gates.size(), c_nodes.size(), bits.size(), a_vts.size(),
-                          mismatch_seeds.size(), leakages.size(), adcs.size()})
+                          mismatch_seeds.size(), leakages.size(), adcs.size(), clamps.size()})
       n *= static_cast<double>(s);
     return n;
   }
@@ -63,6 +64,10 @@ SweepSettings parse_settings(const Ctx& c, const json& root) {
   if (!s.is_object()) c.fail("settings", "expected an object, got " + type_name(s));
   check_keys(c, s, "settings",
              {"t_max_s", "kt_c_noise", "noise_seed", "ideal_clamps", "clamp_topology", "solver"});
+  if (s.contains("clamp_topology"))
+    c.fail(
+        "settings.clamp_topology",
+        "the clamp topology is a sweep dimension now: \"sweep\": {\"clamp_topology\": [\"rail\", \"node\"]}");
   if (s.contains("t_max_s")) {
     st.t_max_s = get_number(c, s["t_max_s"], "settings.t_max_s");
     if (!(st.t_max_s > 0.0)) c.fail("settings.t_max_s", "must be a time > 0 s");
@@ -70,11 +75,6 @@ SweepSettings parse_settings(const Ctx& c, const json& root) {
   if (s.contains("kt_c_noise")) st.kt_c_noise = get_bool(c, s["kt_c_noise"], "settings.kt_c_noise");
   if (s.contains("noise_seed")) st.noise_seed = get_seed(c, s["noise_seed"], "settings.noise_seed");
   if (s.contains("ideal_clamps")) st.ideal_clamps = get_bool(c, s["ideal_clamps"], "settings.ideal_clamps");
-  if (s.contains("clamp_topology")) {
-    using CT = emulator::ClampTopology;
-    st.clamp_topology =
-        get_choice(c, s["clamp_topology"], "settings.clamp_topology", "clamp topology", {CT::Rail, CT::Node});
-  }
   using LS = emulator::EmulatorParams::LinearSolver;
   if (s.contains("solver"))
     st.solver = get_choice(c, s["solver"], "settings.solver", "solver", {LS::Auto, LS::Klu, LS::Krylov});
@@ -95,7 +95,7 @@ SweepAxes parse_axes(const Ctx& c, const json& root, const std::string& base_dir
   if (!sw.is_object()) c.fail("sweep", "expected an object, got " + type_name(sw));
   check_keys(c, sw, "sweep",
              {"n", "boundary", "map", "goal", "process", "model", "v_gate_volt", "c_node_farad", "adc_bits",
-              "a_vt_volt_um", "mismatch_seed", "leakage", "adc"});
+              "a_vt_volt_um", "mismatch_seed", "leakage", "adc", "clamp_topology"});
   if (!sw.contains("n")) c.fail("sweep.n", "missing: the array sizes N (N x N cells), e.g. [16, 32, 64]");
 
   SweepAxes ax;
@@ -150,6 +150,11 @@ SweepAxes parse_axes(const Ctx& c, const json& root, const std::string& base_dir
   ax.adcs = parse_list<AdcPath>(c, sw, "adc", {AdcPath::Ideal}, [&](const json& v, const std::string& p) {
     return get_choice(c, v, p, "ADC path", {AdcPath::Ideal, AdcPath::Cosim});
   });
+  using CT = emulator::ClampTopology;
+  ax.clamps = parse_list<CT>(c, sw, "clamp_topology", {emulator::EmulatorParams{}.clamp_topology},
+                             [&](const json& v, const std::string& p) {
+                               return get_choice(c, v, p, "clamp topology", {CT::Rail, CT::Node});
+                             });
   return ax;
 }
 
@@ -224,6 +229,7 @@ std::vector<RunSpec> expand(const SweepAxes& ax) {
            [](RunSpec& r, std::uint64_t s) { r.mismatch_seed = r.a_vt_volt_um > 0.0 ? s : 0; });
   multiply(runs, ax.leakages, [](RunSpec& r, bool leak) { r.leakage = leak; });
   multiply(runs, ax.adcs, [](RunSpec& r, AdcPath adc) { r.adc = adc; });
+  multiply(runs, ax.clamps, [](RunSpec& r, emulator::ClampTopology t) { r.clamp_topology = t; });
   return runs;
 }
 
@@ -279,7 +285,7 @@ emulator::EmulatorParams emulator_params(const RunSpec& run, const SweepSettings
   p.model = run.model;
   p.leakage = run.leakage;
   p.ideal_clamps = settings.ideal_clamps;
-  p.clamp_topology = settings.clamp_topology;
+  p.clamp_topology = run.clamp_topology;
   p.linear_solver = settings.solver;
   p.init_volt = 0.0;
   // CVODE's tolerances at the level a settle run to the finest ADC (kMaxAdcBits) ties them to

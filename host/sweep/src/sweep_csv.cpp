@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "hfgrid/core/error.h"
@@ -31,24 +32,33 @@ std::string num(double x) {
 
 std::string integer(Index x) { return std::to_string(x); }
 
-/// The columns of a CSV written before the `adc` column existed, and the index it was inserted at.
-std::vector<std::string> legacy_columns(std::size_t* adc_at) {
+/// Columns added to the CSV after its first version, oldest first, with the value every row
+/// written before them gets: `adc` (the ideal quantiser was the only path), then
+/// `clamp_topology` (the node topology was the only one).
+struct AddedColumn {
+  const char* name;
+  const char* fill;
+};
+constexpr AddedColumn kAddedColumns[] = {{"adc", "ideal"}, {"clamp_topology", "node"}};
+constexpr std::size_t kVersions = std::size(kAddedColumns) + 1;
+
+/// The columns of CSV version v (0: before any added column; kVersions - 1: this version).
+std::vector<std::string> version_columns(std::size_t v) {
   std::vector<std::string> cols = csv_columns();
-  const auto at = std::find(cols.begin(), cols.end(), "adc");
-  *adc_at = static_cast<std::size_t>(at - cols.begin());
-  cols.erase(at);
+  for (std::size_t i = v; i < std::size(kAddedColumns); ++i)
+    cols.erase(std::find(cols.begin(), cols.end(), kAddedColumns[i].name));
   return cols;
 }
 
 /// What an existing file holds, checked whole before anything in it changes.
 struct Existing {
-  std::size_t complete = 0;  ///< bytes of complete lines; a partial last line follows them
-  bool legacy = false;       ///< written before the `adc` column existed
+  std::size_t complete = 0;             ///< bytes of complete lines; a partial last line follows them
+  std::size_t version = kVersions - 1;  ///< below kVersions - 1: written before some columns existed
   std::set<std::string> keys;
 };
 
 /// Checks `content` (the file at `path`, not empty) as a sweep CSV: the header of this version
-/// or the legacy one, every complete row with the header's number of fields, and a partial last
+/// or an earlier one, every complete row with the header's number of fields, and a partial last
 /// line that can be the start of a row (at most that many fields) or, alone in the file, the
 /// start of the header. Throws InputError otherwise; the file is not touched.
 Existing check_existing(const std::string& content, const std::string& path) {
@@ -56,8 +66,6 @@ Existing check_existing(const std::string& content, const std::string& path) {
     throw InputError(where(path, line, what + "; the file is left as it is (use another --out)"));
   };
   const std::string header = csv_line(csv_columns());
-  std::size_t adc_at = 0;
-  const std::string legacy_header = csv_line(legacy_columns(&adc_at));
   Existing e;
   const std::size_t last_nl = content.rfind('\n');
   e.complete = last_nl == std::string::npos ? 0 : last_nl + 1;
@@ -69,9 +77,14 @@ Existing check_existing(const std::string& content, const std::string& path) {
   }
   const std::size_t header_end = content.find('\n') + 1;
   const std::string first = content.substr(0, header_end);
-  e.legacy = first == legacy_header;
-  if (first != header && !e.legacy) refuse(1, "not a sweep CSV of this version (its header differs)");
-  const std::size_t ncol = csv_columns().size() - (e.legacy ? 1 : 0);
+  bool known = false;
+  for (std::size_t v = 0; v < kVersions && !known; ++v)
+    if (first == csv_line(version_columns(v))) {
+      e.version = v;
+      known = true;
+    }
+  if (!known) refuse(1, "not a sweep CSV of this version (its header differs)");
+  const std::size_t ncol = version_columns(e.version).size();
   long lineno = 1;
   for (std::size_t pos = header_end; pos < e.complete;) {
     const std::size_t end = content.find('\n', pos);
@@ -91,17 +104,23 @@ Existing check_existing(const std::string& content, const std::string& path) {
   return e;
 }
 
-/// The complete lines of a legacy CSV with the `adc` column inserted, "ideal" in every row (the
-/// only path then).
-std::string migrated_content(const std::string& complete) {
-  std::size_t adc_at = 0;
-  legacy_columns(&adc_at);
+/// The complete lines of a CSV of version `version` in this version's columns: each column it
+/// lacks gets its AddedColumn fill in every row (its columns are a subsequence of this version's).
+std::string migrated_content(const std::string& complete, std::size_t version) {
+  const std::vector<std::string> cols = csv_columns();
+  std::vector<const char*> fill(cols.size(), nullptr);
+  for (std::size_t i = version; i < std::size(kAddedColumns); ++i)
+    fill[static_cast<std::size_t>(std::find(cols.begin(), cols.end(), kAddedColumns[i].name) -
+                                  cols.begin())] = kAddedColumns[i].fill;
   std::istringstream lines(complete);
-  std::string line, out = csv_line(csv_columns());
-  std::getline(lines, line);  // the legacy header
+  std::string line, out = csv_line(cols);
+  std::getline(lines, line);  // the old header
   while (std::getline(lines, line)) {
-    auto f = csv_split(line);
-    f.insert(f.begin() + static_cast<std::ptrdiff_t>(adc_at), "ideal");
+    const auto old = csv_split(line);
+    std::vector<std::string> f;
+    f.reserve(cols.size());
+    std::size_t j = 0;
+    for (std::size_t i = 0; i < cols.size(); ++i) f.push_back(fill[i] ? std::string(fill[i]) : old[j++]);
     out += csv_line(f);
   }
   return out;
@@ -204,6 +223,7 @@ const std::vector<std::string>& csv_columns() {
                                                 "a_vt_volt_um",
                                                 "mismatch_seed",
                                                 "leakage",
+                                                "clamp_topology",
                                                 "status",
                                                 "settled",
                                                 "settle_tol_volt",
@@ -246,6 +266,7 @@ std::vector<std::string> csv_row(const RunSpec& run, const SweepSettings& st, co
           num(run.a_vt_volt_um),
           run.a_vt_volt_um > 0.0 ? std::to_string(run.mismatch_seed) : "",
           run.leakage ? "1" : "0",
+          emulator::to_string(run.clamp_topology),
           r.status,
           r.settled ? "1" : "0",
           num(r.settle_tol_volt),
@@ -367,7 +388,7 @@ CsvSink::CsvSink(const std::string& path, std::size_t* truncated_bytes) : path_(
         if (truncated_bytes) *truncated_bytes = content.size() - e.complete;
         size = e.complete;
       }
-      if (e.legacy) {
+      if (e.version + 1 < kVersions) {
         // Rewritten whole into a temporary file and renamed over the old one: a kill leaves
         // either. The temporary is locked before it gets the name, so the lock never lapses.
         const std::string tmp = path + ".migrating";
@@ -378,7 +399,7 @@ CsvSink::CsvSink(const std::string& path, std::size_t* truncated_bytes) : path_(
               where(tmp, 0, std::string("cannot write the migrated CSV: ") + std::strerror(errno)));
         }
         try {
-          write_all(tfd, migrated_content(content.substr(0, e.complete)), tmp, "the migrated CSV");
+          write_all(tfd, migrated_content(content.substr(0, e.complete), e.version), tmp, "the migrated CSV");
           sync_fd(tfd, tmp);
         } catch (...) {
           ::close(tfd);

@@ -81,8 +81,8 @@ std::string canonical_text(const RunSpec& r, const SweepSettings& s, bool with_n
   t += ";t_max=" + fmt(s.t_max_s) +
        ";noise=" + (s.kt_c_noise ? std::to_string(s.noise_seed) : std::string("off"));
   t += ";ideal_clamps=" + std::string(s.ideal_clamps ? "1" : "0");
-  // Runs keyed before the clamp topology was a setting were the node topology (they resume).
-  if (s.clamp_topology == emulator::ClampTopology::Rail) t += ";clamp=rail";
+  // Runs keyed before the clamp topology was part of a run were the node topology (they resume).
+  if (r.clamp_topology == emulator::ClampTopology::Rail) t += ";clamp=rail";
   // The linear solver changes the trajectory only within the integrator's tolerances, but a
   // resumed CSV must be the same computation: it is part of the key.
   t += ";solver=" + std::to_string(static_cast<int>(s.solver));

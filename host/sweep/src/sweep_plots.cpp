@@ -38,7 +38,8 @@ const std::vector<std::pair<std::string, std::string>>& label_columns() {
                                                                         {"adc", "adc="},
                                                                         {"a_vt_volt_um", "AVT="},
                                                                         {"mismatch_seed", "mseed="},
-                                                                        {"leakage", "leak="}};
+                                                                        {"leakage", "leak="},
+                                                                        {"clamp_topology", "clamp="}};
   return cols;
 }
 
@@ -393,10 +394,11 @@ Plot make_plot(const CsvTable& t, const PlotSpec& spec) {
         auto& s = p.series[l];
         s.title = l;
         s.points[n].push_back(to_d(r[cs]));
-        const std::string tl = "theory " + series_label(t, r,
-                                                        {"n", "boundary", "k", "map", "goal", "model", "adc",
-                                                         "a_vt_volt_um", "mismatch_seed", "leakage"},
-                                                        true);
+        const std::string tl =
+            "theory " + series_label(t, r,
+                                     {"n", "boundary", "k", "map", "goal", "model", "adc", "a_vt_volt_um",
+                                      "mismatch_seed", "leakage", "clamp_topology"},
+                                     true);
         auto& d = p.dashed[tl];
         d.title = tl;
         d.points[n] = {to_d(r[cth])};

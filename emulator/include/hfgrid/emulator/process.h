@@ -67,9 +67,9 @@ struct EmulatorParams {
   ProcessParams process;
   ChannelModel model = ChannelModel::Linear;
   bool ideal_clamps = false;  ///< clamp nodes ideally (eliminated) instead of through switches
-  /// Node by default for now: the reactive planner's Fig. 8 Neumann run stalls on the field of
-  /// the rail topology, as it does with ideal clamps (docs/analog-model.md, "Clamp topology").
-  ClampTopology clamp_topology = ClampTopology::Node;
+  /// Rail by default: the design rule of docs/analog-model.md ("Clamp topology") that keeps the
+  /// settled free cells free of spurious minima; Node is the naive cell, kept for comparison.
+  ClampTopology clamp_topology = ClampTopology::Rail;
   bool body_effect = true;                     ///< MOSFET threshold depends on the source-bulk voltage
   bool leakage = false;                        ///< off channels conduct (subthreshold leakage, g_off)
   std::optional<std::uint64_t> mismatch_seed;  ///< Pelgrom mismatch of every transistor's Vt

@@ -36,7 +36,7 @@ RunResult run_on_chip(const RunSpec& run, const SweepSettings& settings) {
   // The chip's mismatch is the preset's A_VT (the config checks a_vt is 0 or the preset's).
   if (run.a_vt_volt_um > 0.0) o.mismatch_seed = run.mismatch_seed;
   o.ideal_clamps = settings.ideal_clamps;
-  o.clamp_topology = emulator::to_string(settings.clamp_topology);
+  o.clamp_topology = emulator::to_string(run.clamp_topology);
   o.solver = settings.solver;
   if (settings.kt_c_noise) o.noise_seed = readout_noise_seed(run, settings);
   ChipSession s(o);

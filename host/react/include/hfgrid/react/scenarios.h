@@ -40,7 +40,7 @@ struct ReactFamilyEpisode {
 struct ReactFamilyResult {
   std::vector<ReactFamilyEpisode> episodes;
   long reached = 0, entered_obstacle = 0, worst_stall_steps = 0, worst_contact_run = 0;
-  long fallback_directions = 0, steps = 0;
+  long fallback_directions = 0, watchdog_steps = 0, steps = 0;
   double wall_s = 0.0;  ///< sum of the episodes' wall times
   /// Every episode reached its goal and none entered a true obstacle (every family scenario is
   /// reachable in its true world: react_random_scenario checks it by BFS).

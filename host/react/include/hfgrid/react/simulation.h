@@ -65,8 +65,16 @@ class ReactField {
   /// of the model where the primary one resolves none). False: no field gives a direction.
   virtual bool direction(const Grid& model, std::span<const double> p, std::span<double> dir,
                          bool& fallback) = 0;
+  /// The secondary field's unit descent direction at p (the wide field of the model), which
+  /// direction() falls back on; the simulator also asks for it when the primary field makes no
+  /// progress (ReactParams::progress_steps). False: no direction there.
+  virtual bool fallback_direction(const Grid& model, std::span<const double> p, std::span<double> dir) = 0;
   /// u = 1 - phi per cell of the model, as the field knows it now (tie-breaks, frames).
   virtual std::vector<double> cell_values(const Grid& model) = 0;
+  /// u = 1 - phi of one cell (the progress watchdog asks every step); by default from cell_values().
+  virtual double cell_value(const Grid& model, Index cell) {
+    return cell_values(model)[static_cast<std::size_t>(cell)];
+  }
   /// The values drawn in a frame; by default cell_values() (a chip reads its whole map here).
   virtual std::vector<double> frame_values(const Grid& model) { return cell_values(model); }
 };
@@ -80,11 +88,15 @@ std::unique_ptr<ReactField> make_digital_react_field(const Grid& model, const Re
 struct ReactParams {
   ReactUpdate update = ReactUpdate::Jacobi;
   ReactController controller = ReactController::Admittance;
-  int iters_per_step = 20;      ///< Jacobi sweeps or V-cycles per control step
-  long max_steps = 20000;       ///< the step budget
-  double step_cells = 0.5;      ///< effector step length, cells (0 < step <= 0.5)
-  double eps_eq = 1e-3;         ///< eps_EQ of eq. (12)
-  long stall_limit = 200;       ///< consecutive steps without displacement that end a run (stalled)
+  int iters_per_step = 20;  ///< Jacobi sweeps or V-cycles per control step
+  long max_steps = 20000;   ///< the step budget
+  double step_cells = 0.5;  ///< effector step length, cells (0 < step <= 0.5)
+  double eps_eq = 1e-3;     ///< eps_EQ of eq. (12)
+  long stall_limit = 200;   ///< consecutive steps without displacement that end a run (stalled)
+  /// Progress watchdog: after this many steps in which the effector's cell value u never rose
+  /// above its best since the last model change, directions come from the fallback field until it
+  /// does (0: 4 x the largest extent of the grid, the steps of a slide along any wall and back).
+  long progress_steps = 0;
   long frame_every = 0;         ///< snapshot every this many steps (0: no frames)
   std::size_t max_frames = 64;  ///< snapshots kept (older ones are thinned out evenly)
   ReactFieldFactory field;      ///< empty: make_digital_react_field. With a field of its own only
@@ -112,12 +124,13 @@ struct ReactResult {
   bool reached = false;
   std::string reason;
   long steps = 0;
-  long contacts = 0;                      ///< steps with at least one contact (felt or refused move)
-  long sensed_cells = 0;                  ///< true obstacle cells injected into the model
-  long worst_stall_steps = 0;             ///< longest run of steps without displacement
-  long worst_contact_run = 0;             ///< longest run of consecutive steps in contact
-  long fallback_directions = 0;           ///< steps whose direction came from the wide field
-  double path_length = 0.0;               ///< cells
+  long contacts = 0;             ///< steps with at least one contact (felt or refused move)
+  long sensed_cells = 0;         ///< true obstacle cells injected into the model
+  long worst_stall_steps = 0;    ///< longest run of steps without displacement
+  long worst_contact_run = 0;    ///< longest run of consecutive steps in contact
+  long fallback_directions = 0;  ///< steps whose direction came from the wide field
+  long watchdog_steps = 0;   ///< of those, steps the progress watchdog forced (ReactParams::progress_steps)
+  double path_length = 0.0;  ///< cells
   std::vector<std::vector<double>> path;  ///< every position, incl. the axis-by-axis corners
   bool entered_obstacle = false;          ///< set if the effector ever stood in a true obstacle
   double wall_s = 0.0;

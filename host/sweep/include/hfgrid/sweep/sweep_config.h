@@ -78,6 +78,9 @@ struct RunSpec {
   double a_vt_volt_um = 0.0;        ///< Pelgrom A_VT; 0 = no mismatch
   std::uint64_t mismatch_seed = 0;  ///< used when a_vt_volt_um > 0
   bool leakage = false;
+  /// Where channels at clamped cells end (docs/analog-model.md, "Clamp topology"). Runs keyed
+  /// before the topology was part of a run were the node topology: their keys stay theirs.
+  emulator::ClampTopology clamp_topology = emulator::EmulatorParams{}.clamp_topology;
 };
 
 /// Settings shared by every run of a sweep (part of every run key).
@@ -86,9 +89,6 @@ struct SweepSettings {
   bool kt_c_noise = true;  ///< sample with kT/C noise (Emulator::sample)
   std::uint64_t noise_seed = 1;
   bool ideal_clamps = false;  ///< clamp nodes ideally instead of through switches
-  /// Where channels at clamped cells end (docs/analog-model.md, "Clamp topology"). Runs keyed
-  /// before the setting existed were the node topology: their keys stay theirs.
-  emulator::ClampTopology clamp_topology = emulator::ClampTopology::Node;
   emulator::EmulatorParams::LinearSolver solver = emulator::EmulatorParams::LinearSolver::Auto;
 };
 
