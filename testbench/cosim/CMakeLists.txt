@@ -2,7 +2,9 @@
 # against CHOLMOD and the emulator on its own (docs/cosim.md). One scenario per process: SystemC
 # elaborates one design per process. Label `cosim`.
 add_executable(tb_cosim tb_cosim.cpp chip_ops.cpp scoreboard.cpp)
-target_link_libraries(tb_cosim PRIVATE hfgrid::cosim hfgrid::core CLI11::CLI11)
+target_link_libraries(tb_cosim PRIVATE hfgrid::cosim hfgrid::core CLI11::CLI11 SuiteSparse::CHOLMOD)
+# the network DC reference (testbench/support/network_dc.h) calls CHOLMOD through Eigen
+target_include_directories(tb_cosim PRIVATE ${SuiteSparse_INCLUDE_DIR})
 hfgrid_target_warnings(tb_cosim)
 
 set(_cosim_tests "")
@@ -47,6 +49,23 @@ add_test(NAME cosim_scoreboard_256x256_k256_time_neumann_berlin
   COMMAND tb_cosim --scenario scoreboard --array 256 --adcs 256 --bc neumann --map ${_movingai}/Berlin_1_256.map)
 list(APPEND _cosim_tests cosim_scoreboard_256x256_k256_time_neumann_berlin)
 # The other ADC widths.
+# With clamp switches: the chip against the exact DC point of its own network (CHOLMOD on its
+# nodal equations, switches and mismatch included) within 1 LSB, and against the ideal reference
+# within the switch-ratio bound (0 for the rail topology, 0.44 of full scale for the node one).
+foreach(_t rail node)
+  foreach(_bc dirichlet neumann)
+    add_test(NAME cosim_scoreboard_64x64_switches_${_t}_${_bc}
+      COMMAND tb_cosim --scenario scoreboard --array 64 --bc ${_bc} --finite-clamps --clamp-topology ${_t})
+    list(APPEND _cosim_tests cosim_scoreboard_64x64_switches_${_t}_${_bc})
+  endforeach()
+endforeach()
+add_test(NAME cosim_scoreboard_128x128_switches_rail_mismatch
+  COMMAND tb_cosim --scenario scoreboard --array 128 --finite-clamps --mismatch 5)
+add_test(NAME cosim_scoreboard_256x256_k16_switches_rail_neumann_berlin
+  COMMAND tb_cosim --scenario scoreboard --array 256 --adcs 16 --bc neumann --finite-clamps
+          --map ${_movingai}/Berlin_1_256.map)
+list(APPEND _cosim_tests cosim_scoreboard_128x128_switches_rail_mismatch
+  cosim_scoreboard_256x256_k16_switches_rail_neumann_berlin)
 add_test(NAME cosim_scoreboard_16x16_adc8_time_neumann
   COMMAND tb_cosim --scenario scoreboard --array 16 --adc-bits 8 --bc neumann --seed 2)
 add_test(NAME cosim_scoreboard_64x64_adc10_time_dirichlet
@@ -58,14 +77,23 @@ add_test(NAME cosim_modes_64x64_dirichlet COMMAND tb_cosim --scenario modes --ar
 add_test(NAME cosim_bus_16x16 COMMAND tb_cosim --scenario bus --array 16)
 add_test(NAME cosim_bus_64x64_adc8 COMMAND tb_cosim --scenario bus --array 64 --adc-bits 8 --mode cycle)
 # Realistic arrays (MOSFET, Pelgrom mismatch, kT/C noise, clamp switches): the LSB error
-# distribution; max |code - CHOLMOD code| <= 1536 LSB (3/8 of full scale; measured 1393 at 2um,
-# 1217 at 65nm: the clamp switches lift the goals), and within 1 LSB + 6 sigma(kT/C) of the same
-# network run alone.
+# distribution against CHOLMOD's ideal field, and within 1 LSB + 6 sigma(kT/C) of the same network
+# run alone. The rail topology (the default) leaves the MOSFET's nonlinearity and mismatch:
+# max |code - CHOLMOD code| measured 199 LSB at 2um and 575 at 65nm (bounds 256 and 640). The node
+# topology's switches lift the goals as well: 1393 and 1217 (bound 1536, 3/8 of full scale).
 foreach(_p 2um 65nm)
+  if(_p STREQUAL "2um")
+    set(_rail_lsb 256)
+  else()
+    set(_rail_lsb 640)
+  endif()
   add_test(NAME cosim_realistic_16x16_${_p}
     COMMAND tb_cosim --scenario realistic --array 16 --model mosfet --process ${_p} --mismatch 7 --noise 11
-            --finite-clamps --max-lsb 1536)
-  list(APPEND _cosim_tests cosim_realistic_16x16_${_p})
+            --finite-clamps --max-lsb ${_rail_lsb})
+  add_test(NAME cosim_realistic_16x16_${_p}_node
+    COMMAND tb_cosim --scenario realistic --array 16 --model mosfet --process ${_p} --mismatch 7 --noise 11
+            --finite-clamps --clamp-topology node --max-lsb 1536)
+  list(APPEND _cosim_tests cosim_realistic_16x16_${_p} cosim_realistic_16x16_${_p}_node)
 endforeach()
 add_test(NAME cosim_vcd COMMAND tb_cosim --scenario vcd --array 16 --vcd ${CMAKE_CURRENT_BINARY_DIR}/cosim_run.vcd)
 # Bad arguments exit 2.

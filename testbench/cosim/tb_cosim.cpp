@@ -32,6 +32,7 @@
 #include "hfgrid/cosim/emulated_chip.h"
 #include "hfgrid/rtl/built_chips.h"
 #include "hfgrid/rtl/register_map.h"
+#include "network_dc.h"
 #include "private_temp.h"
 #include "scoreboard.h"
 
@@ -47,6 +48,7 @@ struct Options {
   std::string mode = "time", bc = "dirichlet", model = "linear", process = "2um";
   long long mismatch = -1, noise = -1;
   bool finite_clamps = false;
+  std::string clamp_topology = emulator::to_string(emulator::EmulatorParams{}.clamp_topology);
   unsigned long seed = 1;
   double max_lsb = 1.0;
   unsigned gate_code = 0;  ///< 0: 255, but 1 for the 16x16 scoreboard (at R_on 16x16 settles in ~4 cycles)
@@ -88,6 +90,7 @@ cosim::CosimConfig make_config(const Options& o) {
   c.analog.process = emulator::process_preset(o.process);
   c.analog.model = emulator::parse_channel_model(o.model);
   c.analog.ideal_clamps = !o.finite_clamps;
+  c.analog.clamp_topology = emulator::parse_clamp_topology(o.clamp_topology, "--clamp-topology");
   if (o.mismatch >= 0) c.analog.mismatch_seed = static_cast<std::uint64_t>(o.mismatch);
   if (o.noise >= 0) c.noise_seed = static_cast<std::uint64_t>(o.noise);
   c.record_samples = true;
@@ -299,8 +302,56 @@ int run_scoreboard(const Options& o, bool realistic) {
   const tb::LsbErrors e_dig = tb::lsb_errors(burst.code, ref_dig, scored);
   std::cout << "vs CHOLMOD quantised to " << b << " bits, LSB: " << e_dig.summary() << "\n";
 
-  if (!realistic) {
-    check(o.model == "linear" && !o.finite_clamps, "scoreboard (a) needs --model linear and ideal clamps");
+  // (c) With clamp switches (linear model): the exact DC point of the chip's own network, switch
+  // resistances and mismatch included, by CHOLMOD on its nodal equations (network_dc.h), within
+  // 1 LSB; and the ideal reference (a) within the bound the switch ratio gives. A clamped node i
+  // with switch conductance g_sw and channels g_ij obeys v_i = (g_sw V_s + sum g_ij v_j) /
+  // (g_sw + sum g_ij), so |v_i - V_s| <= rho V_high with rho = d g_max / (g_sw + d g_max) (d = 4
+  // channels at most, g_max the largest channel conductance); the free cells' difference from the
+  // ideal field is harmonic and bounded by its values at the clamped nodes (the discrete maximum
+  // principle), so every scored cell is within rho 2^B + 1 LSB. The rail topology's channels end
+  // at the rails, not at the clamped nodes: rho = 0 (docs/analog-model.md, "Clamp topology").
+  if (o.finite_clamps && o.model == "linear") {
+    const emulator::Network& net = chip.engine().emulator().network();
+    const std::vector<double> v_dc = test::network_dc_per_cell(net);
+    std::vector<std::uint32_t> ref_net(v_dc.size());
+    for (std::size_t i = 0; i < v_dc.size(); ++i)
+      ref_net[i] = cosim::ideal_adc_code(v_dc[i], chip.engine().v_high_volt(), b);
+    const tb::LsbErrors e_net = tb::lsb_errors(burst.code, ref_net, scored);
+    std::cout << "vs the network's own DC point (CHOLMOD, switches included), LSB: " << e_net.summary()
+              << "\n";
+    const double bound_net =
+        1.0 + (o.noise >= 0 ? 6.0 *
+                                  std::sqrt(1.380649e-23 * chip.engine().params().process.temperature_kelvin /
+                                            chip.engine().params().process.c_node_farad) /
+                                  lsb
+                            : 0.0);
+    check(static_cast<double>(e_net.max_abs()) <= bound_net, "(c) within " + fmt(bound_net) +
+                                                                 " LSB of the network's own DC point: max " +
+                                                                 std::to_string(e_net.max_abs()));
+    double rho = 0.0;
+    if (net.params().clamp_topology == emulator::ClampTopology::Node) {
+      double g_max = 0.0;
+      for (const auto& ch : net.channels()) g_max = std::max(g_max, net.linear_conductance(ch));
+      const double g_sw = 1.0 / net.params().process.r_switch_ohm, d = 4.0;
+      rho = d * g_max / (g_sw + d * g_max);
+    }
+    const double bound_ideal = rho * std::ldexp(1.0, static_cast<int>(b)) + bound_net;
+    std::cout << "switch-ratio bound vs the ideal reference: rho = " << fmt(rho) << ", " << fmt(bound_ideal)
+              << " LSB; measured " << e_dig.max_abs() << " LSB\n";
+    // Mismatched channels weigh the mean-value law unequally: the field itself moves (4 LSB at
+    // 128 x 128, 12 bits, 2um), which no switch ratio bounds; the check is for matched channels.
+    if (o.mismatch < 0)
+      check(static_cast<double>(e_dig.max_abs()) <= bound_ideal,
+            "(c) within the switch-ratio bound " + fmt(bound_ideal) + " LSB of the ideal reference: max " +
+                std::to_string(e_dig.max_abs()));
+  }
+  if (!realistic && o.finite_clamps) {
+    check(o.model == "linear", "scoreboard with --finite-clamps needs --model linear");
+    check(e_emu.max_abs() <= 1,
+          "(b) within 1 LSB of the emulator alone: max " + std::to_string(e_emu.max_abs()));
+  } else if (!realistic) {
+    check(o.model == "linear", "scoreboard (a) needs --model linear");
     check(e_dig.max_abs() <= 1, "(a) within 1 LSB of CHOLMOD: max " + std::to_string(e_dig.max_abs()));
     check(e_emu.max_abs() <= 1,
           "(b) within 1 LSB of the emulator alone: max " + std::to_string(e_emu.max_abs()));
@@ -548,6 +599,9 @@ int main(int argc, char** argv) {
   app.add_option("--mismatch", o.mismatch, "Pelgrom mismatch seed")->check(CLI::NonNegativeNumber);
   app.add_option("--noise", o.noise, "kT/C noise seed")->check(CLI::NonNegativeNumber);
   app.add_flag("--finite-clamps", o.finite_clamps, "clamp through switches (r_switch) instead of ideally");
+  app.add_option("--clamp-topology", o.clamp_topology,
+                 "channels at a clamped cell end at its rail (rail) or its node (node)")
+      ->check(CLI::IsMember({"rail", "node"}));
   app.add_option("--seed", o.seed, "map seed");
   app.add_option("--max-lsb", o.max_lsb, "realistic: bound on max |code - CHOLMOD code|")
       ->check(CLI::PositiveNumber);

@@ -20,6 +20,7 @@
 #include "hfgrid/core/npy.h"
 #include "hfgrid/emulator/emulator.h"
 #include "hfgrid/emulator/spice_export.h"
+#include "network_dc.h"
 #include "private_temp.h"
 #include "test_util.h"
 
@@ -191,52 +192,6 @@ TEST(EmulatorLinear, PcgPathMatchesKluOnObstacleMap) {
   }
 }
 
-/// The DC point of the linear network by CHOLMOD on G v = i_s (Network::jacobian / currents at
-/// 0 V), over the nodes that G joins to a supply (a breadth-first search from the nodes whose
-/// row of G has a positive sum: ring channels and switches); the other nodes (Neumann obstacles,
-/// enclosed free regions) keep their charge, 0 V from a start at 0 V.
-std::vector<double> cholmod_dc_from_zero(const Network& net) {
-  const Index ns = net.states();
-  std::vector<double> zero(uz(ns), 0.0), jac(uz(net.nnz())), i0(uz(ns)), rowsum(uz(ns), 0.0);
-  net.jacobian(zero.data(), jac.data());
-  net.currents(zero.data(), i0.data());
-  const auto& cp = net.col_ptr();
-  const auto& ri = net.row_idx();
-  for (Index c = 0; c < ns; ++c)
-    for (std::int64_t k = cp[uz(c)]; k < cp[uz(c) + 1]; ++k) rowsum[uz(ri[uz(k)])] -= jac[uz(k)];
-  std::vector<int> unknown(uz(ns), -1);
-  std::vector<Index> queue;
-  for (Index s = 0; s < ns; ++s)
-    if (rowsum[uz(s)] > 1e-9) unknown[uz(s)] = 0, queue.push_back(s);
-  for (std::size_t q = 0; q < queue.size(); ++q)
-    for (std::int64_t k = cp[uz(queue[q])]; k < cp[uz(queue[q]) + 1]; ++k) {
-      const Index r = ri[uz(k)];
-      if (jac[uz(k)] != 0.0 && unknown[uz(r)] < 0) unknown[uz(r)] = 0, queue.push_back(r);
-    }
-  int nu = 0;
-  for (Index s = 0; s < ns; ++s)
-    if (unknown[uz(s)] == 0) unknown[uz(s)] = nu++;
-  std::vector<Eigen::Triplet<double>> trip;
-  for (Index c = 0; c < ns; ++c)
-    for (std::int64_t k = cp[uz(c)]; k < cp[uz(c) + 1]; ++k) {
-      const Index r = ri[uz(k)];
-      if (unknown[uz(r)] >= 0 && unknown[uz(c)] >= 0)
-        trip.emplace_back(unknown[uz(r)], unknown[uz(c)], -jac[uz(k)] * 1e4);  // siemens x 1e4: O(1)
-    }
-  SparseMatrix gm(nu, nu);
-  gm.setFromTriplets(trip.begin(), trip.end());
-  Eigen::VectorXd b(nu);
-  for (Index s = 0; s < ns; ++s)
-    if (unknown[uz(s)] >= 0) b[unknown[uz(s)]] = i0[uz(s)] * 1e4;
-  Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower> llt(gm);
-  EXPECT_EQ(llt.info(), Eigen::Success);
-  const Eigen::VectorXd x = llt.solve(b);
-  std::vector<double> v(uz(ns), 0.0);
-  for (Index s = 0; s < ns; ++s)
-    if (unknown[uz(s)] >= 0) v[uz(s)] = x[unknown[uz(s)]];
-  return v;
-}
-
 // A Neumann map with obstacles on the Krylov path (the automatic choice from 1024 state
 // nodes) at 12- and 14-bit tolerances (half an LSB: 61 and 15 uV at 0.5 V), the configuration
 // of chip-limits' not_settled rows (N = 96, random 20%, 65nm). The Neumann obstacle nodes and
@@ -254,7 +209,7 @@ TEST(EmulatorLinear, KrylovPathSettlesNeumannMapToFourteenBits) {
   const Network net(g, p, channel_w_um(p.process, p.body_effect), p.process.v_gate_volt,
                     p.process.v_high_volt);
   ASSERT_GE(net.states(), pk.krylov_min_nodes);
-  const std::vector<double> ref = cholmod_dc_from_zero(net);
+  const std::vector<double> ref = test::cholmod_dc_from_zero(net);
   for (int bits : {12, 14}) {
     const double tol = p.process.v_high_volt / std::ldexp(1.0, bits + 1);
     Emulator kry(g, pk), klu(g, p);
@@ -717,24 +672,6 @@ double deepest_spurious_minimum(const Grid& g, const std::vector<double>& v) {
   return deepest;
 }
 
-/// The exact DC voltage of every cell: CHOLMOD on the network's own nodal equations (linear
-/// model), or the emulator's Newton DC point (MOSFET model, converged to 1e-10 V steps).
-std::vector<double> exact_dc_per_cell(const Grid& g, const EmulatorParams& p) {
-  if (p.model == ChannelModel::Mosfet) {
-    Emulator e(g, p);
-    return e.dc_voltages();
-  }
-  const Network net(g, p, channel_w_um(p.process, p.body_effect), p.process.v_gate_volt,
-                    p.process.v_high_volt);
-  const std::vector<double> vs = cholmod_dc_from_zero(net);
-  std::vector<double> v(uz(g.size()));
-  for (Index c = 0; c < g.size(); ++c) {
-    const Index s = net.state_of_cell(c);
-    v[uz(c)] = s >= 0 ? vs[uz(s)] : net.clamp_voltage(c);
-  }
-  return v;
-}
-
 Grid street_map(const std::string& name, Index scale) {
   Grid g = read_movingai_map(std::string(HFGRID_MOVINGAI_DIR) + "/" + name);
   if (scale > 1) g = downscale_any_blocked(g, scale);
@@ -801,7 +738,7 @@ TEST(EmulatorDesignRule, RailTopologyHasNoSpuriousMinima) {
           p.model = model;
           if (mismatch) p.mismatch_seed = 3;
           ASSERT_TRUE(design_rule_ok(p));
-          const std::vector<double> v = exact_dc_per_cell(g, p);
+          const std::vector<double> v = test::exact_dc_per_cell(g, p);
           const double eps = 1e-9 + leakage_dip_bound_volt(p, 2);
           ASSERT_LT(eps, 1e-7);
           EXPECT_EQ(spurious_minima(g, v, eps), 0)
@@ -820,7 +757,7 @@ TEST(EmulatorDesignRule, NodeTopologyHasSpuriousMinimaBehindThinWalls) {
   EmulatorParams p;
   p.clamp_topology = ClampTopology::Node;
   ASSERT_FALSE(design_rule_ok(p));
-  const std::vector<double> vn = exact_dc_per_cell(g, p);
+  const std::vector<double> vn = test::exact_dc_per_cell(g, p);
   const Index node = spurious_minima(g, vn, 1e-9);
   EXPECT_GT(node, 0);
   // real minima, not rounding: deeper than a 12-bit LSB (0.24 mV at V_high = 1 V)
@@ -829,11 +766,11 @@ TEST(EmulatorDesignRule, NodeTopologyHasSpuriousMinimaBehindThinWalls) {
   std::printf("node topology, 64x64 maze, 2um: %ld spurious minima, the deepest %.2f mV\n",
               static_cast<long>(node), depth * 1e3);
   p.clamp_topology = ClampTopology::Rail;
-  EXPECT_EQ(spurious_minima(g, exact_dc_per_cell(g, p), 1e-9), 0);
+  EXPECT_EQ(spurious_minima(g, test::exact_dc_per_cell(g, p), 1e-9), 0);
   // Ideal clamps: the two topologies are one network.
   p.ideal_clamps = true;
   EXPECT_TRUE(design_rule_ok(p));
-  EXPECT_EQ(spurious_minima(g, exact_dc_per_cell(g, p), 1e-9), 0);
+  EXPECT_EQ(spurious_minima(g, test::exact_dc_per_cell(g, p), 1e-9), 0);
 }
 
 // The rail topology's free cells see the ideal-clamp network: the exact DC solutions agree to
@@ -844,7 +781,7 @@ TEST(EmulatorDesignRule, RailTopologyEqualsIdealClampsOnFreeCells) {
   EmulatorParams rail, ideal;
   rail.clamp_topology = ClampTopology::Rail;
   ideal.ideal_clamps = true;
-  const std::vector<double> vr = exact_dc_per_cell(g, rail), vi = exact_dc_per_cell(g, ideal);
+  const std::vector<double> vr = test::exact_dc_per_cell(g, rail), vi = test::exact_dc_per_cell(g, ideal);
   double worst = 0.0;
   for (Index c = 0; c < g.size(); ++c) worst = std::max(worst, std::fabs(vr[uz(c)] - vi[uz(c)]));
   EXPECT_LE(worst, 1e-12);
