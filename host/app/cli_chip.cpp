@@ -20,6 +20,8 @@ void add_chip_options(CLI::App& cmd, EmulatedChipOptions& o, bool vcd) {
   cmd.add_option("--model", o.model, "Channel model: linear|mosfet")->capture_default_str();
   cmd.add_option("--process", o.process, "Process preset: 2um|65nm")->capture_default_str();
   cmd.add_option("--mismatch-seed", o.mismatch_seed, "Pelgrom V_t mismatch of every transistor, seeded");
+  cmd.add_option("--noise-seed", o.noise_seed,
+                 "kT/C noise at the sample-and-hold of every conversion, seeded (default: none)");
   cmd.add_flag("--ideal-clamps", o.ideal_clamps, "Clamp nodes ideally (no switch resistance)");
   cmd.add_option("--clamp-topology", o.clamp_topology,
                  "Channels at a clamped cell end at its supply rail (rail) or its node (node)")
@@ -39,9 +41,9 @@ void add_chip_options(CLI::App& cmd, EmulatedChipOptions& o, bool vcd) {
 
 void reject_chip_options(const CLI::App& cmd, std::initializer_list<const char*> extra) {
   static constexpr const char* kChipOptions[] = {
-      "--array",     "--adc-bits",      "--adcs",          "--mode",          "--clock-hz",
-      "--model",     "--process",       "--mismatch-seed", "--ideal-clamps",  "--clamp-topology",
-      "--gate-code", "--settle-cycles", "--settle-margin", "--plateau-search"};
+      "--array",          "--adc-bits",  "--adcs",          "--mode",          "--clock-hz",
+      "--model",          "--process",   "--mismatch-seed", "--noise-seed",    "--ideal-clamps",
+      "--clamp-topology", "--gate-code", "--settle-cycles", "--settle-margin", "--plateau-search"};
   for (const char* opt : kChipOptions)
     if (cmd.count(opt)) throw InputError(std::string(opt) + ": goes with --backend chip");
   for (const char* opt : extra)

@@ -7,6 +7,7 @@
 #include "cli_chip.h"
 #include "cli_common.h"
 #include "hfgrid/chip/array_map.h"
+#include "hfgrid/chip/complete.h"
 #include "hfgrid/chip/cosim_run.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/npy.h"
@@ -20,7 +21,8 @@ struct CosimOptions {
   EmulatedChipOptions chip;
   std::vector<std::string> goals, traces;
   std::string bc = "dirichlet";
-  std::string codes_out;
+  std::string codes_out, complete_out;
+  bool complete = false;
   double k = 0.5;
   Index scale = 1;
   bool json = false;
@@ -39,6 +41,13 @@ int run_cosim_cmd(const CosimOptions& o, const CLI::App& cmd) {
   if (cmd.count("--settle-cycles") && o.chip.settle_cycles == 0)
     throw InputError("--settle-cycles: must be at least 1 (0 would never settle)");
   if (o.goals.empty()) throw InputError("--goal: at least one goal is required");
+  if (o.complete && req.mix != BoundaryMix::Dirichlet)
+    throw InputError(
+        "--complete: needs --bc dirichlet. Neumann obstacles leave every dead end flat (one "
+        "code over the pocket), so goal expansion would resolve one layer of it a round; mixed "
+        "fields take a Neumann settle too (docs/chip-driver.md, \"A complete field through the "
+        "chip\")");
+  if (!o.complete_out.empty() && !o.complete) throw InputError("--complete-out: needs --complete");
   req.map = load_grid(o.map);
   if (o.scale != 1) req.map = downscale_any_blocked(req.map, o.scale);
   check_fits_array(req.map, o.chip.array, o.chip.array, "--map " + o.map.path);
@@ -122,6 +131,44 @@ int run_cosim_cmd(const CosimOptions& o, const CLI::App& cmd) {
     out["k"] = o.k;
     out["mixed_lsb_error_vs_reference"] = rep.mixed_lsb_error;
   }
+  if (o.complete) {
+    CompleteParams cp;
+    cp.spec = s.spec();
+    cp.settle_cycles = co.settle_cycles;
+    cp.settle_margin = co.settle_margin;
+    cp.clock_cycles = [&s] { return s.chip_cycles(); };
+    Grid g = req.map;
+    g.set_obstacle_kind(CellKind::DirichletObstacle);
+    const CompleteResult cr = complete_field(s.driver(), g, cp);
+    nlohmann::json rounds = nlohmann::json::array();
+    for (const CompleteRound& r : cr.rounds)
+      rounds.push_back({{"resolved", r.resolved},
+                        {"words_written", r.words_written},
+                        {"settle_cycles", r.settle_cycles},
+                        {"program_cycles", r.program_cycles},
+                        {"readout_cycles", r.readout_cycles},
+                        {"band", {r.band_x0, r.band_y0, r.band_x1, r.band_y1}}});
+    out["validity_percent"] = cr.validity_percent;
+    out["rounds"] = cr.rounds.size();
+    out["settle_count"] = cr.rounds.size();
+    out["chip_time_s"] = cr.chip_time_s;
+    out["complete"] = {{"reachable", cr.reachable},         {"resolved", cr.resolved},
+                       {"chip_cycles", cr.chip_cycles},     {"settle_cycles", cr.settle_cycles},
+                       {"words_written", cr.words_written}, {"rounds", rounds}};
+    note("cosim --complete: " + std::to_string(cr.resolved) + " of " + std::to_string(cr.reachable) +
+         " reachable cells resolved (" + std::to_string(cr.validity_percent) + " %) in " +
+         std::to_string(cr.rounds.size()) + " rounds, chip time " + std::to_string(cr.chip_time_s * 1e6) +
+         " us");
+    if (!o.complete_out.empty()) {
+      // plane 0: the round that resolved each cell (0 goal, -1 not resolved); plane 1: the cell
+      // its path steps to (x + W y, -1 none)
+      const Index mw = req.map.shape().extent(0), mh = req.map.shape().extent(1);
+      std::vector<double> planes(cr.round_of_cell.begin(), cr.round_of_cell.end());
+      planes.insert(planes.end(), cr.next_cell.begin(), cr.next_cell.end());
+      write_npy_field(o.complete_out, GridShape({mw, mh, 2}), planes);
+    }
+    out["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
   note("cosim: " + std::to_string(rep.cycles) + " cycles, " + std::to_string(rep.sim_time_s * 1e6) +
        " us simulated, max error " + std::to_string(rep.max_lsb_error) + " LSB vs the digital reference, " +
        std::to_string(wall_s) + " s wall");
@@ -147,6 +194,12 @@ void add_cosim_command(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--trace", o->traces, "Trace this cell's analog voltage into the VCD (X,Y, repeatable)");
   cmd->add_option("--codes", o->codes_out,
                   "Write the codes read as a float64 .npy (one map-sized plane a settle; x fastest)");
+  cmd->add_flag(
+      "--complete", o->complete,
+      "Then run successive goal expansion (needs --bc dirichlet): validity, rounds and chip time of a "
+      "complete field through the chip's own operations");
+  cmd->add_option("--complete-out", o->complete_out,
+                  "With --complete: write each cell's round and path step as a float64 .npy (W x H x 2)");
   add_chip_options(*cmd, o->chip, true);
   cmd->add_flag("--json", o->json, "Print the result as JSON on stdout");
   cmd->callback([o, cmd, &run] { run = [o, cmd] { return run_cosim_cmd(*o, *cmd); }; });

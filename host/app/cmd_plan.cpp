@@ -116,7 +116,7 @@ int run_plan(const PlanOptions& o, const CLI::App& cmd) {
   if (o.scale < 1) throw InputError("--scale: must be at least 1, got " + std::to_string(o.scale));
   if (o.backend == "chip") return run_plan_chip(o, cmd, mix);
   if (o.backend != "digital") throw InputError("--backend: '" + o.backend + "' is not one of digital|chip");
-  reject_chip_options(cmd, {"--chip-path", "--scale"});
+  reject_chip_options(cmd, {"--chip-path", "--scale", "--complete"});
   if (!o.scen.empty()) return run_scen(o, cmd, mix);
   if (o.ks.size() != 1) throw InputError("--k: one weight only, except with --scen");
   if (o.goals.empty()) throw InputError("--goal: at least one goal is required");
@@ -196,6 +196,10 @@ void add_plan_command(CLI::App& app, std::function<int()>& run) {
          "With --backend chip: downscale the map and endpoints by F (a coarse cell is blocked if any of "
          "its F x F cells is)")
       ->capture_default_str();
+  cmd->add_flag(
+      "--complete", o->complete,
+      "With --backend chip: successive goal expansion (Dirichlet): every reachable cell's path from "
+      "the chip's own descent across rounds, no plateau search, no digital field");
   add_chip_options(*cmd, o->chip, false);
   cmd->callback([o, cmd, &run] { run = [o, cmd] { return run_plan(*o, *cmd); }; });
 }

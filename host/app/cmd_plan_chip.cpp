@@ -70,6 +70,13 @@ int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
     throw InputError("--validity/--verify: go with --chip-path streamline");
   if (!o.png.empty() && mode == ChipPathMode::Descent)
     throw InputError("--png: goes with --chip-path streamline");
+  if (o.complete && mix != BoundaryMix::Dirichlet)
+    throw InputError(
+        "--complete: needs --bc dirichlet (a Neumann dead end is flat: one code over the pocket; "
+        "docs/chip-driver.md, \"A complete field through the chip\")");
+  if (o.complete && (o.validity || o.verify))
+    throw InputError("--validity/--verify: not with --complete (the protocol resolves every reachable cell)");
+  if (o.complete && !o.png.empty()) throw InputError("--png: not with --complete");
   const auto t0 = std::chrono::steady_clock::now();
   const Grid fine = load_grid(o.map);
   if (!o.scen.empty()) {
@@ -82,7 +89,7 @@ int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
     check_fits_array(coarse, o.chip.array, o.chip.array, "--map " + o.map.path);
     ChipSession s(o.chip);
     const ChipScenarioReport rep =
-        run_chip_scenarios(s.source(), fine, chosen, o.scen, o.scale, mix, o.ks, mode);
+        run_chip_scenarios(s.source(), fine, chosen, o.scen, o.scale, mix, o.ks, mode, o.complete);
     nlohmann::json out = nlohmann::json::array();
     bool failed = false;
     for (const auto& run : rep.runs) {
@@ -94,6 +101,7 @@ int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
            " not scalable, escapes " + std::to_string(run.escapes));
       out.push_back(chip_run_json(run, rep, mix));
       out.back()["chip_path"] = to_string(mode);
+      out.back()["complete"] = o.complete;
       out.back()["adc_bits"] = s.driver().info().adc_bits;
       out.back()["model"] = o.chip.model;
       out.back()["cycles"] = s.chip_cycles();
@@ -115,6 +123,7 @@ int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
   req.k = o.ks.front();
   req.mode = mode;
   req.validity = o.validity;
+  req.complete = o.complete;
   ChipPlanSetup setup = prepare_chip_plan(std::move(req));
   for (const auto& w : setup.warnings) note("warning: " + w);
   ChipSession s(o.chip);
@@ -130,6 +139,11 @@ int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
     arr.push_back(query_json(r, res.field_s));
     arr.back()["field_guided"] = q.field_guided;
     arr.back()["saturated"] = q.saturated;
+    if (o.complete) {
+      arr.back()["chip_steps"] = q.chip_steps;
+      arr.back()["steps"] = q.chip_steps;
+      arr.back()["unit_steps"] = q.unit_steps;
+    }
   }
   nlohmann::json out = o.start.empty() ? arr : arr[0];
   if (!o.start.empty()) {
@@ -139,6 +153,22 @@ int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
     out["scaled_start"] = setup.scaled_starts.front();
     out["cycles"] = s.chip_cycles();
     out["settle_cycles"] = res.settle_cycles;
+  }
+  if (res.complete) {
+    const CompleteResult& cr = *res.complete;
+    const nlohmann::json cj = {{"rounds", cr.rounds.size()},
+                               {"settle_count", cr.rounds.size()},
+                               {"validity_percent", cr.validity_percent},
+                               {"reachable", cr.reachable},
+                               {"resolved", cr.resolved},
+                               {"settle_cycles", cr.settle_cycles}};
+    note("plan --backend chip --complete: " + std::to_string(cr.resolved) + " of " +
+         std::to_string(cr.reachable) + " reachable cells resolved in " + std::to_string(cr.rounds.size()) +
+         " rounds");
+    if (o.start.empty())
+      out = {{"queries", out}, {"complete", cj}};
+    else
+      out["complete"] = cj;
   }
   if (res.validity) add_validity(*res.validity, !o.start.empty(), false, out);
   if (!o.png.empty()) {

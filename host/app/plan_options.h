@@ -29,6 +29,7 @@ struct PlanOptions {
   std::string backend = "digital";  ///< digital | chip (the emulated chip through the host driver)
   EmulatedChipOptions chip;
   std::string chip_path = "streamline";
+  bool complete = false;  ///< --complete: successive goal expansion on the chip (chip/complete.h)
   Index scale = 1;
 };
 

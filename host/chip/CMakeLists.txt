@@ -11,5 +11,6 @@ hfgrid_add_library(chip
     src/scenarios.cpp
     src/react_field.cpp
     src/plan.cpp
+    src/complete.cpp
   PUBLIC hfgrid::planner hfgrid::react hfgrid::rtl_interface
   PRIVATE Eigen3::Eigen)

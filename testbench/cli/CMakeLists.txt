@@ -10,7 +10,7 @@ hfgrid_add_test(hfgrid_cli_arm_tests SOURCES test_cli_arm.cpp CLI LIBS nlohmann_
 hfgrid_add_test(hfgrid_cli_sweep_tests SOURCES test_cli_sweep.cpp CLI LIBS hfgrid::sweep hfgrid::emulator
   LABELS tsan TIMEOUT 180)
 # hfgrid cosim and plan --backend chip (each chip run is its own process)
-hfgrid_add_test(hfgrid_cli_chip_tests SOURCES test_cli_chip.cpp CLI LIBS nlohmann_json::nlohmann_json
+hfgrid_add_test(hfgrid_cli_chip_tests SOURCES test_cli_chip.cpp CLI LIBS hfgrid::core nlohmann_json::nlohmann_json
   LABELS chip)
 # hfgrid react --backend chip (paths and fields checked against the maps and CHOLMOD)
 hfgrid_add_test(hfgrid_cli_react_chip_tests SOURCES test_cli_react_chip.cpp CLI

@@ -2,10 +2,14 @@
 // chip run is its own process (one EmulatedChip per process).
 #include <gtest/gtest.h>
 
+#include <deque>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
+#include "hfgrid/core/grid_algorithms.h"
+#include "hfgrid/core/map_io.h"
+#include "hfgrid/core/npy.h"
 
 namespace hfgrid::test {
 namespace {
@@ -198,6 +202,177 @@ TEST(CliChip, CosimWritesAVcd) {
   EXPECT_NE(text.find("$enddefinitions"), std::string::npos);
   EXPECT_NE(text.find("paddr"), std::string::npos);     // the APB bus
   EXPECT_NE(text.find("v_x11_y4"), std::string::npos);  // the traced analog node
+}
+
+// Successive goal expansion (docs/chip-driver.md, "A complete field through the chip"): on the
+// four street maps at 64 x 64, with kT/C noise, mismatch and the MOSFET model at 8 and 10 bits,
+// every cell the test's own breadth-first search reaches from the goal is resolved, and every
+// path read from --complete-out steps between 4-neighbours free in the map, never to a later
+// round, and ends at the goal.
+TEST(CliChip, CompleteFieldThroughTheChipOnStreetMaps) {
+  struct Case {
+    const char* map;
+    const char* options;
+  };
+  const Case cases[] = {
+      {"Berlin_1_256", "--adc-bits 8 --model mosfet --mismatch-seed 3 --noise-seed 5"},
+      {"Boston_2_256", "--adc-bits 10 --process 65nm --mismatch-seed 1 --noise-seed 2"},
+      {"Denver_2_256", "--adc-bits 12 --noise-seed 7 --adcs 16"},
+      {"Milan_2_256",
+       "--adc-bits 8 --model mosfet --process 65nm --mismatch-seed 4 --noise-seed 9 --adcs 8"}};
+  for (const Case& k : cases) {
+    const std::string path = source_path(std::string("../shared/data/maps/movingai/") + k.map + ".map");
+    const Grid map = downscale_any_blocked(read_movingai_map(path), 4);
+    const Index w = map.shape().extent(0), n = map.size();
+    // the goal: the free cell nearest the centre
+    Index goal = -1, best = 0;
+    for (Index c = 0; c < n; ++c) {
+      const Index d = std::abs(c % w - w / 2) + std::abs(c / w - w / 2);
+      if (!is_blocked(map[c]) && (goal < 0 || d < best)) goal = c, best = d;
+    }
+    ASSERT_GE(goal, 0);
+    std::vector<char> reach(static_cast<std::size_t>(n), 0);
+    std::deque<Index> queue{goal};
+    reach[static_cast<std::size_t>(goal)] = 1;
+    Index reachable = 0;
+    while (!queue.empty()) {
+      const Index c = queue.front();
+      queue.pop_front();
+      const Index x = c % w, y = c / w;
+      for (const Index nb : {x > 0 ? c - 1 : -1, x + 1 < w ? c + 1 : -1, y > 0 ? c - w : -1,
+                             y + 1 < map.shape().extent(1) ? c + w : -1})
+        if (nb >= 0 && !is_blocked(map[nb]) && !reach[static_cast<std::size_t>(nb)]) {
+          reach[static_cast<std::size_t>(nb)] = 1, ++reachable;
+          queue.push_back(nb);
+        }
+    }
+    const std::string out = (temp_dir() / (std::string(k.map) + "_complete.npy")).string();
+    const std::string what = std::string(k.map) + " " + k.options;
+    const auto r = run_cli("cosim --map " + path + " --scale 4 --array 64 --goal " +
+                           std::to_string(4 * (goal % w)) + "," + std::to_string(4 * (goal / w)) +
+                           " --complete --complete-out " + out + " --json " + k.options);
+    ASSERT_EQ(r.code, 0) << what << "\n" << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_DOUBLE_EQ(j["validity_percent"].get<double>(), 100.0) << what;
+    EXPECT_EQ(j["complete"]["reachable"].get<Index>(), reachable) << what;
+    EXPECT_EQ(j["rounds"], j["settle_count"]) << what;
+    EXPECT_GE(j["rounds"].get<int>(), 2) << what;
+    EXPECT_GT(j["chip_time_s"].get<double>(), 0.0) << what;
+    std::vector<Index> extents;
+    const std::vector<double> planes = read_npy_field(out, &extents);
+    ASSERT_EQ(planes.size(), static_cast<std::size_t>(2 * n)) << what;
+    const auto round = [&](Index c) { return static_cast<int>(planes[static_cast<std::size_t>(c)]); };
+    const auto next = [&](Index c) { return static_cast<Index>(planes[static_cast<std::size_t>(n + c)]); };
+    for (Index c = 0; c < n; ++c) {
+      if (!reach[static_cast<std::size_t>(c)]) {
+        EXPECT_EQ(round(c), -1) << what << " cell " << c;
+        continue;
+      }
+      if (c == goal) {
+        EXPECT_EQ(round(c), 0) << what;
+        continue;
+      }
+      ASSERT_GE(round(c), 1) << what << " cell " << c << " not resolved";
+      Index cur = c, steps = 0;
+      while (cur != goal && steps <= n) {
+        const Index nx = next(cur);
+        ASSERT_GE(nx, 0) << what << " the path of " << c << " stops at " << cur;
+        const Index dx = std::abs(nx % w - cur % w), dy = std::abs(nx / w - cur / w);
+        ASSERT_EQ(dx + dy, 1) << what << ": " << cur << " -> " << nx << " is not a 4-neighbour step";
+        ASSERT_FALSE(is_blocked(map[nx])) << what << ": the path of " << c << " enters an obstacle";
+        ASSERT_LE(round(nx), round(cur)) << what << ": a step to a later round";
+        cur = nx;
+        ++steps;
+      }
+      ASSERT_EQ(cur, goal) << what << ": the path of " << c << " does not end at the goal";
+    }
+  }
+}
+
+// --complete needs Dirichlet obstacles: Neumann and mixed are refused with the reason; the output
+// file needs --complete.
+TEST(CliChip, CompleteRefusesNeumannAndMixed) {
+  for (const char* bc : {"neumann", "mixed"}) {
+    const auto r = run_cli("cosim --map " + tiny_map() + " --goal 12,4 --array 16 --complete --bc " + bc);
+    EXPECT_EQ(r.code, 2) << bc;
+    EXPECT_NE(r.err.find("--complete: needs --bc dirichlet"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("flat"), std::string::npos) << r.err;
+  }
+  const auto o = run_cli("cosim --map " + tiny_map() + " --goal 12,4 --array 16 --complete-out x.npy");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.err.find("--complete-out: needs --complete"), std::string::npos) << o.err;
+}
+
+// plan --backend chip --complete: every path is the chip's descent across the rounds (each
+// round's snapshot, or the descent unit round by round), checked here step by step on the
+// downscaled map (4-neighbour steps, free cells, the goal last); no plateau search, no digital
+// field, every step from the chip. And a scenario sample through --scen.
+TEST(CliChip, PlanCompleteFollowsTheChipAcrossRounds) {
+  const std::string path = source_path("../shared/data/maps/movingai/Milan_2_256.map");
+  const Grid coarse = downscale_any_blocked(read_movingai_map(path), 4);
+  const Index w = coarse.shape().extent(0);
+  std::vector<Index> free_cells;
+  for (Index c = 0; c < coarse.size(); ++c)
+    if (!is_blocked(coarse[c])) free_cells.push_back(c);
+  ASSERT_GT(free_cells.size(), 100u);
+  const Index goal = free_cells[free_cells.size() / 2];
+  const auto starts_file = temp_dir() / "complete_starts.txt";
+  {
+    std::ofstream o(starts_file);
+    for (std::size_t i = 0; i < free_cells.size(); i += free_cells.size() / 25)
+      o << 4 * (free_cells[i] % w) << "," << 4 * (free_cells[i] / w) << "\n";
+  }
+  for (const char* mode : {"streamline", "descent"}) {
+    const auto r = run_cli("plan --backend chip --complete --map " + path + " --scale 4 --goal " +
+                           std::to_string(4 * (goal % w)) + "," + std::to_string(4 * (goal / w)) +
+                           " --starts " + starts_file.string() + " --chip-path " + mode +
+                           " --adcs 16 --adc-bits 10 --noise-seed 3 --mismatch-seed 2 --json");
+    ASSERT_EQ(r.code, 0) << mode << "\n" << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_DOUBLE_EQ(j["complete"]["validity_percent"].get<double>(), 100.0) << mode;
+    Index unit = 0;
+    for (const auto& q : j["queries"]) {
+      if (!q["reachable"].get<bool>()) continue;
+      ASSERT_TRUE(q["reached"].get<bool>()) << mode << " " << q["reason"];
+      EXPECT_EQ(q["escapes"], 0) << mode;
+      EXPECT_EQ(q["chip_steps"], q["steps"]) << mode;
+      const auto& pts = q["path"];
+      ASSERT_FALSE(pts.empty());
+      EXPECT_EQ(static_cast<Index>(pts.size()) - 1, q["chip_steps"].get<Index>()) << mode;
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        const Index x = std::lround(pts[i][0].get<double>()), y = std::lround(pts[i][1].get<double>());
+        ASSERT_FALSE(is_blocked(coarse[x + w * y])) << mode << ": the path enters an obstacle at " << pts[i];
+        if (i > 0) {
+          const Index px = std::lround(pts[i - 1][0].get<double>()),
+                      py = std::lround(pts[i - 1][1].get<double>());
+          ASSERT_EQ(std::abs(x - px) + std::abs(y - py), 1)
+              << mode << ": not a 4-neighbour step at " << pts[i];
+        }
+      }
+      EXPECT_EQ(std::lround(pts.back()[0].get<double>()) + w * std::lround(pts.back()[1].get<double>()),
+                goal);
+      unit += q["unit_steps"].get<Index>();
+    }
+    if (std::string(mode) == "descent")
+      EXPECT_GT(unit, 0) << "the descent unit chose steps";
+    else
+      EXPECT_EQ(unit, 0);
+  }
+  const auto sc = run_cli("plan --backend chip --complete --adcs 16 --map " + path + " --scale 4 --scen " +
+                          path + ".scen --sample 12 --json");
+  ASSERT_EQ(sc.code, 0) << sc.err;
+  const auto js = nlohmann::json::parse(sc.out);
+  EXPECT_GT(js["queries"].get<Index>(), 0);
+  EXPECT_EQ(js["field_guided"], js["queries"]);
+  EXPECT_EQ(js["escapes"], 0);
+  const auto bad =
+      run_cli("plan --backend chip --complete --bc neumann --map " + path + " --scale 4 --goal " +
+              std::to_string(4 * (goal % w)) + "," + std::to_string(4 * (goal / w)) + " --start 0,0");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--complete: needs --bc dirichlet"), std::string::npos) << bad.err;
+  const auto dig = run_cli("plan --complete --map " + path + " --goal 0,0 --start 4,4");
+  EXPECT_EQ(dig.code, 2);
+  EXPECT_NE(dig.err.find("--complete"), std::string::npos) << dig.err;
 }
 
 }  // namespace

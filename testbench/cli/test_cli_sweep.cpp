@@ -344,6 +344,54 @@ TEST(CliSweep, CosimValidityWithinTheNoiseBoundOfTheIdealQuantiser) {
   EXPECT_EQ(compared, 24);
 }
 
+// Goal expansion in a sweep (chip/complete.h): the complete rows reach 100% of the cells the
+// test's own breadth-first search finds (the run's grid), in at least one round each, with a
+// clock time; their single-settle twins keep their own validity and no rounds.
+TEST(CliSweep, CompleteRowsResolveEveryReachableCell) {
+  const auto cfg_path = write_config("complete.json", R"({"sweep": {"n": [16, 64],
+      "map": [{"family": "random", "density": 0.2, "seed": 3}, {"family": "maze", "corridor_width": 3}],
+      "process": ["2um", "65nm"], "adc_bits": [8], "adc": ["cosim"], "complete": [false, true]}})");
+  const auto csv = temp_dir() / "complete.csv";
+  std::filesystem::remove(csv);
+  const CliResult r = run_cli("sweep " + cfg_path + " --out " + csv.string() + " --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const sweep::CsvTable t = sweep::read_csv(csv.string());
+  ASSERT_EQ(t.rows.size(), 16u);
+  const sweep::SweepConfig cfg = sweep::load_sweep_config(cfg_path);
+  std::map<std::string, const std::vector<std::string>*> by_key;
+  for (const auto& row : t.rows) by_key[row[t.column("run_key")]] = &row;
+  for (const sweep::RunSpec& run : cfg.runs) {
+    const auto& row = *by_key.at(sweep::run_key(run, cfg.settings));
+    ASSERT_EQ(row[t.column("status")], "ok") << row[t.column("status")];
+    EXPECT_EQ(row[t.column("complete")], run.complete ? "1" : "0");
+    if (!run.complete) {
+      EXPECT_EQ(row[t.column("rounds")], "");
+      continue;
+    }
+    // the reachable free cells, goals excluded, by a breadth-first search of the run's grid
+    const Grid g = sweep::run_grid(run, CellKind::DirichletObstacle);
+    std::vector<char> seen(static_cast<std::size_t>(g.size()), 0);
+    std::vector<Index> queue;
+    for (Index c = 0; c < g.size(); ++c)
+      if (g[c] == CellKind::Goal) seen[static_cast<std::size_t>(c)] = 1, queue.push_back(c);
+    Index reachable = 0;
+    for (std::size_t q = 0; q < queue.size(); ++q)
+      for (int a = 0; a < 2; ++a)
+        for (int d : {-1, 1}) {
+          const Index nb = g.shape().neighbor(queue[q], a, d);
+          if (nb < 0 || is_blocked(g[nb]) || seen[static_cast<std::size_t>(nb)]) continue;
+          seen[static_cast<std::size_t>(nb)] = 1;
+          queue.push_back(nb);
+          ++reachable;
+        }
+    const std::string what = run.process + " " + run.map.label() + " n=" + std::to_string(run.n);
+    EXPECT_EQ(std::stol(row[t.column("reachable_cells")]), reachable) << what;
+    EXPECT_EQ(std::stod(row[t.column("validity_percent")]), 100.0) << what;
+    EXPECT_GE(std::stol(row[t.column("rounds")]), 1) << what;
+    EXPECT_GT(std::stod(row[t.column("chip_time_s")]), 0.0) << what;
+  }
+}
+
 TEST(CliSweep, FailingCosimChildIsAnErrorRow) {
   const auto cfg = write_config("cosim-fail.json",
                                 R"({"sweep": {"n": [16], "adc_bits": [8, 10], "adc": ["ideal", "cosim"]}})");

@@ -470,15 +470,51 @@ void expect_migrated(const std::vector<std::pair<std::string, std::string>>& mis
 }
 
 TEST(SweepCsv, CsvsOfEarlierVersionsAreMigratedOnResume) {
-  // Before the adc column (and so before clamp_topology), and before clamp_topology alone.
-  expect_migrated({{"adc", "ideal"}, {"clamp_topology", "node"}}, "legacy-v0");
-  expect_migrated({{"clamp_topology", "node"}}, "legacy-v1");
-  // The two added columns are where a reader expects them: adc after adc_bits, the topology
-  // after leakage.
+  // Before the adc column (and so before every later one), before clamp_topology, and before the
+  // goal-expansion columns.
+  const std::vector<std::pair<std::string, std::string>> later = {
+      {"complete", "0"}, {"rounds", ""}, {"chip_time_s", ""}, {"adcs", "1"}};
+  auto v0 = later, v1 = later, v2 = later;
+  v0.insert(v0.begin(), {{"adc", "ideal"}, {"clamp_topology", "node"}});
+  v1.insert(v1.begin(), {"clamp_topology", "node"});
+  expect_migrated(v0, "legacy-v0");
+  expect_migrated(v1, "legacy-v1");
+  expect_migrated(v2, "legacy-v2");
+  // The added columns are where a reader expects them: adc after adc_bits, the topology and
+  // complete after leakage, rounds and chip_time_s after validity_percent.
   const auto& c = csv_columns();
   const auto at = [&](const char* n) { return std::find(c.begin(), c.end(), n) - c.begin(); };
   EXPECT_EQ(at("adc"), at("adc_bits") + 1);
+  EXPECT_EQ(at("adcs"), at("adc") + 1);
   EXPECT_EQ(at("clamp_topology"), at("leakage") + 1);
+  EXPECT_EQ(at("complete"), at("clamp_topology") + 1);
+  EXPECT_EQ(at("rounds"), at("validity_percent") + 1);
+  EXPECT_EQ(at("chip_time_s"), at("rounds") + 1);
+}
+
+// Goal expansion is a dimension of cosim runs with Dirichlet obstacles and a goal; its runs have
+// keys of their own and single settles keep theirs.
+TEST(SweepConfig, CompleteIsADimensionOfCosimRuns) {
+  const auto cfg =
+      parse(R"({"sweep": {"n": [16], "adc": ["cosim"], "adc_bits": [8], "complete": [false, true]}})");
+  ASSERT_EQ(cfg.runs.size(), 2u);
+  EXPECT_FALSE(cfg.runs[0].complete);
+  EXPECT_TRUE(cfg.runs[1].complete);
+  EXPECT_EQ(canonical_text(cfg.runs[0], cfg.settings).find("complete"), std::string::npos);
+  EXPECT_NE(canonical_text(cfg.runs[1], cfg.settings).find(";complete=1"), std::string::npos);
+  expect_error(R"({"sweep": {"n": [16], "complete": [true]}})", {"sweep.complete", "cosim"});
+  expect_error(R"({"sweep": {"n": [16], "adc": ["cosim"], "adc_bits": [8], "boundary": ["neumann"],
+                  "complete": [true]}})",
+               {"sweep.complete", "Dirichlet"});
+  expect_error(R"({"sweep": {"n": [16], "complete": ["yes"]}})", {"sweep.complete[0]"});
+  // parallel converters: cosim only, K dividing n, part of the key when K > 1
+  const auto k = parse(R"({"sweep": {"n": [64], "adc": ["cosim"], "adc_bits": [8], "adcs": [1, 16]}})");
+  ASSERT_EQ(k.runs.size(), 2u);
+  EXPECT_EQ(canonical_text(k.runs[0], k.settings).find("adcs"), std::string::npos);
+  EXPECT_NE(canonical_text(k.runs[1], k.settings).find(";adcs=16"), std::string::npos);
+  expect_error(R"({"sweep": {"n": [64], "adc": ["cosim"], "adc_bits": [8], "adcs": [3]}})",
+               {"sweep.adcs", "divide"});
+  expect_error(R"({"sweep": {"n": [64], "adcs": [16]}})", {"sweep.adcs", "cosim"});
 }
 
 TEST(SweepPlots, ExponentFitOfAPowerLaw) {

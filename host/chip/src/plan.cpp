@@ -19,6 +19,14 @@ ChipPlanSetup prepare_chip_plan(ChipPlanRequest req) {
     throw InputError(
         "--chip-path descent: needs --bc dirichlet or neumann (the descent unit descends one settle)");
   if (req.goals.empty()) throw InputError("--goal: at least one goal is required");
+  if (req.complete && req.mix != BoundaryMix::Dirichlet)
+    throw InputError(
+        "--complete: needs --bc dirichlet (a Neumann dead end is flat: one code over the pocket; "
+        "docs/chip-driver.md, \"A complete field through the chip\")");
+  if (req.complete && req.validity)
+    throw InputError(
+        "--validity: not with --complete (the protocol resolves every reachable cell: its "
+        "validity is in the output)");
   ChipPlanSetup s;
   const Grid map = downscale_any_blocked(req.map, req.scale);
   Planner& pl = s.planner;
@@ -50,6 +58,59 @@ ChipPlanResponse plan_on_chip(ChipFieldSource& src, ChipPlanSetup& s) {
   const unsigned bits = src.driver().info().adc_bits;
   ChipPlanResponse out;
   const auto tf = std::chrono::steady_clock::now();
+  if (req.complete) {
+    CompleteParams cp;
+    cp.spec = src.params().spec;
+    cp.settle_cycles = src.params().settle_cycles;
+    cp.settle_margin = src.params().settle_margin;
+    cp.error_lsb = src.params().error_lsb;
+    Grid g = pl.grid();
+    g.set_obstacle_kind(CellKind::DirichletObstacle);
+    out.complete = complete_field(src.driver(), g, cp);
+    out.field_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
+    const CompleteResult& cr = *out.complete;
+    const GridShape& shape = g.shape();
+    std::vector<Index> starts;
+    for (const auto& st : s.scaled_starts) starts.push_back(shape.index(st));
+    std::vector<CompleteDescent> unit;
+    if (req.mode == ChipPathMode::Descent) {
+      std::vector<Index> resolved;
+      for (Index c : starts)
+        if (cr.round_of_cell[static_cast<std::size_t>(c)] >= 0) resolved.push_back(c);
+      unit = descend_complete(src.driver(), g, cr, cp, resolved);
+    }
+    std::size_t u = 0;
+    for (const Index c : starts) {
+      const auto q0 = std::chrono::steady_clock::now();
+      ChipPlanQuery q;
+      PlanResult& r = q.result;
+      r.reachable = pl.reachable(c);
+      std::vector<Index> cells;
+      if (cr.round_of_cell[static_cast<std::size_t>(c)] >= 0) {
+        if (req.mode == ChipPathMode::Descent) {
+          cells = unit[u].cells;
+          q.unit_steps = unit[u++].unit_steps;
+        } else {
+          cells = cr.path(c);
+        }
+      }
+      ChipDescentPath p;
+      p.cells = cells;
+      p.reached = !cells.empty();
+      p.reason = p.reached ? "reached" : "no goal reachable: the protocol resolved no path from here";
+      p.steps = cells.empty() ? 0 : static_cast<Index>(cells.size()) - 1;
+      p.length_cells = static_cast<double>(p.steps);
+      r.reached = p.reached;
+      r.reason = p.reason;
+      r.path = p.as_streamline(shape);
+      q.chip_steps = p.steps;
+      r.query_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - q0).count();
+      out.queries.push_back(std::move(q));
+    }
+    for (auto& q : out.queries) q.field_guided = q.result.reached;
+    for (const CompleteRound& rr : cr.rounds) out.settle_cycles.push_back(rr.settle_cycles);
+    return out;
+  }
   if (req.mode == ChipPathMode::Streamline) {
     pl.set_field(src.field(pl.grid(), req.mix, req.k));
     out.field_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();

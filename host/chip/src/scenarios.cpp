@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "hfgrid/chip/array_map.h"
+#include "hfgrid/chip/complete.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/planner/planner.h"
 
@@ -44,7 +45,10 @@ Index start_plateau_cells(const Grid& grid, const std::vector<ChipReadout>& read
 ChipScenarioReport run_chip_scenarios(ChipFieldSource& source, const Grid& fine_map,
                                       const std::vector<Scenario>& scenarios, const std::string& scen_path,
                                       Index factor, BoundaryMix mix, const std::vector<double>& ks,
-                                      ChipPathMode mode) {
+                                      ChipPathMode mode, bool complete) {
+  if (complete && mix != BoundaryMix::Dirichlet)
+    throw InputError(
+        "--complete: needs --bc dirichlet (a Neumann dead end is flat: one code over the pocket)");
   for (const auto& s : scenarios) check_scenario(s, fine_map, scen_path);
   if (mode == ChipPathMode::Descent && mix != BoundaryMix::Dirichlet && mix != BoundaryMix::Neumann)
     throw InputError("--chip-path descent: needs --bc dirichlet or neumann (the unit descends one settle)");
@@ -91,6 +95,47 @@ ChipScenarioReport run_chip_scenarios(ChipFieldSource& source, const Grid& fine_
   Planner pl;
   pl.set_grid(coarse);
   std::map<Index, std::vector<ChipReadout>> stored;  // goal cell -> readouts of the earlier passes
+  if (complete) {
+    CompleteParams cp;
+    cp.spec = source.params().spec;
+    cp.settle_cycles = source.params().settle_cycles;
+    cp.settle_margin = source.params().settle_margin;
+    cp.error_lsb = source.params().error_lsb;
+    ChipScenarioRun& run = rep.runs[0];
+    for (const auto& [goal_cell, members] : by_goal) {
+      pl.set_goals({coarse.shape().coord(goal_cell)});
+      Grid g = pl.grid();
+      g.set_obstacle_kind(CellKind::DirichletObstacle);
+      const CompleteResult cr = complete_field(source.driver(), g, cp);
+      rep.settles += static_cast<Index>(cr.rounds.size());
+      rep.settle_cycles += cr.settle_cycles;
+      for (const CompleteRound& rr : cr.rounds)
+        rep.max_settle_cycles = std::max(rep.max_settle_cycles, rr.settle_cycles);
+      std::vector<Index> starts;
+      for (std::size_t i : members)
+        starts.push_back(coarse.shape().index(downscale_coord(scenarios[i].start, factor)));
+      const std::vector<CompleteDescent> unit = mode == ChipPathMode::Descent
+                                                    ? descend_complete(source.driver(), g, cr, cp, starts)
+                                                    : std::vector<CompleteDescent>{};
+      for (std::size_t m = 0; m < members.size(); ++m) {
+        ChipScenarioResult res;
+        res.scenario = scenarios[members[m]];
+        res.start = downscale_coord(res.scenario.start, factor);
+        res.goal = coarse.shape().coord(goal_cell);
+        const std::vector<Index> cells = mode == ChipPathMode::Descent ? unit[m].cells : cr.path(starts[m]);
+        res.reached = !cells.empty() && cells.back() == goal_cell;
+        res.field_guided = res.reached;
+        res.reason = res.reached ? "reached" : "the protocol resolved no path from the start";
+        res.length_cells = cells.empty() ? 0.0 : static_cast<double>(cells.size() - 1);
+        ++run.planned;
+        run.reached += res.reached;
+        run.field_guided += res.field_guided;
+        if (!res.field_guided) ++run.failure_reasons[reason_class(res.reason)];
+        run.results.push_back(std::move(res));
+      }
+    }
+    return rep;
+  }
   for (std::size_t pass = 0; pass < kinds.size(); ++pass)
     for (const auto& [goal_cell, members] : by_goal) {
       pl.set_goals({coarse.shape().coord(goal_cell)});

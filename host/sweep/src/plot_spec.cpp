@@ -46,12 +46,11 @@ std::string WhereValue::to_string() const {
 std::string PlotSpec::stem() const { return file.substr(0, file.size() - 4); }
 
 const std::vector<std::string>& plot_parameter_columns() {
-  // The CSV's parameter block, n .. clamp_topology, without the two columns the run computes
+  // The CSV's parameter block, n .. complete, without the two columns the run computes
   // (r_on_ohm, lsb_volt): what the config alone determines.
   static const std::vector<std::string> cols = [] {
     const auto& all = csv_columns();
-    auto first = std::find(all.begin(), all.end(), "n"),
-         last = std::find(all.begin(), all.end(), "clamp_topology");
+    auto first = std::find(all.begin(), all.end(), "n"), last = std::find(all.begin(), all.end(), "complete");
     std::vector<std::string> out;
     for (auto it = first; it != all.end() && it <= last; ++it)
       if (*it != "r_on_ohm" && *it != "lsb_volt") out.push_back(*it);

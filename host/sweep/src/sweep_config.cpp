@@ -16,6 +16,7 @@
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/input_limits.h"
 #include "hfgrid/rtl/built_chips.h"
+#include "hfgrid/rtl/register_map.h"
 #include "sweep_json.h"
 #include "sweep_sections.h"
 
@@ -44,13 +45,16 @@ struct SweepAxes {
   std::vector<bool> leakages;
   std::vector<AdcPath> adcs;
   std::vector<emulator::ClampTopology> clamps;
+  std::vector<bool> completes;
+  std::vector<unsigned> adcs_k;
 
   /// The size of the cartesian product (a double: it may be huge).
   double count() const {
     double n = 1.0;
-    for (std::size_t s : {ns.size(), boundaries.size(), maps.size(), goals.size(), processes.size(),
-                          models.size(), v_gates.size(), c_nodes.size(), bits.size(), a_vts.size(),
-                          mismatch_seeds.size(), leakages.size(), adcs.size(), clamps.size()})
+    for (std::size_t s :
+         {ns.size(), boundaries.size(), maps.size(), goals.size(), processes.size(), models.size(),
+          v_gates.size(), c_nodes.size(), bits.size(), a_vts.size(), mismatch_seeds.size(), leakages.size(),
+          adcs.size(), clamps.size(), completes.size(), adcs_k.size()})
       n *= static_cast<double>(s);
     return n;
   }
@@ -95,7 +99,7 @@ SweepAxes parse_axes(const Ctx& c, const json& root, const std::string& base_dir
   if (!sw.is_object()) c.fail("sweep", "expected an object, got " + type_name(sw));
   check_keys(c, sw, "sweep",
              {"n", "boundary", "map", "goal", "process", "model", "v_gate_volt", "c_node_farad", "adc_bits",
-              "a_vt_volt_um", "mismatch_seed", "leakage", "adc", "clamp_topology"});
+              "a_vt_volt_um", "mismatch_seed", "leakage", "adc", "clamp_topology", "complete", "adcs"});
   if (!sw.contains("n")) c.fail("sweep.n", "missing: the array sizes N (N x N cells), e.g. [16, 32, 64]");
 
   SweepAxes ax;
@@ -155,6 +159,11 @@ SweepAxes parse_axes(const Ctx& c, const json& root, const std::string& base_dir
                              [&](const json& v, const std::string& p) {
                                return get_choice(c, v, p, "clamp topology", {CT::Rail, CT::Node});
                              });
+  ax.completes = parse_list<bool>(c, sw, "complete", {false},
+                                  [&](const json& v, const std::string& p) { return get_bool(c, v, p); });
+  ax.adcs_k = parse_list<unsigned>(c, sw, "adcs", {1u}, [&](const json& v, const std::string& p) {
+    return static_cast<unsigned>(get_int(c, v, p, 1, 256));
+  });
   return ax;
 }
 
@@ -230,6 +239,8 @@ std::vector<RunSpec> expand(const SweepAxes& ax) {
   multiply(runs, ax.leakages, [](RunSpec& r, bool leak) { r.leakage = leak; });
   multiply(runs, ax.adcs, [](RunSpec& r, AdcPath adc) { r.adc = adc; });
   multiply(runs, ax.clamps, [](RunSpec& r, emulator::ClampTopology t) { r.clamp_topology = t; });
+  multiply(runs, ax.completes, [](RunSpec& r, bool complete) { r.complete = complete; });
+  multiply(runs, ax.adcs_k, [](RunSpec& r, unsigned k) { r.adcs = k; });
   return runs;
 }
 
@@ -251,6 +262,22 @@ void check_cosim_run(const Ctx& c, const RunSpec& r, const emulator::ProcessPara
     c.fail("sweep.adc", why + "has the preset's mismatch or none: a_vt_volt_um 0 or \"preset\", not " +
                             fmt(r.a_vt_volt_um));
   if (r.leakage) c.fail("sweep.adc", why + "has no leakage model (\"leakage\": [false])");
+  if (!rtl::regmap::adc_lanes_valid(static_cast<unsigned>(r.n), r.adcs))
+    c.fail("sweep.adcs", std::to_string(r.adcs) + " converters do not divide n = " + std::to_string(r.n) +
+                             " (converter j reads the columns x with x mod K = j)");
+}
+
+/// A complete run (goal expansion, chip/complete.h) runs on the co-simulated chip, with Dirichlet
+/// obstacles and a goal.
+void check_complete_run(const Ctx& c, const RunSpec& r) {
+  if (!r.complete) return;
+  if (r.adc != AdcPath::Cosim)
+    c.fail("sweep.complete", "goal expansion runs on the co-simulated chip: \"adc\": [\"cosim\"]");
+  if (r.boundary != BoundaryMix::Dirichlet)
+    c.fail("sweep.complete",
+           "goal expansion needs Dirichlet obstacles (a Neumann dead end is flat: one code "
+           "over the pocket): \"boundary\": [\"dirichlet\"]");
+  if (r.goal == GoalPlacement::None) c.fail("sweep.complete", "goal expansion needs a goal");
 }
 
 /// The runs without duplicates (equal canonical text, e.g. a mismatch seed without mismatch),
@@ -269,6 +296,10 @@ std::vector<RunSpec> checked_runs(const Ctx& c, std::vector<RunSpec> runs, const
                           fmt(r.c_node_farad) + ": " + e.what());
     }
     if (r.adc == AdcPath::Cosim) check_cosim_run(c, r, emulator::process_preset(r.process));
+    check_complete_run(c, r);
+    if (r.adc != AdcPath::Cosim && r.adcs != 1)
+      c.fail("sweep.adcs",
+             "parallel converters are the co-simulated chip's: \"adc\": [\"cosim\"], or \"adcs\": [1]");
     out.push_back(std::move(r));
   }
   return out;

@@ -34,12 +34,14 @@ std::string integer(Index x) { return std::to_string(x); }
 
 /// Columns added to the CSV after its first version, oldest first, with the value every row
 /// written before them gets: `adc` (the ideal quantiser was the only path), then
-/// `clamp_topology` (the node topology was the only one).
+/// `clamp_topology` (the node topology was the only one), then `complete`, `rounds` and
+/// `chip_time_s` (single settles: no rounds, no protocol time), then `adcs` (one converter).
 struct AddedColumn {
   const char* name;
   const char* fill;
 };
-constexpr AddedColumn kAddedColumns[] = {{"adc", "ideal"}, {"clamp_topology", "node"}};
+constexpr AddedColumn kAddedColumns[] = {{"adc", "ideal"}, {"clamp_topology", "node"}, {"complete", "0"},
+                                         {"rounds", ""},   {"chip_time_s", ""},        {"adcs", "1"}};
 constexpr std::size_t kVersions = std::size(kAddedColumns) + 1;
 
 /// The columns of CSV version v (0: before any added column; kVersions - 1: this version).
@@ -219,11 +221,13 @@ const std::vector<std::string>& csv_columns() {
                                                 "r_on_ohm",
                                                 "adc_bits",
                                                 "adc",
+                                                "adcs",
                                                 "lsb_volt",
                                                 "a_vt_volt_um",
                                                 "mismatch_seed",
                                                 "leakage",
                                                 "clamp_topology",
+                                                "complete",
                                                 "status",
                                                 "settled",
                                                 "settle_tol_volt",
@@ -237,6 +241,8 @@ const std::vector<std::string>& csv_columns() {
                                                 "valid_cells",
                                                 "stuck_cells",
                                                 "validity_percent",
+                                                "rounds",
+                                                "chip_time_s",
                                                 "min_drop_volt",
                                                 "min_drop_lsb",
                                                 "drop_p10_volt",
@@ -262,11 +268,13 @@ std::vector<std::string> csv_row(const RunSpec& run, const SweepSettings& st, co
           num(r.r_on_ohm),
           std::to_string(run.adc_bits),
           to_string(run.adc),
+          std::to_string(run.adcs),
           num(r.lsb_volt),
           num(run.a_vt_volt_um),
           run.a_vt_volt_um > 0.0 ? std::to_string(run.mismatch_seed) : "",
           run.leakage ? "1" : "0",
           emulator::to_string(run.clamp_topology),
+          run.complete ? "1" : "0",
           r.status,
           r.settled ? "1" : "0",
           num(r.settle_tol_volt),
@@ -280,6 +288,8 @@ std::vector<std::string> csv_row(const RunSpec& run, const SweepSettings& st, co
           measured && has_goal ? integer(r.valid_cells) : "",
           measured && has_goal ? integer(r.stuck_cells) : "",
           measured && has_goal && r.validity_percent >= 0 ? num(r.validity_percent) : "",
+          measured && run.complete ? std::to_string(r.rounds) : "",
+          measured && run.complete ? num(r.chip_time_s) : "",
           measured && has_goal ? num(r.min_drop_volt) : "",
           measured && has_goal ? num(r.min_drop_lsb) : "",
           measured && has_goal ? num(r.drop_p10_volt) : "",

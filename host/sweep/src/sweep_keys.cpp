@@ -83,6 +83,9 @@ std::string canonical_text(const RunSpec& r, const SweepSettings& s, bool with_n
   t += ";ideal_clamps=" + std::string(s.ideal_clamps ? "1" : "0");
   // Runs keyed before the clamp topology was part of a run were the node topology (they resume).
   if (r.clamp_topology == emulator::ClampTopology::Rail) t += ";clamp=rail";
+  // Runs keyed before goal expansion existed were single settles (they resume).
+  if (r.complete) t += ";complete=1";
+  if (r.adcs != 1) t += ";adcs=" + std::to_string(r.adcs);
   // The linear solver changes the trajectory only within the integrator's tolerances, but a
   // resumed CSV must be the same computation: it is part of the key.
   t += ";solver=" + std::to_string(static_cast<int>(s.solver));

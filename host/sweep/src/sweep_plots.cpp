@@ -36,10 +36,12 @@ const std::vector<std::pair<std::string, std::string>>& label_columns() {
                                                                         {"c_node_farad", "C="},
                                                                         {"adc_bits", "B="},
                                                                         {"adc", "adc="},
+                                                                        {"adcs", "K="},
                                                                         {"a_vt_volt_um", "AVT="},
                                                                         {"mismatch_seed", "mseed="},
                                                                         {"leakage", "leak="},
-                                                                        {"clamp_topology", "clamp="}};
+                                                                        {"clamp_topology", "clamp="},
+                                                                        {"complete", "complete="}};
   return cols;
 }
 

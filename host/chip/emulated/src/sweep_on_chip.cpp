@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hfgrid/chip/array_map.h"
+#include "hfgrid/chip/complete.h"
 #include "hfgrid/chip/emulated_session.h"
 #include "hfgrid/chip/settle.h"
 #include "hfgrid/core/error.h"
@@ -31,6 +32,7 @@ RunResult run_on_chip(const RunSpec& run, const SweepSettings& settings) {
   EmulatedChipOptions o;
   o.array = static_cast<unsigned>(run.n);
   o.adc_bits = static_cast<unsigned>(run.adc_bits);
+  o.adcs = run.adcs;
   o.model = emulator::to_string(run.model);
   o.process = run.process;
   // The chip's mismatch is the preset's A_VT (the config checks a_vt is 0 or the preset's).
@@ -91,6 +93,20 @@ RunResult run_on_chip(const RunSpec& run, const SweepSettings& settings) {
                   " V)");
   }
   measure_readout(run, topo, codes, v_dc, r);
+  if (run.complete) {
+    // Successive goal expansion on the same chip (chip/complete.h): its validity replaces the one
+    // settle's, and its rounds and clock time are the cost of a complete field.
+    CompleteParams cp;
+    cp.spec = s.spec();
+    cp.clock_cycles = [&s] { return s.chip_cycles(); };
+    const CompleteResult cr = complete_field(drv, run_grid(run, CellKind::DirichletObstacle), cp);
+    r.reachable_cells = cr.reachable;
+    r.valid_cells = cr.resolved;
+    r.stuck_cells = cr.reachable - cr.resolved;
+    r.validity_percent = cr.validity_percent;
+    r.rounds = static_cast<long>(cr.rounds.size());
+    r.chip_time_s = cr.chip_time_s;
+  }
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
@@ -122,6 +138,8 @@ std::string cosim_result_line(const RunResult& r) {
                             {"min_drop_volt", num(r.min_drop_volt)},
                             {"min_drop_lsb", num(r.min_drop_lsb)},
                             {"drop_p10_volt", num(r.drop_p10_volt)},
+                            {"rounds", r.rounds},
+                            {"chip_time_s", num(r.chip_time_s)},
                             {"wall_s", num(r.wall_s)}};
   return std::string(kCosimResultPrefix) + j.dump() + "\n";
 }
@@ -147,6 +165,8 @@ RunResult parse_cosim_result(const std::string& text) {
     r.min_drop_volt = num(j.at("min_drop_volt"));
     r.min_drop_lsb = num(j.at("min_drop_lsb"));
     r.drop_p10_volt = num(j.at("drop_p10_volt"));
+    r.rounds = j.at("rounds").get<long>();
+    r.chip_time_s = num(j.at("chip_time_s"));
     r.wall_s = num(j.at("wall_s"));
   } catch (const nlohmann::json::exception& e) {
     throw Error(std::string("malformed cosim result: ") + e.what());

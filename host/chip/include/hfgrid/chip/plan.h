@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "hfgrid/chip/complete.h"
 #include "hfgrid/chip/field_source.h"
 #include "hfgrid/chip/scenarios.h"
 #include "hfgrid/planner/planner.h"
@@ -24,6 +25,10 @@ struct ChipPlanRequest {
   double k = 0.5;
   ChipPathMode mode = ChipPathMode::Streamline;
   bool validity = false;  ///< streamline mode: score every reachable cell on the chip's field
+  /// Successive goal expansion (complete.h) instead of one settle: the paths are the chip's
+  /// descent steps across the rounds (streamline mode: each round's snapshot; descent mode: the
+  /// descent unit, round by round), no plateau search and no digital field. Dirichlet only.
+  bool complete = false;
 };
 
 /// The host side of a chip plan, checked before any chip is opened: the coarse planner (grid and
@@ -41,6 +46,9 @@ struct ChipPlanQuery {
   PlanResult result;
   bool saturated = false;     ///< 1 - phi below one LSB over more than the plateau search at the start
   bool field_guided = false;  ///< reached, and not saturated: the chip's field led the way
+  /// --complete: path steps taken from the chip's read-outs (all of them), of which the descent
+  /// unit chose `unit_steps`; 0 otherwise.
+  Index chip_steps = 0, unit_steps = 0;
 };
 
 struct ChipPlanResponse {
@@ -48,6 +56,7 @@ struct ChipPlanResponse {
   double field_s = 0.0;                      ///< program + settle + read-out, wall seconds
   std::vector<std::uint64_t> settle_cycles;  ///< per settle
   std::optional<ValidityReport> validity;
+  std::optional<CompleteResult> complete;  ///< the protocol's result with --complete
   /// A reachable start not guided to a goal by the chip's field: the computation failed (exit 1).
   bool any_failed() const;
 };

@@ -65,10 +65,13 @@ Index start_plateau_cells(const Grid& grid, const std::vector<ChipReadout>& read
 
 /// Plans `scenarios` of `fine_map` (checked against it; errors name `scen_path`) downscaled by
 /// `factor` through `source`. `ks`: weights (Mixed) — for Dirichlet/Neumann the single weight
-/// 1 or 0. Descent mode needs Dirichlet or Neumann.
+/// 1 or 0. Descent mode needs Dirichlet or Neumann. `complete`: per scaled goal, successive goal
+/// expansion (chip/complete.h; Dirichlet only) instead of one settle, and each path the chip's
+/// descent across its rounds (the snapshots' steps, or the descent unit in descent mode): no
+/// plateau search, so a reached path is field-guided.
 ChipScenarioReport run_chip_scenarios(ChipFieldSource& source, const Grid& fine_map,
                                       const std::vector<Scenario>& scenarios, const std::string& scen_path,
                                       Index factor, BoundaryMix mix, const std::vector<double>& ks,
-                                      ChipPathMode mode);
+                                      ChipPathMode mode, bool complete = false);
 
 }  // namespace hfgrid

@@ -81,6 +81,12 @@ struct RunSpec {
   /// Where channels at clamped cells end (docs/analog-model.md, "Clamp topology"). Runs keyed
   /// before the topology was part of a run were the node topology: their keys stay theirs.
   emulator::ClampTopology clamp_topology = emulator::EmulatorParams{}.clamp_topology;
+  /// adc = cosim only: successive goal expansion (chip/complete.h) after the one settle; the
+  /// validity columns then give the protocol's, and rounds / chip_time_s its cost.
+  bool complete = false;
+  /// adc = cosim only: SAR converters working in parallel on the chip (K dividing n; docs/chip.md,
+  /// "Parallel converters"). 1 for ideal runs.
+  unsigned adcs = 1;
 };
 
 /// Settings shared by every run of a sweep (part of every run key).

@@ -33,6 +33,8 @@ struct RunResult {
   double min_drop_volt = 0;      ///< min over reachable cells of the max drop to a neighbour (DC field)
   double min_drop_lsb = 0;
   double drop_p10_volt = 0;  ///< 10th percentile over reachable cells of that max drop (DC field)
+  long rounds = 0;           ///< complete runs: rounds of the goal expansion (one settle each)
+  double chip_time_s = 0;    ///< complete runs: programming, settles and read-outs, clock time
   double wall_s = 0;
 };
 
