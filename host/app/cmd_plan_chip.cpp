@@ -9,6 +9,7 @@
 #include "hfgrid/chip/scenarios.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/map_io.h"
+#include "hfgrid/core/png_image.h"
 #include "hfgrid/planner/plan_picture.h"
 #include "hfgrid/planner/plan_request.h"
 #include "hfgrid/planner/scenario_runner.h"
@@ -76,7 +77,6 @@ int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
         "docs/chip-driver.md, \"A complete field through the chip\")");
   if (o.complete && (o.validity || o.verify))
     throw InputError("--validity/--verify: not with --complete (the protocol resolves every reachable cell)");
-  if (o.complete && !o.png.empty()) throw InputError("--png: not with --complete");
   const auto t0 = std::chrono::steady_clock::now();
   const Grid fine = load_grid(o.map);
   if (!o.scen.empty()) {
@@ -174,7 +174,19 @@ int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
   if (!o.png.empty()) {
     std::vector<Polyline> paths;
     for (const auto& q : res.queries) paths.push_back(to_polyline(q.result.path));
-    write_plan_png(o.png, setup.planner, paths, {});
+    if (res.complete) {
+      // the rounds of goal expansion (the band each round resolved), the paths over them
+      const std::vector<int>& rounds = res.complete->round_of_cell;
+      FieldPngOptions po;
+      po.scale = FieldScale::Linear;
+      po.paths = paths;
+      const Index longest =
+          std::max(setup.planner.grid().shape().extent(0), setup.planner.grid().shape().extent(1));
+      po.view.scale = static_cast<int>(std::clamp<Index>(1024 / std::max<Index>(longest, 1), 1, 16));
+      write_field_png(o.png, setup.planner.grid(), std::vector<double>(rounds.begin(), rounds.end()), po);
+    } else {
+      write_plan_png(o.png, setup.planner, paths, {});
+    }
   }
   if (o.json) print_json(out);
   return res.any_failed() ? kFailed : kOk;
