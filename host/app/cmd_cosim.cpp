@@ -133,9 +133,7 @@ int run_cosim_cmd(const CosimOptions& o, const CLI::App& cmd) {
   }
   if (o.complete) {
     CompleteParams cp;
-    cp.spec = s.spec();
-    cp.settle_cycles = co.settle_cycles;
-    cp.settle_margin = co.settle_margin;
+    cp.field = s.source().params();
     cp.clock_cycles = [&s] { return s.chip_cycles(); };
     Grid g = req.map;
     g.set_obstacle_kind(CellKind::DirichletObstacle);

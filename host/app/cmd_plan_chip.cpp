@@ -9,7 +9,6 @@
 #include "hfgrid/chip/scenarios.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/map_io.h"
-#include "hfgrid/core/png_image.h"
 #include "hfgrid/planner/plan_picture.h"
 #include "hfgrid/planner/plan_request.h"
 #include "hfgrid/planner/scenario_runner.h"
@@ -177,13 +176,8 @@ int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
     if (res.complete) {
       // the rounds of goal expansion (the band each round resolved), the paths over them
       const std::vector<int>& rounds = res.complete->round_of_cell;
-      FieldPngOptions po;
-      po.scale = FieldScale::Linear;
-      po.paths = paths;
-      const Index longest =
-          std::max(setup.planner.grid().shape().extent(0), setup.planner.grid().shape().extent(1));
-      po.view.scale = static_cast<int>(std::clamp<Index>(1024 / std::max<Index>(longest, 1), 1, 16));
-      write_field_png(o.png, setup.planner.grid(), std::vector<double>(rounds.begin(), rounds.end()), po);
+      write_cells_png(o.png, setup.planner.grid(), std::vector<double>(rounds.begin(), rounds.end()), paths,
+                      {});
     } else {
       write_plan_png(o.png, setup.planner, paths, {});
     }

@@ -293,25 +293,40 @@ TEST(CliSweep, PlotsOnlyRedrawsTheConfigsPlotsFromAnExistingCsv) {
 
 // ADC in the loop: the same runs through the ideal quantiser and through the co-simulated chip
 // (program, settle for the driver's bound, SAR burst readout, each run in its own process).
+/// A sweep of `config` (written as NAME.json) run to a fresh NAME.csv with --jobs 2: exit 0 and
+/// `rows` rows required; the table, the parsed config and each row by its run key.
+struct SweepRun {
+  sweep::CsvTable table;
+  sweep::SweepConfig cfg;
+  std::map<std::string, const std::vector<std::string>*> by_key;  ///< into table.rows
+};
+void run_sweep(const std::string& name, const std::string& config, std::size_t rows, SweepRun& out) {
+  const auto cfg_path = write_config(name + ".json", config);
+  const auto csv = temp_dir() / (name + ".csv");
+  std::filesystem::remove(csv);
+  const CliResult r = run_cli("sweep " + cfg_path + " --out " + csv.string() + " --jobs 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  out.table = sweep::read_csv(csv.string());
+  ASSERT_EQ(out.table.rows.size(), rows);
+  out.cfg = sweep::load_sweep_config(cfg_path);
+  for (const auto& row : out.table.rows) out.by_key[row[out.table.column("run_key")]] = &row;
+}
+
 // Both read-outs lie within delta = LSB/2 (settling tolerance: the ideal run reads at its
 // half-LSB crossing, the chip after the driver's settle bound to half an LSB) + 5 sigma_kTC
 // (the S/H's and Emulator::sample()'s noise, sigma = sqrt(kT/C); 5 sigma is exceeded with
 // probability 5.7e-7 per cell) of the DC field, so both validities are at least the
 // guaranteed validity G of that field (sweep_run.h) and differ by at most 100 - G.
 TEST(CliSweep, CosimValidityWithinTheNoiseBoundOfTheIdealQuantiser) {
-  const auto cfg_path =
-      write_config("cosim.json", R"({"sweep": {"n": [16], "boundary": ["dirichlet", "neumann"],
+  SweepRun sr;
+  run_sweep("cosim", R"({"sweep": {"n": [16], "boundary": ["dirichlet", "neumann"],
       "map": [{"family": "empty"}, {"family": "random", "density": 0.2, "seed": 1}],
-      "process": ["2um", "65nm"], "adc_bits": [8, 10, 12], "adc": ["ideal", "cosim"]}})");
-  const auto csv = temp_dir() / "cosim.csv";
-  std::filesystem::remove(csv);
-  const CliResult r = run_cli("sweep " + cfg_path + " --out " + csv.string() + " --jobs 2");
-  ASSERT_EQ(r.code, 0) << r.err;
-  const sweep::CsvTable t = sweep::read_csv(csv.string());
-  ASSERT_EQ(t.rows.size(), 48u);
-  const sweep::SweepConfig cfg = sweep::load_sweep_config(cfg_path);
-  std::map<std::string, const std::vector<std::string>*> by_key;
-  for (const auto& row : t.rows) by_key[row[t.column("run_key")]] = &row;
+      "process": ["2um", "65nm"], "adc_bits": [8, 10, 12], "adc": ["ideal", "cosim"]}})",
+            48, sr);
+  if (HasFatalFailure()) return;
+  const sweep::CsvTable& t = sr.table;
+  const sweep::SweepConfig& cfg = sr.cfg;
+  const auto& by_key = sr.by_key;
   int compared = 0;
   for (const sweep::RunSpec& run : cfg.runs) {
     if (run.adc != sweep::AdcPath::Ideal) continue;
@@ -348,18 +363,15 @@ TEST(CliSweep, CosimValidityWithinTheNoiseBoundOfTheIdealQuantiser) {
 // test's own breadth-first search finds (the run's grid), in at least one round each, with a
 // clock time; their single-settle twins keep their own validity and no rounds.
 TEST(CliSweep, CompleteRowsResolveEveryReachableCell) {
-  const auto cfg_path = write_config("complete.json", R"({"sweep": {"n": [16, 64],
+  SweepRun sr;
+  run_sweep("complete", R"({"sweep": {"n": [16, 64],
       "map": [{"family": "random", "density": 0.2, "seed": 3}, {"family": "maze", "corridor_width": 3}],
-      "process": ["2um", "65nm"], "adc_bits": [8], "adc": ["cosim"], "complete": [false, true]}})");
-  const auto csv = temp_dir() / "complete.csv";
-  std::filesystem::remove(csv);
-  const CliResult r = run_cli("sweep " + cfg_path + " --out " + csv.string() + " --jobs 2");
-  ASSERT_EQ(r.code, 0) << r.err;
-  const sweep::CsvTable t = sweep::read_csv(csv.string());
-  ASSERT_EQ(t.rows.size(), 16u);
-  const sweep::SweepConfig cfg = sweep::load_sweep_config(cfg_path);
-  std::map<std::string, const std::vector<std::string>*> by_key;
-  for (const auto& row : t.rows) by_key[row[t.column("run_key")]] = &row;
+      "process": ["2um", "65nm"], "adc_bits": [8], "adc": ["cosim"], "complete": [false, true]}})",
+            16, sr);
+  if (HasFatalFailure()) return;
+  const sweep::CsvTable& t = sr.table;
+  const sweep::SweepConfig& cfg = sr.cfg;
+  const auto& by_key = sr.by_key;
   for (const sweep::RunSpec& run : cfg.runs) {
     const auto& row = *by_key.at(sweep::run_key(run, cfg.settings));
     ASSERT_EQ(row[t.column("status")], "ok") << row[t.column("status")];

@@ -302,6 +302,10 @@ int run_scoreboard(const Options& o, bool realistic) {
   const tb::LsbErrors e_dig = tb::lsb_errors(burst.code, ref_dig, scored);
   std::cout << "vs CHOLMOD quantised to " << b << " bits, LSB: " << e_dig.summary() << "\n";
 
+  // Against the chip's own network only quantisation (1 LSB) and, with noise, kT/C remain (6 sigma).
+  const double sigma_kt_c_volt = std::sqrt(1.380649e-23 * chip.engine().params().process.temperature_kelvin /
+                                           chip.engine().params().process.c_node_farad);
+  const double bound_same_network = 1.0 + (o.noise >= 0 ? 6.0 * sigma_kt_c_volt / lsb : 0.0);
   // (c) With clamp switches (linear model): the exact DC point of the chip's own network, switch
   // resistances and mismatch included, by CHOLMOD on its nodal equations (network_dc.h), within
   // 1 LSB; and the ideal reference (a) within the bound the switch ratio gives. A clamped node i
@@ -320,15 +324,9 @@ int run_scoreboard(const Options& o, bool realistic) {
     const tb::LsbErrors e_net = tb::lsb_errors(burst.code, ref_net, scored);
     std::cout << "vs the network's own DC point (CHOLMOD, switches included), LSB: " << e_net.summary()
               << "\n";
-    const double bound_net =
-        1.0 + (o.noise >= 0 ? 6.0 *
-                                  std::sqrt(1.380649e-23 * chip.engine().params().process.temperature_kelvin /
-                                            chip.engine().params().process.c_node_farad) /
-                                  lsb
-                            : 0.0);
-    check(static_cast<double>(e_net.max_abs()) <= bound_net, "(c) within " + fmt(bound_net) +
-                                                                 " LSB of the network's own DC point: max " +
-                                                                 std::to_string(e_net.max_abs()));
+    check(static_cast<double>(e_net.max_abs()) <= bound_same_network,
+          "(c) within " + fmt(bound_same_network) + " LSB of the network's own DC point: max " +
+              std::to_string(e_net.max_abs()));
     double rho = 0.0;
     if (net.params().clamp_topology == emulator::ClampTopology::Node) {
       double g_max = 0.0;
@@ -336,7 +334,7 @@ int run_scoreboard(const Options& o, bool realistic) {
       const double g_sw = 1.0 / net.params().process.r_switch_ohm, d = 4.0;
       rho = d * g_max / (g_sw + d * g_max);
     }
-    const double bound_ideal = rho * std::ldexp(1.0, static_cast<int>(b)) + bound_net;
+    const double bound_ideal = rho * std::ldexp(1.0, static_cast<int>(b)) + bound_same_network;
     std::cout << "switch-ratio bound vs the ideal reference: rho = " << fmt(rho) << ", " << fmt(bound_ideal)
               << " LSB; measured " << e_dig.max_abs() << " LSB\n";
     // Mismatched channels weigh the mean-value law unequally: the field itself moves (4 LSB at
@@ -359,14 +357,10 @@ int run_scoreboard(const Options& o, bool realistic) {
     check(static_cast<double>(e_dig.max_abs()) <= o.max_lsb, "realistic: max |e| vs CHOLMOD " +
                                                                  std::to_string(e_dig.max_abs()) +
                                                                  " <= " + fmt(o.max_lsb) + " LSB");
-    // Against the same (mismatched, MOSFET) network only noise and quantisation remain:
-    // 6 sigma of kT/C, plus 1 LSB.
-    const double sigma = std::sqrt(1.380649e-23 * chip.engine().params().process.temperature_kelvin /
-                                   chip.engine().params().process.c_node_farad);
-    const double bound_emu = 1.0 + (o.noise >= 0 ? 6.0 * sigma / lsb : 0.0);
-    check(static_cast<double>(e_emu.max_abs()) <= bound_emu, "realistic: max |e| vs the emulator alone " +
-                                                                 std::to_string(e_emu.max_abs()) +
-                                                                 " <= " + fmt(bound_emu) + " LSB");
+    // Against the same (mismatched, MOSFET) network only noise and quantisation remain.
+    check(static_cast<double>(e_emu.max_abs()) <= bound_same_network,
+          "realistic: max |e| vs the emulator alone " + std::to_string(e_emu.max_abs()) +
+              " <= " + fmt(bound_same_network) + " LSB");
   }
   if (!o.samples_out.empty()) write_samples(o.samples_out, chip.engine().samples());
   const cosim::AnalogStats& st = chip.engine().stats();

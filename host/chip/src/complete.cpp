@@ -16,6 +16,14 @@ namespace {
 
 std::size_t uz(Index i) { return static_cast<std::size_t>(i); }
 
+/// The settle of an array image: the fixed length, or the driver's bound times the margin.
+std::uint64_t image_settle_cycles(const std::vector<CellKind>& cells, const ChipInfo& info,
+                                  const ChipFieldParams& fp) {
+  if (fp.settle_cycles) return fp.settle_cycles;
+  return settle_cycles_for(settle_bound(cells, info.width, info.height, fp.spec, info.adc_bits, fp.error_lsb),
+                           0, fp.settle_margin);
+}
+
 }  // namespace
 
 std::vector<Index> CompleteResult::path(Index cell) const {
@@ -30,7 +38,7 @@ std::vector<Index> CompleteResult::path(Index cell) const {
 CompleteResult complete_field(ChipDriver& drv, const Grid& map, const CompleteParams& p) {
   const ChipInfo& info = drv.info();
   check_fits_array(map, info.width, info.height, "--map");
-  if (!(p.settle_margin >= 1.0)) throw InputError("--settle-margin: must be >= 1");
+  if (!(p.field.settle_margin >= 1.0)) throw InputError("--settle-margin: must be >= 1");
   for (Index c = 0; c < map.size(); ++c)
     if (map[c] == CellKind::NeumannObstacle)
       throw InputError(
@@ -61,13 +69,7 @@ CompleteResult complete_field(ChipDriver& drv, const Grid& map, const CompletePa
     const std::vector<CellKind> cells = place_on_array(image_map, info.width, info.height);
     rr.words_written = drv.program(cells);
     rr.program_cycles = clock() - t0;
-    if (p.settle_cycles != 0) {
-      rr.settle_cycles = p.settle_cycles;
-    } else {
-      const SettleBound b = settle_bound(cells, info.width, info.height, p.spec, info.adc_bits, p.error_lsb);
-      rr.settle_cycles =
-          static_cast<std::uint64_t>(std::ceil(static_cast<double>(b.cycles) * p.settle_margin));
-    }
+    rr.settle_cycles = image_settle_cycles(cells, info, p.field);
     drv.settle(rr.settle_cycles);
     // The band: the bounding box of the cells still open (their steps need only their own codes
     // and those of open neighbours; a resolved neighbour is a goal of this round).
@@ -130,7 +132,7 @@ CompleteResult complete_field(ChipDriver& drv, const Grid& map, const CompletePa
                              ? 100.0
                              : 100.0 * static_cast<double>(res.resolved) / static_cast<double>(res.reachable);
   res.chip_cycles = clock() - t_start;
-  res.chip_time_s = static_cast<double>(res.chip_cycles) / p.spec.clock_hz;
+  res.chip_time_s = static_cast<double>(res.chip_cycles) / p.field.spec.clock_hz;
   return res;
 }
 
@@ -157,11 +159,7 @@ std::vector<CompleteDescent> descend_complete(ChipDriver& drv, const Grid& map, 
       if (round_of(c) >= 0 && round_of(c) < r) image[c] = CellKind::Goal;
     const std::vector<CellKind> cells = place_on_array(image, info.width, info.height);
     drv.program(cells);
-    std::uint64_t settle = p.settle_cycles;
-    if (settle == 0) {
-      const SettleBound b = settle_bound(cells, info.width, info.height, p.spec, info.adc_bits, p.error_lsb);
-      settle = static_cast<std::uint64_t>(std::ceil(static_cast<double>(b.cycles) * p.settle_margin));
-    }
+    const std::uint64_t settle = image_settle_cycles(cells, info, p.field);
     drv.settle(settle);
     for (auto& d : out) {
       std::vector<char> seen(uz(n), 0);

@@ -41,9 +41,7 @@ ChipReadout ChipFieldSource::settle_and_read(const Grid& grid, CellKind obstacle
   ChipReadout r;
   r.obstacle = obstacle;
   r.bound = settle_bound(cells, info.width, info.height, params_.spec, info.adc_bits, params_.error_lsb);
-  r.settle_cycles = params_.settle_cycles ? params_.settle_cycles
-                                          : static_cast<std::uint64_t>(std::ceil(
-                                                static_cast<double>(r.bound.cycles) * params_.settle_margin));
+  r.settle_cycles = settle_cycles_for(r.bound, params_.settle_cycles, params_.settle_margin);
   driver_.program(cells);
   driver_.settle(r.settle_cycles);
   const auto mw = static_cast<unsigned>(grid.shape().extent(0)),

@@ -60,10 +60,7 @@ ChipPlanResponse plan_on_chip(ChipFieldSource& src, ChipPlanSetup& s) {
   const auto tf = std::chrono::steady_clock::now();
   if (req.complete) {
     CompleteParams cp;
-    cp.spec = src.params().spec;
-    cp.settle_cycles = src.params().settle_cycles;
-    cp.settle_margin = src.params().settle_margin;
-    cp.error_lsb = src.params().error_lsb;
+    cp.field = src.params();
     Grid g = pl.grid();
     g.set_obstacle_kind(CellKind::DirichletObstacle);
     out.complete = complete_field(src.driver(), g, cp);

@@ -95,14 +95,10 @@ class ChipReactField final : public ReactField {
     const ChipInfo& info = driver_.info();
     const std::vector<CellKind> cells = place_on_array(model_kind(model), info.width, info.height);
     const ChipFieldParams& fp = source_.params();
-    if (fp.settle_cycles) {
-      target_cycles_ = fp.settle_cycles;
-    } else {
-      const SettleBound b =
-          settle_bound(cells, info.width, info.height, fp.spec, info.adc_bits, fp.error_lsb);
-      target_cycles_ =
-          static_cast<std::uint64_t>(std::ceil(static_cast<double>(b.cycles) * fp.settle_margin));
-    }
+    target_cycles_ = fp.settle_cycles ? fp.settle_cycles
+                                      : settle_cycles_for(settle_bound(cells, info.width, info.height,
+                                                                       fp.spec, info.adc_bits, fp.error_lsb),
+                                                          0, fp.settle_margin);
     stats_->words_written += driver_.program(cells);
     since_change_ = 0;
   }

@@ -42,6 +42,21 @@ Index start_plateau_cells(const Grid& grid, const std::vector<ChipReadout>& read
   return cells;
 }
 
+namespace {
+
+/// Adds one query's outcome to its run's totals.
+void record(ChipScenarioRun& run, ChipScenarioResult res) {
+  ++run.planned;
+  run.reached += res.reached;
+  run.field_guided += res.field_guided;
+  run.saturated += res.saturated;
+  run.escapes += res.escapes;
+  if (!res.field_guided) ++run.failure_reasons[reason_class(res.reason)];
+  run.results.push_back(std::move(res));
+}
+
+}  // namespace
+
 ChipScenarioReport run_chip_scenarios(ChipFieldSource& source, const Grid& fine_map,
                                       const std::vector<Scenario>& scenarios, const std::string& scen_path,
                                       Index factor, BoundaryMix mix, const std::vector<double>& ks,
@@ -97,10 +112,7 @@ ChipScenarioReport run_chip_scenarios(ChipFieldSource& source, const Grid& fine_
   std::map<Index, std::vector<ChipReadout>> stored;  // goal cell -> readouts of the earlier passes
   if (complete) {
     CompleteParams cp;
-    cp.spec = source.params().spec;
-    cp.settle_cycles = source.params().settle_cycles;
-    cp.settle_margin = source.params().settle_margin;
-    cp.error_lsb = source.params().error_lsb;
+    cp.field = source.params();
     ChipScenarioRun& run = rep.runs[0];
     for (const auto& [goal_cell, members] : by_goal) {
       pl.set_goals({coarse.shape().coord(goal_cell)});
@@ -127,11 +139,7 @@ ChipScenarioReport run_chip_scenarios(ChipFieldSource& source, const Grid& fine_
         res.field_guided = res.reached;
         res.reason = res.reached ? "reached" : "the protocol resolved no path from the start";
         res.length_cells = cells.empty() ? 0.0 : static_cast<double>(cells.size() - 1);
-        ++run.planned;
-        run.reached += res.reached;
-        run.field_guided += res.field_guided;
-        if (!res.field_guided) ++run.failure_reasons[reason_class(res.reason)];
-        run.results.push_back(std::move(res));
+        record(run, std::move(res));
       }
     }
     return rep;
@@ -184,13 +192,7 @@ ChipScenarioReport run_chip_scenarios(ChipFieldSource& source, const Grid& fine_
             res.escapes = p.escapes;
             res.length_cells = p.length_cells;
           }
-          ++run.planned;
-          run.reached += res.reached;
-          run.field_guided += res.field_guided;
-          run.saturated += res.saturated;
-          run.escapes += res.escapes;
-          if (!res.field_guided) ++run.failure_reasons[reason_class(res.reason)];
-          run.results.push_back(std::move(res));
+          record(run, std::move(res));
         }
       }
     }

@@ -148,4 +148,9 @@ SettleBound settle_bound(const std::vector<CellKind>& cells, unsigned width, uns
   return out;
 }
 
+std::uint64_t settle_cycles_for(const SettleBound& bound, std::uint64_t fixed_cycles, double margin) {
+  if (fixed_cycles != 0) return fixed_cycles;
+  return static_cast<std::uint64_t>(std::ceil(static_cast<double>(bound.cycles) * margin));
+}
+
 }  // namespace hfgrid

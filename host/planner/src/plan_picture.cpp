@@ -16,14 +16,18 @@ void write_plan_png(const std::string& path, const Planner& pl, const std::vecto
                     const std::vector<Index>& slice) {
   std::vector<double> lg = pl.field().log_values();
   for (double& v : lg) v /= std::log(10.0);
+  write_cells_png(path, pl.grid(), lg, paths, slice);
+}
+
+void write_cells_png(const std::string& path, const Grid& grid, const std::vector<double>& values,
+                     const std::vector<Polyline>& paths, const std::vector<Index>& slice) {
   FieldPngOptions po;
   po.scale = FieldScale::Linear;
   po.paths = paths;
-  const Index longest =
-      *std::max_element(pl.grid().shape().extents().begin(), pl.grid().shape().extents().end());
+  const Index longest = *std::max_element(grid.shape().extents().begin(), grid.shape().extents().end());
   po.view.scale = static_cast<int>(std::clamp<Index>(1024 / std::max<Index>(longest, 1), 1, 16));
   po.view.slice = slice;
-  write_field_png(path, pl.grid(), lg, po);
+  write_field_png(path, grid, values, po);
 }
 
 }  // namespace hfgrid

@@ -311,32 +311,31 @@ ReactResult simulate_react(const Grid& truth, const Grid& known, const Coord& st
 
     // Contact normals of the faces the effector touches and the command presses into.
     const Coord cc = shape.coord(cell);
+    // Whether the effector stands at the face towards its (a, d) neighbour (within 0.01 cell).
+    const auto at_face = [&](int a, int d) {
+      const double off =
+          p[static_cast<std::size_t>(a)] - static_cast<double>(cc[static_cast<std::size_t>(a)]);
+      const double rel = shape.periodic(a) ? std::remainder(off, static_cast<double>(shape.extent(a))) : off;
+      return d * rel >= 0.49;
+    };
     std::fill(w.begin(), w.end(), 0.0);
     std::vector<std::pair<int, int>> pressed;
     bool changed = false;
-    for (int a = 0; a < n; ++a) {
-      const double off =
-          p[static_cast<std::size_t>(a)] - static_cast<double>(cc[static_cast<std::size_t>(a)]);
+    for (int a = 0; a < n; ++a)
       for (int d = -1; d <= 1; d += 2) {
-        const double rel =
-            shape.periodic(a) ? std::remainder(off, static_cast<double>(shape.extent(a))) : off;
-        if (d * rel < 0.49 || d * g[static_cast<std::size_t>(a)] <= 0.0) continue;
+        if (!at_face(a, d) || d * g[static_cast<std::size_t>(a)] <= 0.0) continue;
         const Index nb = shape.neighbor(cell, a, d);
         if (!true_blocked(nb)) continue;
         sense(nb, changed);
         w[static_cast<std::size_t>(a)] -= d;  // out of the obstacle
         pressed.emplace_back(a, d);
       }
-    }
     bool contact = !pressed.empty();
 
     // True when the effector stands at the face towards its (a, d) neighbour and the model knows
     // that neighbour is blocked: a second wall the slide runs into (a concave corner).
     const auto at_blocked_face = [&](int a, int d) {
-      const double off =
-          p[static_cast<std::size_t>(a)] - static_cast<double>(cc[static_cast<std::size_t>(a)]);
-      const double rel = shape.periodic(a) ? std::remainder(off, static_cast<double>(shape.extent(a))) : off;
-      if (d * rel < 0.49) return false;
+      if (!at_face(a, d)) return false;
       const Index nb = shape.neighbor(cell, a, d);
       return nb < 0 || is_blocked(model[nb]);
     };

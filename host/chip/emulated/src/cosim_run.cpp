@@ -53,10 +53,7 @@ CosimReport run_cosim(ChipSession& s, const CosimRequest& req) {
     CosimSettle st;
     st.obstacle = obs;
     st.bound = settle_bound(cells, info.width, info.height, s.spec(), info.adc_bits);
-    st.settle_cycles =
-        co.settle_cycles
-            ? co.settle_cycles
-            : static_cast<std::uint64_t>(std::ceil(static_cast<double>(st.bound.cycles) * co.settle_margin));
+    st.settle_cycles = settle_cycles_for(st.bound, co.settle_cycles, co.settle_margin);
     drv.program(cells);
     drv.settle(st.settle_cycles);
     const double t_irq_s = s.chip().sim_time_s();

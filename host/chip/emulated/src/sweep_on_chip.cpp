@@ -97,7 +97,7 @@ RunResult run_on_chip(const RunSpec& run, const SweepSettings& settings) {
     // Successive goal expansion on the same chip (chip/complete.h): its validity replaces the one
     // settle's, and its rounds and clock time are the cost of a complete field.
     CompleteParams cp;
-    cp.spec = s.spec();
+    cp.field = s.source().params();
     cp.clock_cycles = [&s] { return s.chip_cycles(); };
     const CompleteResult cr = complete_field(drv, run_grid(run, CellKind::DirichletObstacle), cp);
     r.reachable_cells = cr.reachable;

@@ -38,16 +38,16 @@
 #include <vector>
 
 #include "hfgrid/chip/driver.h"
+#include "hfgrid/chip/field_source.h"
 #include "hfgrid/chip/settle.h"
 #include "hfgrid/core/grid.h"
 
 namespace hfgrid {
 
 struct CompleteParams {
-  ChipAnalogSpec spec;                          ///< for the driver's settle bound of each round's image
-  std::uint64_t settle_cycles = 0;              ///< fixed settle per round; 0: the bound times settle_margin
-  double settle_margin = 1.0;                   ///< >= 1
-  double error_lsb = 0.5;                       ///< the settle bound's tolerance, LSB
+  /// The settle of each round's image: the spec and tolerance of the driver's bound, a fixed
+  /// length or the bound's margin (a ChipFieldSource's params(); plateau_search_cells unused).
+  ChipFieldParams field;
   std::function<std::uint64_t()> clock_cycles;  ///< the chip's clock count, for chip_time (optional)
 };
 
@@ -72,7 +72,7 @@ struct CompleteResult {
   Index resolved = 0;                 ///< of those, resolved
   double validity_percent = 0.0;      ///< 100 resolved / reachable (100 with nothing to resolve)
   std::uint64_t chip_cycles = 0;      ///< clock cycles of the whole protocol (0 without clock_cycles)
-  double chip_time_s = 0.0;           ///< chip_cycles / spec.clock_hz
+  double chip_time_s = 0.0;           ///< chip_cycles / field.spec.clock_hz
   std::uint64_t settle_cycles = 0;    ///< the sum over the rounds
   std::size_t words_written = 0;      ///< the sum over the rounds
   /// The path of `cell` through the kept steps, the cell first and a goal last; empty for a cell

@@ -54,6 +54,10 @@ struct SettleBound {
   int iterations = 0;        ///< inverse power iterations used
 };
 
+/// The settle the host programs: `fixed_cycles` when non-zero, else the bound times `margin`
+/// (>= 1), rounded up.
+std::uint64_t settle_cycles_for(const SettleBound& bound, std::uint64_t fixed_cycles, double margin);
+
 /// The settle bound for `cells` (W*H kinds of the array, x fastest; the border ring fixed high).
 /// Throws InputError on a size mismatch or a nonpositive spec value.
 SettleBound settle_bound(const std::vector<CellKind>& cells, unsigned width, unsigned height,

@@ -16,5 +16,9 @@ Polyline to_polyline(const Streamline& path);
 /// `slice` fixes the axes past the second of an n-D grid. Scaled to about 1024 pixels.
 void write_plan_png(const std::string& path, const Planner& planner, const std::vector<Polyline>& paths,
                     const std::vector<Index>& slice);
+/// The same picture of any per-cell `values` of `grid` (linear colour scale), e.g. the rounds of
+/// goal expansion on the chip (chip/complete.h).
+void write_cells_png(const std::string& path, const Grid& grid, const std::vector<double>& values,
+                     const std::vector<Polyline>& paths, const std::vector<Index>& slice);
 
 }  // namespace hfgrid
