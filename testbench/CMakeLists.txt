@@ -1,4 +1,5 @@
-# Helpers every test and benchmark may include: private temporary folders (private_temp.h).
+# Helpers every test and benchmark may include: private temporary folders (private_temp.h), the
+# SystemC testbenches' check counter (checker.h).
 include_directories(${CMAKE_CURRENT_SOURCE_DIR}/support)
 if(HFGRID_BUILD_TESTS)
   include(GoogleTest)

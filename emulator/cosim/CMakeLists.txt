@@ -1,11 +1,15 @@
 # hfgrid::cosim — the mixed-signal co-simulation: the analog core (the emulator's RC array and the
-# analog half of the SAR ADC, in SystemC) attached to the rtl chip, and the emulated chip with its
-# APB bus transport (hfgrid::rtl::BusInterface, hfgrid::rtl::ChipIrq). docs/cosim.md.
+# analog half of the SAR ADC, in SystemC) attached to the rtl chip, the emulated chip with its
+# APB bus transport (hfgrid::rtl::BusInterface, hfgrid::rtl::ChipIrq), and its TLM-2.0 target
+# socket (TlmChip; TLM-2.0 is part of SystemC's library). docs/cosim.md.
 hfgrid_add_library(cosim SYSTEMC
   SOURCES
     src/dac_mapping.cpp
     src/analog_engine.cpp
     src/apb_transport.cpp
+    src/tlm_apb_bridge.cpp
+    src/tlm_host_initiator.cpp
+    src/tlm_chip.cpp
     src/emulated_chip.cpp
     src/emulated_chip_16.cpp
     src/emulated_chip_64.cpp

@@ -1,8 +1,8 @@
 # Co-simulation testbench: the emulated chip (rtl + analog core) through its APB transport, scored
 # against CHOLMOD and the emulator on its own (docs/cosim.md). One scenario per process: SystemC
 # elaborates one design per process. Label `cosim`.
-add_executable(tb_cosim tb_cosim.cpp chip_ops.cpp scoreboard.cpp)
-target_link_libraries(tb_cosim PRIVATE hfgrid::cosim hfgrid::core CLI11::CLI11 SuiteSparse::CHOLMOD)
+add_executable(tb_cosim tb_cosim.cpp chip_ops.cpp scoreboard.cpp bus_transcript.cpp tlm_platform.cpp)
+target_link_libraries(tb_cosim PRIVATE hfgrid::cosim hfgrid::chip hfgrid::core CLI11::CLI11 SuiteSparse::CHOLMOD)
 # the network DC reference (testbench/support/network_dc.h) calls CHOLMOD through Eigen
 target_include_directories(tb_cosim PRIVATE ${SuiteSparse_INCLUDE_DIR})
 hfgrid_target_warnings(tb_cosim)
@@ -95,6 +95,19 @@ foreach(_p 2um 65nm)
             --finite-clamps --clamp-topology node --max-lsb 1536)
   list(APPEND _cosim_tests cosim_realistic_16x16_${_p} cosim_realistic_16x16_${_p}_node)
 endforeach()
+# The TLM-2.0 target socket. The host driver's whole scenario (program, settle, read-out, every
+# register, rejected transfers) over the APB transport and over a TLM initiator, each in its own
+# process, compared transfer by transfer (values, PSLVERR, wait states, cycles, durations of
+# (2 + wait states) PCLK periods) and code by code; a user's platform (TlmChip and an initiator
+# under this process's sc_start): timing, response statuses, PSLVERR records, two initiators, irq;
+# and a scoreboard run whose every access goes through the socket.
+add_test(NAME cosim_tlm_vs_apb_16x16 COMMAND tb_cosim --scenario tlm --array 16)
+add_test(NAME cosim_tlm_vs_apb_64x64_neumann COMMAND tb_cosim --scenario tlm --array 64 --bc neumann)
+add_test(NAME cosim_tlm_platform_16x16 COMMAND tb_cosim --scenario tlm-platform --array 16)
+add_test(NAME cosim_scoreboard_16x16_time_dirichlet_tlm
+  COMMAND tb_cosim --scenario scoreboard --array 16 --host-bus tlm)
+list(APPEND _cosim_tests cosim_tlm_vs_apb_16x16 cosim_tlm_vs_apb_64x64_neumann cosim_tlm_platform_16x16
+  cosim_scoreboard_16x16_time_dirichlet_tlm)
 add_test(NAME cosim_vcd COMMAND tb_cosim --scenario vcd --array 16 --vcd ${CMAKE_CURRENT_BINARY_DIR}/cosim_run.vcd)
 # Bad arguments exit 2.
 add_test(NAME cosim_bad_args COMMAND sh -c "$<TARGET_FILE:tb_cosim> --array 32; test $? -eq 2")

@@ -3,10 +3,10 @@
 // (SystemC elaborates one design per process); exit 0 when every check passed, 1 when one
 // failed, 2 on bad arguments.
 //
-//   tb_cosim --scenario scoreboard|realistic|modes|bus|vcd [--array 16|64|100|128|256] [--adc-bits B]
-//            [--mode time|cycle] [--bc dirichlet|neumann] [--model linear|mosfet] [--process 2um|65nm]
-//            [--mismatch SEED] [--noise SEED] [--finite-clamps] [--seed N] [--max-lsb L]
-//            [--map FILE.map] [--vcd FILE] [--samples-out FILE]
+//   tb_cosim --scenario scoreboard|realistic|modes|bus|vcd|tlm|tlm-platform [--array 16|64|100|128|256]
+//            [--adc-bits B] [--mode time|cycle] [--bc dirichlet|neumann] [--model linear|mosfet]
+//            [--process 2um|65nm] [--mismatch SEED] [--noise SEED] [--finite-clamps] [--seed N]
+//            [--max-lsb L] [--map FILE.map] [--vcd FILE] [--samples-out FILE] [--host-bus apb|tlm]
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,6 +23,8 @@
 #include <string>
 #include <vector>
 
+#include "bus_transcript.h"
+#include "checker.h"
 #include "chip_ops.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/map_generator.h"
@@ -35,6 +37,7 @@
 #include "network_dc.h"
 #include "private_temp.h"
 #include "scoreboard.h"
+#include "tlm_platform.h"
 
 namespace {
 
@@ -53,26 +56,12 @@ struct Options {
   double max_lsb = 1.0;
   unsigned gate_code = 0;  ///< 0: 255, but 1 for the 16x16 scoreboard (at R_on 16x16 settles in ~4 cycles)
   std::string vcd, samples_out;
+  std::string host_bus = "apb";  ///< EmulatedChip's path to the registers (CosimConfig::host_bus)
+  std::string transcript_out;    ///< the transcript scenario's output file
   std::string map;  ///< a MovingAI map of exactly array x array cells instead of the scenario map
 };
 
-/// Counts failed checks and says which (the rtl testbench's Checker, without SystemC).
-class Checker {
- public:
-  bool operator()(bool ok, const std::string& what) {
-    ++checks_;
-    if (!ok) {
-      ++failures_;
-      if (failures_ <= 50) std::cerr << "FAIL " << what << "\n";
-    }
-    return ok;
-  }
-  unsigned failures() const { return failures_; }
-  unsigned checks() const { return checks_; }
-
- private:
-  unsigned failures_ = 0, checks_ = 0;
-};
+using tb::Checker;
 
 std::string fmt(double v) {
   std::ostringstream os;
@@ -95,6 +84,7 @@ cosim::CosimConfig make_config(const Options& o) {
   if (o.noise >= 0) c.noise_seed = static_cast<std::uint64_t>(o.noise);
   c.record_samples = true;
   c.vcd_path = o.vcd;
+  c.host_bus = cosim::parse_host_bus(o.host_bus);
   return c;
 }
 
@@ -369,8 +359,22 @@ int run_scoreboard(const Options& o, bool realistic) {
             << chip.transfers() << "; analog: " << st.advances << " advances, " << st.integrations
             << " integrations, " << st.reconfigurations << " reconfigurations, " << st.samples << " samples, "
             << st.comparisons << " comparisons; wall " << fmt(wall) << " s\n";
-  std::cout << check.checks() << " checks, " << check.failures() << " failed\n";
-  return check.failures() == 0 ? 0 : 1;
+  return check.finish();
+}
+
+/// This program's command line for one scenario in a child process, on the map and chip of `o`.
+std::vector<std::string> child_args(const char* self, const char* scenario, const Options& o) {
+  return {self,
+          "--scenario",
+          scenario,
+          "--array",
+          std::to_string(o.array),
+          "--adc-bits",
+          std::to_string(o.bits),
+          "--bc",
+          o.bc,
+          "--seed",
+          std::to_string(o.seed)};
 }
 
 /// Runs this program twice, time- and cycle-stepped, and compares every sample instant.
@@ -380,21 +384,8 @@ int run_modes(const Options& o, const char* self) {
   for (const char* mode : {"time", "cycle"}) {
     const std::string out =
         (hfgrid::test::process_temp_dir() / (std::string("modes_") + mode + ".txt")).string();
-    std::vector<std::string> args = {self,
-                                     "--scenario",
-                                     "scoreboard",
-                                     "--array",
-                                     std::to_string(o.array),
-                                     "--adc-bits",
-                                     std::to_string(o.bits),
-                                     "--mode",
-                                     mode,
-                                     "--bc",
-                                     o.bc,
-                                     "--seed",
-                                     std::to_string(o.seed),
-                                     "--samples-out",
-                                     out};
+    std::vector<std::string> args = child_args(self, "scoreboard", o);
+    args.insert(args.end(), {"--mode", mode, "--samples-out", out});
     const hfgrid::ProcessResult run = hfgrid::run_process(args);
     check(run.ok(), std::string("the ") + mode + "-stepped run passes (" + run.describe() + ")");
     got.push_back(read_samples(out));
@@ -416,8 +407,7 @@ int run_modes(const Options& o, const char* self) {
   check(same, "the same node at the same instant in both modes");
   check(worst <= 1e-6, "node voltages at every sample agree within 1e-6 V: max diff " + fmt(worst) + " V");
   std::cout << t.size() << " samples; max |v_time - v_cycle| = " << fmt(worst) << " V\n";
-  std::cout << check.checks() << " checks, " << check.failures() << " failed\n";
-  return check.failures() == 0 ? 0 : 1;
+  return check.finish();
 }
 
 /// The transport and the chip boundary: bad configurations, register values, PSLVERR, wait
@@ -532,8 +522,7 @@ int run_bus(const Options& o) {
     check(std::string(e.what()).find("one emulated chip per process") != std::string::npos,
           std::string("a second EmulatedChip: ") + e.what());
   }
-  std::cout << check.checks() << " checks, " << check.failures() << " failed\n";
-  return check.failures() == 0 ? 0 : 1;
+  return check.finish();
 }
 
 /// A program-settle-readout run traced into a VCD with analog node voltages.
@@ -568,8 +557,41 @@ int run_vcd(const Options& o) {
                           "clamp_lo", "v_x1_y1", "v_x2_y2", "v_held", "v_dac", "v_high", "v_gate"})
     check(s.find(sig) != std::string::npos, std::string("VCD has ") + sig);
   std::cout << "VCD " << o.vcd << ": " << s.size() << " bytes\n";
-  std::cout << check.checks() << " checks, " << check.failures() << " failed\n";
-  return check.failures() == 0 ? 0 : 1;
+  return check.finish();
+}
+
+/// One host-driver scenario over the host bus of `o`, recorded into o.transcript_out.
+int run_transcript(const Options& o) {
+  if (o.transcript_out.empty()) throw InputError("--transcript-out FILE is required");
+  cosim::EmulatedChip chip(make_config(o));
+  const tb::BusTranscript t = tb::run_driver_scenario(chip, scenario_map(o));
+  tb::write_transcript(o.transcript_out, t);
+  std::cout << o.host_bus << ": " << t.transfers.size() << " transfers, " << t.codes.size() << " codes, "
+            << chip.cycles() << " cycles\n";
+  return 0;
+}
+
+/// The same host-driver scenario over APB and over TLM (each in its own process: one design per
+/// process), compared transfer by transfer and code by code.
+int run_tlm_vs_apb(const Options& o, const char* self) {
+  Checker check;
+  std::vector<tb::BusTranscript> runs;
+  for (const char* bus : {"apb", "tlm"}) {
+    const std::string out =
+        (hfgrid::test::process_temp_dir() / (std::string("transcript_") + bus + ".txt")).string();
+    std::vector<std::string> args = child_args(self, "transcript", o);
+    args.insert(args.end(), {"--host-bus", bus, "--transcript-out", out});
+    const auto wall0 = std::chrono::steady_clock::now();
+    const hfgrid::ProcessResult run = hfgrid::run_process(args);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    std::cout << bus << " run: wall " << fmt(wall) << " s\n";
+    if (!check(run.ok(), std::string("the run over ") + bus + " completes (" + run.describe() + ")"))
+      return 1;
+    runs.push_back(tb::read_transcript(out));
+    std::remove(out.c_str());
+  }
+  tb::compare_transcripts(runs[0], runs[1], check);
+  return check.finish();
 }
 
 }  // namespace
@@ -578,7 +600,8 @@ int main(int argc, char** argv) {
   Options o;
   CLI::App app{"hfgrid co-simulation testbench (rtl + analog core through the APB transport)"};
   app.add_option("--scenario", o.scenario)
-      ->check(CLI::IsMember({"scoreboard", "realistic", "modes", "bus", "vcd"}));
+      ->check(CLI::IsMember(
+          {"scoreboard", "realistic", "modes", "bus", "vcd", "tlm", "tlm-platform", "transcript"}));
   // The built configurations, from the one list (rtl/built_chips.h).
   const std::vector<unsigned> arrays(std::begin(rtl::kBuiltArrays), std::end(rtl::kBuiltArrays));
   const std::vector<unsigned> bits(std::begin(rtl::kBuiltAdcBits), std::end(rtl::kBuiltAdcBits));
@@ -603,6 +626,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1u, 255u));
   app.add_option("--vcd", o.vcd);
   app.add_option("--samples-out", o.samples_out);
+  app.add_option("--host-bus", o.host_bus, "the host's path to the registers: the APB transport or TLM-2.0")
+      ->check(CLI::IsMember({"apb", "tlm"}));
+  app.add_option("--transcript-out", o.transcript_out, "transcript: the recorded transfers and codes");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -614,6 +640,9 @@ int main(int argc, char** argv) {
     if (o.scenario == "realistic") return run_scoreboard(o, true);
     if (o.scenario == "modes") return run_modes(o, "/proc/self/exe");
     if (o.scenario == "bus") return run_bus(o);
+    if (o.scenario == "transcript") return run_transcript(o);
+    if (o.scenario == "tlm") return run_tlm_vs_apb(o, "/proc/self/exe");
+    if (o.scenario == "tlm-platform") return tb::run_tlm_platform(make_config(o));
     return run_vcd(o);
   } catch (const InputError& e) {
     std::cerr << "tb_cosim: " << e.what() << "\n";

@@ -13,30 +13,10 @@
 
 #include "analog_model.h"
 #include "apb_master.h"
+#include "checker.h"
 #include "hfgrid/rtl/bus_interface.h"
 
 namespace hfgrid::tb {
-
-/// Counts failed checks and says which.
-class Checker {
- public:
-  bool operator()(bool ok, const std::string& what) {
-    ++checks_;
-    if (!ok) {
-      ++failures_;
-      if (failures_ <= 50) std::cerr << "FAIL [" << scope_ << "] " << what << "\n";
-    }
-    return ok;
-  }
-  void set_scope(std::string scope) { scope_ = std::move(scope); }
-  unsigned failures() const { return failures_; }
-  unsigned checks() const { return checks_; }
-
- private:
-  std::string scope_;
-  unsigned failures_ = 0;
-  unsigned checks_ = 0;
-};
 
 class TbContext {
  public:

@@ -14,18 +14,19 @@ ApbTransport::ApbTransport(const sc_core::sc_module_name& name, sc_core::sc_time
   dont_initialize();
 }
 
-void ApbTransport::post(Command c) {
+void ApbTransport::post(Command c, Completion completion) {
   cmd_ = c;
+  completion_ = completion;
   phase_ = Phase::Start;
   done_ = false;
   kick_.notify(sc_core::SC_ZERO_TIME);
 }
 
-void ApbTransport::post_reset() { post(Command::Reset); }
+void ApbTransport::post_reset(Completion completion) { post(Command::Reset, completion); }
 
-void ApbTransport::post_transfer(bool write, std::uint32_t addr, std::uint32_t data) {
+void ApbTransport::post_transfer(bool write, std::uint32_t addr, std::uint32_t data, Completion completion) {
   write_ = write, addr_ = addr, data_ = data;
-  post(Command::Transfer);
+  post(Command::Transfer, completion);
 }
 
 void ApbTransport::post_idle(std::uint64_t cycles) {
@@ -51,8 +52,18 @@ void ApbTransport::pause_here() {
   }
   cmd_ = Command::None;
   done_ = true;
-  sc_core::sc_pause();
+  if (completion_ == Completion::Pause)
+    sc_core::sc_pause();
+  else
+    done_event_.notify(sc_core::SC_ZERO_TIME);
   next_trigger(kick_);
+}
+
+sc_core::sc_time ApbTransport::host_point_at_or_after(const sc_core::sc_time& t) const {
+  const sc_core::sc_time::value_type period = period_.value(), offset = one_ps_.value(), v = t.value();
+  if (v <= offset) return one_ps_;
+  const sc_core::sc_time::value_type edges = (v - offset + period - 1) / period;  // ceil
+  return sc_core::sc_time::from_value(edges * period + offset);
 }
 
 void ApbTransport::step() {
@@ -67,6 +78,7 @@ void ApbTransport::step() {
         // PRESETn low for three rising edges, released between edges (it is asynchronous), then
         // one edge with the chip running (testbench/rtl/tb_top.h does the same).
         if (phase_ == Phase::Start) {
+          out_of_reset_ = false;
           presetn.write(false);
           psel.write(false);
           penable.write(false);
@@ -89,6 +101,7 @@ void ApbTransport::step() {
           next_trigger(pclk.posedge_event());
         } else {
           first_edge_ = sc_core::sc_time_stamp();
+          out_of_reset_ = true;
           finish_at_host_point(one_ps_);
         }
         return;
@@ -161,6 +174,8 @@ void ApbTransport::step() {
     }
   } catch (...) {
     if (!error_) error_ = std::current_exception();
+    failed_ = true;
+    done_event_.notify(sc_core::SC_ZERO_TIME);  // a process waiting for the command sees failed()
     sc_core::sc_pause();
     next_trigger(kick_);
   }

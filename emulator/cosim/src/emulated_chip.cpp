@@ -1,5 +1,7 @@
 // The emulated chip: rtl::Chip<W,H,B> + AnalogCore<W,H,B> + ApbTransport in one SystemC design,
 // elaborated once per process, driven from outside the simulation through sc_start / sc_pause.
+// With HostBus::Tlm the design also holds the TLM-2.0 target (tlm_apb_bridge.h) and the host's
+// initiator bound to it (tlm_host_initiator.h).
 #include "hfgrid/cosim/emulated_chip.h"
 
 #include <atomic>
@@ -14,6 +16,7 @@
 #include "chip_sim.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/rtl/built_chips.h"
+#include "tlm_host_initiator.h"
 
 namespace hfgrid::cosim {
 
@@ -48,14 +51,82 @@ void validate(const CosimConfig& cfg) {
 
 }  // namespace
 
+HostBus parse_host_bus(const std::string& text, const std::string& what) {
+  if (text == "apb") return HostBus::Apb;
+  if (text == "tlm") return HostBus::Tlm;
+  throw InputError(what + ": unknown host bus '" + text + "' (expected apb|tlm)");
+}
+
+const char* to_string(HostBus bus) { return bus == HostBus::Apb ? "apb" : "tlm"; }
+
+namespace detail {
+
+Elaboration::Elaboration(const CosimConfig& config, SimOptions options) {
+  validate(config);
+  // The analog engine first (no SystemC): every parameter error is an InputError before the
+  // process's one elaboration is used up.
+  engine = std::make_unique<AnalogEngine>(config.array, config.array, config.adc_bits, config.analog,
+                                          config.noise_seed, config.comparator_offset_volt,
+                                          config.record_samples, config.adc_lanes);
+  if (g_elaborated.exchange(true))
+    throw Error(
+        "EmulatedChip, TlmChip: one emulated chip per process (SystemC elaborates one design per "
+        "process and cannot start another after a simulation ran); run a second chip in another "
+        "process");
+  if (options.quiet) {
+    setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 0);  // keep stdout clean (the CLI's JSON)
+    sc_core::sc_report_handler::set_actions(sc_core::SC_INFO,
+                                            sc_core::SC_DO_NOTHING);  // e.g. VCD timescale notes
+  }
+  const double period_ps = std::round(1e12 / config.clock_hz);
+  period = sc_core::sc_time(period_ps, sc_core::SC_PS);
+  switch (config.array) {  // validate() admitted only the built sizes (rtl/built_chips.h)
+    case 16: sim = make_sim<16>(config, period, *engine, options); break;
+    case 64: sim = make_sim<64>(config, period, *engine, options); break;
+    case 100: sim = make_sim<100>(config, period, *engine, options); break;
+    case 128: sim = make_sim<128>(config, period, *engine, options); break;
+    case 256: sim = make_sim<256>(config, period, *engine, options); break;
+    default:
+      throw Error("EmulatedChip: array " + std::to_string(config.array) +
+                  " passed validation but is not built");
+  }
+  if (!config.vcd_path.empty()) {
+    tf = sc_core::sc_create_vcd_trace_file(vcd_base_name(config.vcd_path).c_str());
+    if (tf == nullptr) throw InputError("vcd_path (--vcd): cannot create " + config.vcd_path);
+    tf->set_time_unit(1, sc_core::SC_PS);  // the time resolution (and no SystemC info message)
+    sim->trace(tf);
+  }
+}
+
+Elaboration::~Elaboration() {
+  if (tf != nullptr) sc_core::sc_close_vcd_trace_file(tf);
+}
+
+}  // namespace detail
+
 struct EmulatedChip::Impl {
   CosimConfig cfg;
+  detail::Elaboration elab;
   sc_core::sc_time period;
-  std::unique_ptr<AnalogEngine> engine;
-  std::unique_ptr<ChipSim> sim;
-  sc_core::sc_trace_file* tf = nullptr;
+  /// The host's TLM-2.0 initiator (HostBus::Tlm), bound to the chip's target socket.
+  std::unique_ptr<detail::TlmHostInitiator> initiator;
+  sc_core::sc_time last_transfer;
   bool failed = false;
   std::string failure;
+
+  explicit Impl(const CosimConfig& config)
+      : cfg(config),
+        elab(config,
+             detail::SimOptions{
+                 .tlm_target = config.host_bus == HostBus::Tlm, .reset_at_start = false, .quiet = true}),
+        period(elab.period) {
+    if (config.host_bus == HostBus::Tlm) {
+      initiator = std::make_unique<detail::TlmHostInitiator>("host_initiator");
+      initiator->socket.bind(*elab.sim->target_socket());
+    }
+  }
+
+  ChipSim& sim() { return *elab.sim; }
 
   void check_usable() const {
     if (failed)
@@ -64,11 +135,11 @@ struct EmulatedChip::Impl {
 
   // Runs the posted command to its host point, at most `bound_cycles` cycles; rethrows a
   // process's error; a command that does not finish in its bound is an Error (never a hang).
-  void run(std::uint64_t bound_cycles, const char* what) {
-    ApbTransport& t = sim->transport();
+  // `by_initiator`: the command was posted to the host's TLM initiator, not to the transport.
+  void run(std::uint64_t bound_cycles, const char* what, bool by_initiator = false) {
     const double bound = static_cast<double>(bound_cycles) + 4.0;
     sc_core::sc_start(period * bound);
-    if (std::exception_ptr e = sim->take_error()) {
+    if (std::exception_ptr e = elab.take_error()) {
       failed = true;
       try {
         std::rethrow_exception(e);
@@ -77,96 +148,70 @@ struct EmulatedChip::Impl {
       }
       std::rethrow_exception(e);
     }
-    if (!t.done()) {
+    if (!(by_initiator ? initiator->done() : sim().transport().done())) {
       failed = true;
       failure = std::string(what) + " did not finish within " + std::to_string(bound_cycles) + " cycles";
       throw Error("EmulatedChip: " + failure);
     }
   }
+
+  // One register access through the host bus.
+  rtl::BusRead transfer(bool write, std::uint32_t addr, std::uint32_t data) {
+    check_usable();
+    const std::uint64_t bound = static_cast<std::uint64_t>(cfg.max_wait_states) + 4;
+    rtl::BusRead r;
+    if (initiator) {
+      initiator->post(write, addr, data);
+      run(bound, write ? "a TLM write" : "a TLM read", true);
+      last_transfer = initiator->seen();
+      r.status =
+          initiator->response() == tlm::TLM_OK_RESPONSE ? rtl::BusStatus::Ok : rtl::BusStatus::SlaveError;
+      r.data = initiator->rdata();
+    } else {
+      ApbTransport& t = sim().transport();
+      const sc_core::sc_time start = sc_core::sc_time_stamp();
+      t.post_transfer(write, addr, data);
+      run(bound, write ? "an APB write" : "an APB read");
+      last_transfer = sc_core::sc_time_stamp() - start;
+      r.status = t.slave_error() ? rtl::BusStatus::SlaveError : rtl::BusStatus::Ok;
+      r.data = t.rdata();
+    }
+    return r;
+  }
 };
 
-EmulatedChip::EmulatedChip(const CosimConfig& config) : impl_(std::make_unique<Impl>()) {
-  validate(config);
-  Impl& m = *impl_;
-  m.cfg = config;
-  // The analog engine first (no SystemC): every parameter error is an InputError before the
-  // process's one elaboration is used up.
-  m.engine = std::make_unique<AnalogEngine>(config.array, config.array, config.adc_bits, config.analog,
-                                            config.noise_seed, config.comparator_offset_volt,
-                                            config.record_samples, config.adc_lanes);
-  if (g_elaborated.exchange(true))
-    throw Error(
-        "EmulatedChip: one emulated chip per process (SystemC elaborates one design per process and "
-        "cannot start another after a simulation ran); run a second chip in another process");
-  setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 0);  // keep stdout clean (the CLI's JSON)
-  sc_core::sc_report_handler::set_actions(sc_core::SC_INFO,
-                                          sc_core::SC_DO_NOTHING);  // e.g. VCD timescale notes
-  const double period_ps = std::round(1e12 / config.clock_hz);
-  m.period = sc_core::sc_time(period_ps, sc_core::SC_PS);
-  switch (config.array) {  // validate() admitted only the built sizes (rtl/built_chips.h)
-    case 16: m.sim = detail::make_sim<16>(config, m.period, *m.engine); break;
-    case 64: m.sim = detail::make_sim<64>(config, m.period, *m.engine); break;
-    case 100: m.sim = detail::make_sim<100>(config, m.period, *m.engine); break;
-    case 128: m.sim = detail::make_sim<128>(config, m.period, *m.engine); break;
-    case 256: m.sim = detail::make_sim<256>(config, m.period, *m.engine); break;
-    default:
-      throw Error("EmulatedChip: array " + std::to_string(config.array) +
-                  " passed validation but is not built");
-  }
-  if (!config.vcd_path.empty()) {
-    m.tf = sc_core::sc_create_vcd_trace_file(vcd_base_name(config.vcd_path).c_str());
-    if (m.tf == nullptr) throw InputError("vcd_path (--vcd): cannot create " + config.vcd_path);
-    m.tf->set_time_unit(1, sc_core::SC_PS);  // the time resolution (and no SystemC info message)
-    m.sim->trace(m.tf);
-  }
-  m.sim->transport().post_reset();
-  m.run(16, "the reset");
+EmulatedChip::EmulatedChip(const CosimConfig& config) : impl_(std::make_unique<Impl>(config)) {
+  impl_->sim().transport().post_reset();
+  impl_->run(16, "the reset");
 }
 
-EmulatedChip::~EmulatedChip() {
-  if (impl_ && impl_->tf != nullptr) sc_core::sc_close_vcd_trace_file(impl_->tf);
-}
+EmulatedChip::~EmulatedChip() = default;
 
-rtl::BusRead EmulatedChip::read(std::uint32_t addr) {
-  Impl& m = *impl_;
-  m.check_usable();
-  ApbTransport& t = m.sim->transport();
-  t.post_transfer(false, addr, 0);
-  m.run(static_cast<std::uint64_t>(m.cfg.max_wait_states) + 4, "an APB read");
-  rtl::BusRead r;
-  r.status = t.slave_error() ? rtl::BusStatus::SlaveError : rtl::BusStatus::Ok;
-  r.data = t.rdata();
-  return r;
-}
+rtl::BusRead EmulatedChip::read(std::uint32_t addr) { return impl_->transfer(false, addr, 0); }
 
 rtl::BusStatus EmulatedChip::write(std::uint32_t addr, std::uint32_t data) {
-  Impl& m = *impl_;
-  m.check_usable();
-  ApbTransport& t = m.sim->transport();
-  t.post_transfer(true, addr, data);
-  m.run(static_cast<std::uint64_t>(m.cfg.max_wait_states) + 4, "an APB write");
-  return t.slave_error() ? rtl::BusStatus::SlaveError : rtl::BusStatus::Ok;
+  return impl_->transfer(true, addr, data).status;
 }
 
-bool EmulatedChip::irq() const { return impl_->sim->irq(); }
+bool EmulatedChip::irq() const { return impl_->elab.sim->irq(); }
 
 void EmulatedChip::run_cycles(std::uint64_t n) {
   Impl& m = *impl_;
   m.check_usable();
-  m.sim->transport().post_idle(n);
+  m.sim().transport().post_idle(n);
   m.run(n, "run_cycles");
 }
 
 bool EmulatedChip::wait_irq(std::uint64_t max_cycles) {
   Impl& m = *impl_;
   m.check_usable();
-  m.sim->transport().post_wait_irq(max_cycles);
+  m.sim().transport().post_wait_irq(max_cycles);
   m.run(max_cycles, "wait_irq");
-  return m.sim->transport().irq_seen();
+  return m.sim().transport().irq_seen();
 }
 
 std::uint64_t EmulatedChip::cycles() const {
-  const sc_core::sc_time first = impl_->sim->transport().first_edge();
+  const sc_core::sc_time first = impl_->sim().transport().first_edge();
   const sc_core::sc_time now = sc_core::sc_time_stamp();
   if (now < first) return 0;
   return static_cast<std::uint64_t>((now - first).value() / impl_->period.value()) + 1;
@@ -174,31 +219,32 @@ std::uint64_t EmulatedChip::cycles() const {
 
 double EmulatedChip::sim_time_s() const { return sc_core::sc_time_stamp().to_seconds(); }
 double EmulatedChip::clock_period_s() const { return impl_->period.to_seconds(); }
-unsigned EmulatedChip::last_wait_states() const { return impl_->sim->transport().wait_states(); }
-std::uint64_t EmulatedChip::transfers() const { return impl_->sim->transport().transfers(); }
+unsigned EmulatedChip::last_wait_states() const { return impl_->sim().transport().wait_states(); }
+double EmulatedChip::last_transfer_s() const { return impl_->last_transfer.to_seconds(); }
+std::uint64_t EmulatedChip::transfers() const { return impl_->sim().transport().transfers(); }
 
 std::vector<double> EmulatedChip::node_voltages() const {
   impl_->check_usable();
-  impl_->sim->sync_analog();
-  return impl_->engine->emulator().voltages();
+  impl_->sim().sync_analog();
+  return impl_->elab.engine->emulator().voltages();
 }
 
 double EmulatedChip::max_error_to_dc_volt() const {
   impl_->check_usable();
-  impl_->sim->sync_analog();
-  return impl_->engine->emulator().max_error_to_dc();
+  impl_->sim().sync_analog();
+  return impl_->elab.engine->emulator().max_error_to_dc();
 }
 
 const emulator::Emulator& EmulatedChip::analog() const {
-  impl_->sim->sync_analog();
-  return impl_->engine->emulator();
+  impl_->sim().sync_analog();
+  return impl_->elab.engine->emulator();
 }
 
-const AnalogEngine& EmulatedChip::engine() const { return *impl_->engine; }
+const AnalogEngine& EmulatedChip::engine() const { return *impl_->elab.engine; }
 const CosimConfig& EmulatedChip::config() const { return impl_->cfg; }
 
 double EmulatedChip::standalone_settling_time_s(double tol_volt, double t_max_s) const {
-  const AnalogEngine& a = *impl_->engine;
+  const AnalogEngine& a = *impl_->elab.engine;
   const double t_change = a.config_log().changes.back().t_s;
   emulator::Emulator e = AnalogEngine::replay(a.config_log(), a.params(), t_change);
   const emulator::SettleResult r = e.run_until_settled(tol_volt, t_max_s);

@@ -4,8 +4,9 @@
 namespace hfgrid::cosim::detail {
 
 template <>
-std::unique_ptr<ChipSim> make_sim<16>(const CosimConfig& cfg, sc_core::sc_time period, AnalogEngine& engine) {
-  return make_sim_bits<16, 16>(cfg, period, engine);
+std::unique_ptr<ChipSim> make_sim<16>(const CosimConfig& cfg, sc_core::sc_time period, AnalogEngine& engine,
+                                      SimOptions options) {
+  return make_sim_bits<16, 16>(cfg, period, engine, options);
 }
 
 }  // namespace hfgrid::cosim::detail

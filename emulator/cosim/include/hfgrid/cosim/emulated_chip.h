@@ -4,7 +4,9 @@
 // of the host-facing hfgrid::rtl::BusInterface (silicon behind a bus bridge would be another).
 // docs/cosim.md describes the analog core, the event scheme and the two step modes.
 //
-// No SystemC in this header (pimpl): host code may include it without SystemC's headers.
+// No SystemC in this header (pimpl): host code may include it without SystemC's headers. The
+// chip as a SystemC module with a TLM-2.0 target socket, for a user's own platform, is TlmChip
+// (tlm_chip.h, which does include SystemC).
 //
 // One EmulatedChip per process: SystemC elaborates one design per process and cannot start a
 // second one after the first simulation ran. A second construction (even after the first chip
@@ -27,6 +29,17 @@
 
 namespace hfgrid::cosim {
 
+/// How EmulatedChip's read() and write() reach the chip's registers (docs/cosim.md, "TLM-2.0
+/// target socket"). Either way one AMBA 3 APB transfer runs on the chip's pins, with the same
+/// cycles, values and PSLVERR.
+enum class HostBus : std::uint8_t {
+  Apb,  ///< the APB master inside the simulation, commanded by the host (apb_transport.h)
+  Tlm,  ///< a TLM-2.0 initiator inside the simulation calls b_transport on the chip's target
+        ///< socket, whose transactor runs the APB transfer
+};
+HostBus parse_host_bus(const std::string& text, const std::string& what = "--host-bus");
+const char* to_string(HostBus bus);
+
 struct CosimConfig {
   unsigned array = 64;     ///< array x array cells: a built size (rtl/built_chips.h)
   unsigned adc_bits = 12;  ///< 8, 10 or 12
@@ -45,6 +58,7 @@ struct CosimConfig {
   double comparator_offset_volt = 0.0;      ///< comp = V_held >= V_dac + offset
   bool record_samples = false;              ///< keep every sample instant (samples())
   unsigned max_wait_states = 100000;        ///< a transfer with more wait states is an Error
+  HostBus host_bus = HostBus::Apb;          ///< EmulatedChip's path to the registers (TlmChip: always TLM)
 };
 
 class EmulatedChip : public rtl::BusInterface, public rtl::ChipIrq {
@@ -79,6 +93,10 @@ class EmulatedChip : public rtl::BusInterface, public rtl::ChipIrq {
   double clock_period_s() const;
   /// Wait states of the last transfer.
   unsigned last_wait_states() const;
+  /// The last read's or write's duration as its bus master saw it, seconds: (2 + wait states)
+  /// PCLK periods on either host bus (over TLM: the time b_transport consumed plus the delay it
+  /// returned).
+  double last_transfer_s() const;
   /// APB transfers since construction.
   std::uint64_t transfers() const;
 
