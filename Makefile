@@ -27,8 +27,12 @@ export OMP_THREAD_LIMIT := 1
 CTEST_SELECT := -L tsan -E "CliSweep.CosimValidity"
 else
 BUILD_DIR ?= build
-CMAKE_FLAGS += -DCMAKE_BUILD_TYPE=Release
+CMAKE_FLAGS += -DCMAKE_BUILD_TYPE=Release -DHFGRID_BUILD_BENCHMARKS=ON
 endif
+
+# make run / make test build every component: a missing package is a configure error here, not a
+# smaller build (docs/packaging.md lists the components and their packages).
+CMAKE_FLAGS += -DHFGRID_WITH_SYSTEMC=ON -DHFGRID_WITH_SUNDIALS=ON -DHFGRID_WITH_COSIM=ON -DHFGRID_WITH_MPI=ON
 
 .PHONY: deps configure build run test bench accept sweep clean format
 deps:

@@ -1,28 +1,45 @@
 # The per-target boilerplate of hfgrid's libraries and tests in one place.
 include(CMakeParseArguments)
 
-# hfgrid_add_library(<name> [SYSTEMC] SOURCES ... [PUBLIC ...] [PRIVATE ...] [DESCRIPTION text])
-#   A static library hfgrid_<name> with the alias hfgrid::<name> (export name <name>), its headers in
-#   <folder>/include (BUILD_INTERFACE) or the install include dir, the project's warning set, and
-#   the install rules of the hfgridTargets export set. SYSTEMC: compiled against SystemC
-#   (hfgrid_systemc_target).
+# hfgrid_add_library(<name> [SYSTEMC] SOURCES ... [PUBLIC ...] [PRIVATE ...])
+#   A shared library hfgrid_<name> (libhfgrid_<name>.so.<major.minor>) with the alias hfgrid::<name>
+#   (export name <name>), its headers in <folder>/include (BUILD_INTERFACE) or the install include
+#   dir, the project's warning set, and the install rules of its own export set
+#   hfgrid-<name>-targets, which hfgridConfig.cmake loads per requested component (hfgrid_package.cmake).
+#   SYSTEMC: compiled against SystemC (hfgrid_systemc_target).
 function(hfgrid_add_library name)
   cmake_parse_arguments(A "SYSTEMC" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
   set(t hfgrid_${name})
-  add_library(${t} ${A_SOURCES})
+  add_library(${t} SHARED ${A_SOURCES})
   add_library(hfgrid::${name} ALIAS ${t})
-  set_target_properties(${t} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME ${t})
+  set_target_properties(${t} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME ${t}
+    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+    LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib INSTALL_RPATH "$ORIGIN")
   hfgrid_target_warnings(${t})
+  # Calls inside one library are not interposed (GCC -fno-semantic-interposition): the compiler
+  # inlines and calls them directly as in a static library; symbols stay exported for the tests.
+  target_compile_options(${t} PRIVATE -fno-semantic-interposition)
   if(A_SYSTEMC)
     hfgrid_systemc_target(${t})
   endif()
   target_include_directories(${t} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${t} PUBLIC ${A_PUBLIC} PRIVATE ${A_PRIVATE})
-  install(TARGETS ${t} EXPORT hfgridTargets)
+  hfgrid_install_component(${name} ${t})
+endfunction()
+
+# hfgrid_install_component(<name> <target>): installs <target> (and the headers of the current
+# folder's include/) in the export set hfgrid-<name>-targets and records the component, so that
+# hfgrid_package.cmake writes its targets file and its dependencies into hfgridConfig.cmake.
+function(hfgrid_install_component name target)
+  install(TARGETS ${target} EXPORT hfgrid-${name}-targets
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(EXPORT hfgrid-${name}-targets NAMESPACE hfgrid:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hfgrid)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include)
     install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   endif()
+  set_property(GLOBAL APPEND PROPERTY HFGRID_INSTALLED_COMPONENTS ${name})
 endfunction()
 
 # hfgrid_add_test(<target> SOURCES ... LIBS ... [CLI] [DEFINES ...] [LABELS ...] [TIMEOUT s] [NO_MAIN])

@@ -17,4 +17,6 @@ hfgrid_add_library(emulator
           SUNDIALS::sunlinsolpcg_shared SuiteSparse::KLU hfgrid::openmp)
 # sunlinsol_klu.h includes <klu.h> from SuiteSparse's include directory.
 target_include_directories(hfgrid_emulator PRIVATE ${SuiteSparse_INCLUDE_DIR})
-add_subdirectory(cosim)
+if(HFGRID_WITH_COSIM)
+  add_subdirectory(cosim)
+endif()

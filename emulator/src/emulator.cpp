@@ -470,7 +470,8 @@ void Emulator::advance_to(double t_s) {
   m.check_quiescent();
 }
 
-SettleResult Emulator::run_until_settled(double tol_volt, double t_max_s) {
+SettleResult Emulator::run_until_settled(double tol_volt, double t_max_s,
+                                         const std::function<void(double, double)>& on_step) {
   Impl& m = *impl_;
   if (!(tol_volt > 0.0) || !std::isfinite(tol_volt))
     throw InputError("settle tolerance (--settle-tol): must be > 0");
@@ -506,6 +507,7 @@ SettleResult Emulator::run_until_settled(double tol_volt, double t_max_s) {
     double tret = m.t;
     m.cv(CVode(m.cvode.get(), t_max_s, m.y.get(), &tret, CV_ONE_STEP), "CVode");
     const double e = m.max_err(m.yd());
+    if (on_step) on_step(tret, e);
     if (e > tol_volt) {
       candidate = std::numeric_limits<double>::quiet_NaN();
     } else if (std::isnan(candidate)) {

@@ -2,6 +2,7 @@
 
 #include <iostream>
 
+#include "hfgrid/core/error.h"
 #include "hfgrid/core/map_io.h"
 
 namespace hfgrid::cli {
@@ -16,14 +17,28 @@ void add_map_options(CLI::App& cmd, MapOptions& opts, bool required) {
       ->capture_default_str();
 }
 
-Grid load_grid(const MapOptions& opts) {
+Grid load_grid(const MapOptions& opts, MapMetadata* meta) {
   MapLoadOptions lo;
   lo.invert = opts.invert;
   lo.threshold = opts.threshold;
-  Grid probe = load_map(opts.path, lo);
+  Grid probe = load_map(opts.path, lo, meta);
   if (!opts.periodic.empty())
     apply_periodic(probe, parse_axes(opts.periodic, probe.dims(), "--periodic"), opts.path);
   return probe;
+}
+
+void throw_unbuilt(const std::string& what, const std::string& cmake_option) {
+  throw InputError(what + ": this hfgrid was configured without it (cmake -D" + cmake_option +
+                   "=ON builds it; docs/packaging.md)");
+}
+
+void add_unbuilt_command(CLI::App& app, std::function<int()>& run, const std::string& name,
+                         const std::string& what, const std::string& cmake_option) {
+  auto* cmd = app.add_subcommand(name, what + " (not built: " + cmake_option + "=OFF)");
+  cmd->allow_extras();
+  cmd->callback([&run, name, cmake_option] {
+    run = [name, cmake_option]() -> int { throw_unbuilt("hfgrid " + name, cmake_option); };
+  });
 }
 
 void note(const std::string& text) { std::cerr << text << "\n"; }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "hfgrid/core/grid.h"
+#include "hfgrid/core/map_io.h"
 
 namespace hfgrid::cli {
 
@@ -26,7 +27,8 @@ struct MapOptions {
 };
 
 void add_map_options(CLI::App& cmd, MapOptions& opts, bool required = true);
-Grid load_grid(const MapOptions& opts);
+/// The map of `opts`; with `meta`, also its metadata (resolution and origin of a ROS map).
+Grid load_grid(const MapOptions& opts, MapMetadata* meta = nullptr);
 
 /// Human-readable text goes to stderr; JSON to stdout.
 void note(const std::string& text);
@@ -41,5 +43,11 @@ void add_arm_command(CLI::App& app, std::function<int()>& run);
 void add_react_command(CLI::App& app, std::function<int()>& run);
 void add_cosim_command(CLI::App& app, std::function<int()>& run);
 void add_sweep_command(CLI::App& app, std::function<int()>& run);
+/// A command of an optional component this hfgrid was configured without (docs/packaging.md):
+/// it takes any arguments and exits kBadInput saying which CMake option builds it.
+void add_unbuilt_command(CLI::App& app, std::function<int()>& run, const std::string& name,
+                         const std::string& what, const std::string& cmake_option);
+/// The same message, for an option of a built command (e.g. --backend chip, --mpi).
+[[noreturn]] void throw_unbuilt(const std::string& what, const std::string& cmake_option);
 
 }  // namespace hfgrid::cli

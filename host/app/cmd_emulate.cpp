@@ -1,12 +1,19 @@
 // hfgrid emulate: the analog resistive-grid array as an RC network, integrated until settled.
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <functional>
+#include <iostream>
 #include <limits>
+#include <memory>
 
 #include "cli_common.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/field.h"
 #include "hfgrid/core/npy.h"
+#include "hfgrid/core/progress.h"
 #include "hfgrid/emulator/emulator.h"
 #include "hfgrid/emulator/spice_export.h"
 
@@ -101,7 +108,23 @@ int run_emulate(const EmulateOptions& o, const CLI::App& cmd) {
   Emulator emu(grid, p);
   const std::vector<double> v0 = emu.voltages();
   const double t_cap = has_t_end ? o.t_end : o.t_max;
-  SettleResult r = emu.run_until_settled(o.settle_tol, t_cap);
+  // On a terminal: progress as the error's decay on a log scale, from the first step's
+  // max |v - v_DC| down to the tolerance (the settling of an RC network is exponential in time).
+  std::function<void(double, double)> on_step;
+  std::shared_ptr<ProgressLine> line;
+  if (::isatty(STDERR_FILENO) != 0) {
+    line = std::make_shared<ProgressLine>("emulate", 0,
+                                          [](const std::string& t) { std::cerr << t << std::flush; });
+    on_step = [line, tol = o.settle_tol, e0 = 0.0](double t_s, double err_volt) mutable {
+      if (e0 <= 0.0) e0 = std::max(err_volt, tol * (1.0 + 1e-9));
+      const double f = err_volt <= tol ? 1.0 : std::log(e0 / err_volt) / std::log(e0 / tol);
+      char detail[96];
+      std::snprintf(detail, sizeof detail, "t = %.3g s, max |v - v_DC| = %.3g V", t_s, err_volt);
+      line->update_fraction(f, false, detail);
+    };
+  }
+  SettleResult r = emu.run_until_settled(o.settle_tol, t_cap, on_step);
+  if (line) line->update_fraction(1.0, true, r.settled ? "settled" : "not settled");
   if (has_t_end && emu.time_s() < o.t_end) emu.advance_to(o.t_end);
   const EmulatorStats st = emu.stats();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

@@ -2,11 +2,13 @@
 // (plan_on_chip, run_chip_scenarios: hfgrid/chip/plan.h, scenarios.h), the map and endpoints
 // downscaled by --scale first; --chip-path descent follows the chip's descent unit.
 #include <chrono>
+#include <filesystem>
 
 #include "cli_chip.h"
 #include "hfgrid/chip/array_map.h"
 #include "hfgrid/chip/plan.h"
 #include "hfgrid/chip/scenarios.h"
+#include "hfgrid/core/csv.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/map_io.h"
 #include "hfgrid/planner/plan_picture.h"
@@ -58,7 +60,7 @@ nlohmann::json chip_run_json(const ChipScenarioRun& run, const ChipScenarioRepor
 
 }  // namespace
 
-int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
+int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix, const PlanMap& map) {
   if (!o.field.empty()) throw InputError("--field: not with --backend chip (the chip computes the field)");
   if (cmd.count("--settle-cycles") && o.chip.settle_cycles == 0)
     throw InputError("--settle-cycles: must be at least 1 (0 would never settle)");
@@ -77,10 +79,11 @@ int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
   if (o.complete && (o.validity || o.verify))
     throw InputError("--validity/--verify: not with --complete (the protocol resolves every reachable cell)");
   const auto t0 = std::chrono::steady_clock::now();
-  const Grid fine = load_grid(o.map);
+  const Grid& fine = map.grid;
   if (!o.scen.empty()) {
     if (!o.goals.empty() || !o.start.empty() || !o.starts.empty())
       throw InputError("--goal/--start/--starts: not with --scen");
+    check_csv_output(o);
     const std::vector<Scenario> chosen =
         select_scenarios(read_scenarios_for(o.scen, o.map.path), sample(o, cmd), o.seed);
     // check sizes before opening the chip
@@ -88,7 +91,13 @@ int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
     check_fits_array(coarse, o.chip.array, o.chip.array, "--map " + o.map.path);
     ChipSession s(o.chip);
     const ChipScenarioReport rep =
-        run_chip_scenarios(s.source(), fine, chosen, o.scen, o.scale, mix, o.ks, mode, o.complete);
+        run_chip_scenarios(s.source(), fine, chosen, o.scen, o.scale, mix, o.ks, mode, o.complete,
+                           scen_progress("plan --backend chip --scen (settles)"));
+    if (!o.csv.empty()) {
+      write_text_file(o.csv, chip_scenario_csv(std::filesystem::path(o.map.path).filename().string(), rep,
+                                               mix, mode, o.complete));
+      note("plan --backend chip --scen: rows written to " + o.csv);
+    }
     nlohmann::json out = nlohmann::json::array();
     bool failed = false;
     for (const auto& run : rep.runs) {
@@ -136,6 +145,7 @@ int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix) {
          (r.reached ? ", length " + std::to_string(r.path.length_cells) : "") +
          (r.escapes ? ", escapes " + std::to_string(r.escapes) : ""));
     arr.push_back(query_json(r, res.field_s));
+    add_path_world(arr.back(), r.path, map, o.scale);
     arr.back()["field_guided"] = q.field_guided;
     arr.back()["saturated"] = q.saturated;
     if (o.complete) {

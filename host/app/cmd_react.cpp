@@ -3,7 +3,9 @@
 #include <cmath>
 #include <memory>
 
+#if HFGRID_HAVE_COSIM
 #include "cli_chip.h"
+#endif
 #include "cli_common.h"
 #include "hfgrid/chip/array_map.h"
 #include "hfgrid/chip/react_field.h"
@@ -24,7 +26,9 @@ struct ReactOptions {
   std::string backend = "digital";
   std::string controller = "admittance";
   ReactParams params;
+#if HFGRID_HAVE_COSIM
   EmulatedChipOptions chip;
+#endif
   std::string chip_bc = "dirichlet";
   std::uint64_t chip_step_cycles = 0;
   Index chip_window = 2;
@@ -36,6 +40,7 @@ struct ReactOptions {
   bool json = false;
 };
 
+#if HFGRID_HAVE_COSIM
 nlohmann::json chip_summary(const ReactOptions& o, const ReactChipStats& st, ChipSession& session) {
   const double hz = o.chip.clock_hz;
   return {{"obstacles", o.chip_bc},
@@ -62,6 +67,8 @@ std::string chip_note(const ReactChipStats& st, ChipSession& session) {
          " CELL_DATA words), " + std::to_string(st.conversions) + " conversions, " +
          std::to_string(session.chip_cycles()) + " chip cycles";
 }
+
+#endif
 
 /// The per-episode keys of the JSON output (the path is added by the single-episode mode only).
 nlohmann::json episode_json(const ReactResult& r, const Grid& known) {
@@ -102,7 +109,8 @@ std::pair<std::uint64_t, long> parse_random(const std::string& text) {
 int run_family(const ReactOptions& o, ReactParams p, const ReactChipParams& cp) {
   const auto [first, count] = parse_random(o.random);
   if (o.random_size < 8 || o.random_size > 1024) throw InputError("--random-size: must be in 8..1024");
-  const bool chip = o.backend == "chip";
+  [[maybe_unused]] const bool chip = o.backend == "chip";
+#if HFGRID_HAVE_COSIM
   if (chip && o.random_size > static_cast<Index>(o.chip.array))
     throw InputError("--random-size: " + std::to_string(o.random_size) + " does not fit the " +
                      std::to_string(o.chip.array) + "x" + std::to_string(o.chip.array) + " array (--array)");
@@ -112,6 +120,9 @@ int run_family(const ReactOptions& o, ReactParams p, const ReactChipParams& cp) 
     session = std::make_unique<ChipSession>(o.chip);
     p.field = chip_react_field(session->source(), cp, &st);
   }
+#else
+  (void)cp;  // run_react refused --backend chip
+#endif
   const ReactFamilyResult fam =
       run_react_family(first, count, o.random_size, p, [](const ReactFamilyEpisode& e) {
         note("react --random seed " + std::to_string(e.seed) + ": " + e.result.reason);
@@ -124,12 +135,20 @@ int run_family(const ReactOptions& o, ReactParams p, const ReactChipParams& cp) 
     j["goal"] = e.scenario.goal;
     episodes.push_back(std::move(j));
   }
+  std::string chip_text;
+  nlohmann::json chip_json;
+#if HFGRID_HAVE_COSIM
+  if (chip) {
+    chip_text = "; chip: " + chip_note(st, *session);
+    chip_json = chip_summary(o, st, *session);
+  }
+#endif
   note("react --random " + o.random + " (" + std::to_string(o.random_size) + "x" +
        std::to_string(o.random_size) + ", " + o.backend + "): " + std::to_string(fam.reached) + "/" +
        std::to_string(count) + " reached, " + std::to_string(fam.entered_obstacle) +
        " entered a true obstacle, worst stall " + std::to_string(fam.worst_stall_steps) + " steps, " +
        std::to_string(fam.fallback_directions) + " of " + std::to_string(fam.steps) +
-       " directions from the wide field" + (chip ? "; chip: " + chip_note(st, *session) : std::string()));
+       " directions from the wide field" + chip_text);
   if (o.json)
     print_json({{"backend", o.backend},
                 {"runs", count},
@@ -142,7 +161,7 @@ int run_family(const ReactOptions& o, ReactParams p, const ReactChipParams& cp) 
                 {"watchdog_steps", fam.watchdog_steps},
                 {"steps", fam.steps},
                 {"episodes", episodes},
-                {"chip", chip ? chip_summary(o, st, *session) : nlohmann::json(nullptr)},
+                {"chip", chip_json},
                 {"wall_s", fam.wall_s}});
   return fam.ok() ? kOk : kFailed;
 }
@@ -151,7 +170,11 @@ int run_react(const ReactOptions& o, const CLI::App& cmd) {
   if (o.backend != "digital" && o.backend != "chip")
     throw InputError("--backend: '" + o.backend + "' is not one of digital|chip");
   const bool chip = o.backend == "chip";
+#if HFGRID_HAVE_COSIM
   if (!chip) reject_chip_options(cmd, {"--chip-bc", "--chip-step-cycles", "--chip-window"});
+#else
+  if (chip) throw_unbuilt("--backend chip (the emulated chip)", "HFGRID_WITH_COSIM");
+#endif
   if (chip && cmd.count("--iters-per-step"))
     throw InputError(
         "--iters-per-step: the chip's field re-settles in analog time; set --chip-step-cycles instead");
@@ -159,8 +182,10 @@ int run_react(const ReactOptions& o, const CLI::App& cmd) {
     throw InputError("--update " + o.update +
                      ": the chip's field re-settles in analog time (--chip-step-cycles); with --backend chip "
                      "only --update none applies (sensed cells are not sent to the chip, Fig. 7)");
+#if HFGRID_HAVE_COSIM
   if (chip && cmd.count("--settle-cycles") && o.chip.settle_cycles == 0)
     throw InputError("--settle-cycles: must be >= 1");
+#endif
   ReactParams p = o.params;
   p.update = parse_react_update(o.update);
   if (o.controller == "admittance")
@@ -202,6 +227,7 @@ int run_react(const ReactOptions& o, const CLI::App& cmd) {
   const Grid known = load_grid(km);
   const Coord start = parse_coord(o.start, "--start");
   const Coord goal = parse_coord(o.goal, "--goal");
+#if HFGRID_HAVE_COSIM
   std::unique_ptr<ChipSession> session;
   ReactChipStats chip_stats;
   if (chip) {
@@ -210,6 +236,7 @@ int run_react(const ReactOptions& o, const CLI::App& cmd) {
     session = std::make_unique<ChipSession>(o.chip);
     p.field = chip_react_field(session->source(), cp, &chip_stats);
   }
+#endif
   ReactResult r = simulate_react(truth, known, start, goal, p, o.truth.path, km.path);
   // The simulator knows the true world: say whether the goal was reachable at all.
   const bool true_reachable = grid_connected(truth, truth.shape().index(start), truth.shape().index(goal));
@@ -230,18 +257,20 @@ int run_react(const ReactOptions& o, const CLI::App& cmd) {
     note("react: final field (u = 1 - phi) written to " + o.field_out);
   }
   nlohmann::json chip_json;
+#if HFGRID_HAVE_COSIM
   if (chip) {
     chip_json = chip_summary(o, chip_stats, *session);
     note("react --backend chip: " + chip_note(chip_stats, *session) + "; " +
          std::to_string(r.fallback_directions) + " of " + std::to_string(r.steps) +
          " directions from the host's wide field");
   }
+#endif
   if (o.json) {
     nlohmann::json out = episode_json(r, known);
     out["backend"] = o.backend;
     out["reachable"] = true_reachable;
     out["reason"] = reason;
-    out["chip"] = chip ? chip_json : nlohmann::json(nullptr);
+    out["chip"] = chip_json;
     nlohmann::json path = nlohmann::json::array();
     for (const auto& q : r.path) path.push_back(q);
     out["path"] = path;
@@ -279,7 +308,9 @@ void add_react_command(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--backend", o->backend,
                   "digital|chip (the field is read from the emulated chip, re-settling in analog time)")
       ->capture_default_str();
+#if HFGRID_HAVE_COSIM
   add_chip_options(*cmd, o->chip, false);
+#endif
   cmd->add_option("--chip-bc", o->chip_bc,
                   "Chip obstacles: dirichlet|neumann (every obstacle, sensed ones too)")
       ->capture_default_str();

@@ -8,10 +8,12 @@
 #include "hfgrid/core/field.h"
 #include "hfgrid/core/npy.h"
 #include "hfgrid/core/png_image.h"
+#if HFGRID_HAVE_MPI
 #include "hfgrid/distributed/consensus.h"
 #include "hfgrid/distributed/distributed_field.h"
 #include "hfgrid/distributed/mpi_session.h"
 #include "hfgrid/distributed/parallel_npy.h"
+#endif
 #include "hfgrid/planner/planning_field.h"
 
 namespace hfgrid::cli {
@@ -47,10 +49,16 @@ struct SolveOptions {
   double mpi_memory_mib = 0.0;      ///< memory per rank, MiB; 0: the node's available memory / ranks
 };
 
+#if HFGRID_HAVE_MPI
 int run_solve_mpi(const SolveOptions& o, const CLI::App& cmd);
+#endif
 
 int run_solve(const SolveOptions& o, const CLI::App& cmd) {
+#if HFGRID_HAVE_MPI
   if (o.mpi) return run_solve_mpi(o, cmd);
+#else
+  if (o.mpi) throw_unbuilt("--mpi (distributed solves with hypre)", "HFGRID_WITH_MPI");
+#endif
   const BoundaryMix mix = parse_boundary_mix(o.bc);
   if (cmd.count("--k") && mix != BoundaryMix::Mixed) throw InputError("--k: applies to --bc mixed only");
   const Method method = parse_method(o.method);
@@ -84,6 +92,7 @@ int run_solve(const SolveOptions& o, const CLI::App& cmd) {
   return rep ? kOk : kFailed;
 }
 
+#if HFGRID_HAVE_MPI
 // The same problem solved across the ranks of MPI_COMM_WORLD by hypre (docs/scale-out.md). Every
 // rank loads and checks the map; every failure is agreed by all ranks (consensus.h), so one bad
 // rank stops them all with one error, printed by rank 0 (the others exit with the same code).
@@ -171,6 +180,8 @@ int run_solve_mpi(const SolveOptions& o, const CLI::App& cmd) {
     return kFailed;
   }
 }
+
+#endif
 
 }  // namespace
 

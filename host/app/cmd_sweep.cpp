@@ -8,7 +8,9 @@
 #include <thread>
 
 #include "cli_common.h"
+#if HFGRID_HAVE_COSIM
 #include "hfgrid/chip/sweep_on_chip.h"
+#endif
 #include "hfgrid/core/error.h"
 #include "hfgrid/sweep/sweep_config.h"
 #include "hfgrid/sweep/sweep_driver.h"
@@ -25,6 +27,7 @@ struct SweepOptions {
   bool plots_only = false, dry_run = false;
 };
 
+#if HFGRID_HAVE_COSIM
 // The child's side of an adc = cosim run (hfgrid/chip/sweep_on_chip.h): one chip in this process, the result
 // as one line on stdout. A chip failure is printed (stderr) and exits 1; the parent makes it the
 // row's "error: ..." status.
@@ -46,13 +49,23 @@ int run_one_on_chip(const sweep::SweepConfig& cfg, const std::string& key) {
   throw InputError("--cosim-run " + key + ": no run of " + cfg.path + " has this key");
 }
 
+#endif
+
 int run_sweep_cmd(const SweepOptions& o) {
   using namespace sweep;
   if (o.jobs < 0) throw InputError("--jobs: must be >= 1 (0: one per core)");
   if (o.plots_only && o.plots.empty()) throw InputError("--plots-only: give the folder with --plots DIR");
   // The whole config is validated before anything runs.
   const SweepConfig cfg = load_sweep_config(o.config);
+#if HFGRID_HAVE_COSIM
   if (!o.cosim_run.empty()) return run_one_on_chip(cfg, o.cosim_run);
+#else
+  if (!o.cosim_run.empty()) throw_unbuilt("--cosim-run (the emulated chip)", "HFGRID_WITH_COSIM");
+  for (const auto& r : cfg.runs)
+    if (r.adc == AdcPath::Cosim)
+      throw_unbuilt(o.config + ": run " + run_key(r, cfg.settings) + " has adc = cosim (the emulated chip)",
+                    "HFGRID_WITH_COSIM");
+#endif
   const std::string out = o.out.empty() ? std::filesystem::path(o.config).stem().string() + ".csv" : o.out;
   note("sweep: " + o.config + ": " + std::to_string(cfg.runs.size()) + " runs" +
        (cfg.description.empty() ? "" : " (" + cfg.description + ")"));
@@ -71,6 +84,7 @@ int run_sweep_cmd(const SweepOptions& o) {
     d.out = out;
     d.jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     d.tty = ::isatty(STDERR_FILENO) != 0;
+#if HFGRID_HAVE_COSIM
     // adc = cosim runs: one child process each (one EmulatedChip per process), its OpenMP team
     // sized like a worker's.
     const int omp_threads =
@@ -87,6 +101,7 @@ int run_sweep_cmd(const SweepOptions& o) {
     d.cosim_run = [child](const RunSpec& r, const SweepSettings& st) {
       return run_cosim_child(child, r, st);
     };
+#endif
     const DriverSummary s = run_sweep(cfg, d);
     note("sweep: " + out + ": " + std::to_string(s.ran) + " runs done now, " + std::to_string(s.skipped) +
          " already present, " + std::to_string(s.not_settled) + " not settled by t_max_s, " +

@@ -26,12 +26,24 @@ int main(int argc, char** argv) {
   std::function<int()> run;
   cli::add_solve_command(app, run);
   cli::add_map_command(app, run);
+#if HFGRID_HAVE_EMULATOR
   cli::add_emulate_command(app, run);
+#else
+  cli::add_unbuilt_command(app, run, "emulate", "Settle the analog array emulator", "HFGRID_WITH_SUNDIALS");
+#endif
   cli::add_plan_command(app, run);
   cli::add_arm_command(app, run);
   cli::add_react_command(app, run);
+#if HFGRID_HAVE_COSIM
   cli::add_cosim_command(app, run);
+#else
+  cli::add_unbuilt_command(app, run, "cosim", "Co-simulate the emulated chip", "HFGRID_WITH_COSIM");
+#endif
+#if HFGRID_HAVE_EMULATOR
   cli::add_sweep_command(app, run);
+#else
+  cli::add_unbuilt_command(app, run, "sweep", "Settling-time and resolution sweeps", "HFGRID_WITH_SUNDIALS");
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -4,7 +4,7 @@ add_library(hfgrid::cell_codes ALIAS hfgrid_cell_codes)
 set_target_properties(hfgrid_cell_codes PROPERTIES EXPORT_NAME cell_codes)
 target_include_directories(hfgrid_cell_codes INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-install(TARGETS hfgrid_cell_codes EXPORT hfgridTargets)
+hfgrid_install_component(cell_codes hfgrid_cell_codes)
 
 # hfgrid::core — grid model and grid algorithms, maps, field I/O, pictures, digital solvers.
 # Depends on nothing else of ours.
@@ -33,8 +33,11 @@ hfgrid_add_library(core
     src/io_util.cpp
     src/json_input.cpp
     src/process.cpp
+    src/progress.cpp
+    src/csv.cpp
     src/movingai_map.cpp
     src/ros_map.cpp
+    src/occupancy_grid.cpp
     src/map_io.cpp
     src/npy.cpp
     src/image.cpp

@@ -1,8 +1,6 @@
 # hfgrid::distributed — the Laplace systems of hfgrid::core solved across MPI ranks with hypre
 # (struct PFMG-PCG up to 3-D, IJ BoomerAMG-PCG for any dimension). See docs/scale-out.md.
-find_package(MPI REQUIRED COMPONENTS C CXX)
-find_package(HYPRE REQUIRED)
-
+# MPI and hypre are found by the top CMakeLists.txt (HFGRID_WITH_MPI).
 hfgrid_add_library(distributed
   SOURCES
     src/mpi_session.cpp

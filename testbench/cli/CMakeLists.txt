@@ -1,9 +1,12 @@
 # End-to-end tests of the hfgrid CLI: exit codes, JSON output, files, bad input. Each runs the
 # real binary (hfgrid_add_test ... CLI).
 hfgrid_add_test(hfgrid_cli_tests SOURCES test_cli.cpp CLI
-  LIBS hfgrid::core SuiteSparse::CHOLMOD nlohmann_json::nlohmann_json)
+  LIBS hfgrid::core SuiteSparse::CHOLMOD nlohmann_json::nlohmann_json
+  DEFINES HFGRID_HAVE_EMULATOR=$<BOOL:${HFGRID_WITH_SUNDIALS}> HFGRID_HAVE_COSIM=$<BOOL:${HFGRID_WITH_COSIM}>
+          HFGRID_HAVE_MPI=$<BOOL:${HFGRID_WITH_MPI}>)
 # hfgrid arm: paths checked with forward kinematics and the workcell image
 hfgrid_add_test(hfgrid_cli_arm_tests SOURCES test_cli_arm.cpp CLI LIBS nlohmann_json::nlohmann_json)
+if(HFGRID_WITH_COSIM)
 # hfgrid sweep: bad configs, resume after SIGKILL (the sweep library for the cosim test's
 # independent bound: the runs' grids and DC fields). Label tsan: `make test TSAN=1` runs the
 # worker pool and the CSV sink of these under ThreadSanitizer.
@@ -15,3 +18,4 @@ hfgrid_add_test(hfgrid_cli_chip_tests SOURCES test_cli_chip.cpp CLI LIBS hfgrid:
 # hfgrid react --backend chip (paths and fields checked against the maps and CHOLMOD)
 hfgrid_add_test(hfgrid_cli_react_chip_tests SOURCES test_cli_react_chip.cpp CLI
   LIBS hfgrid::core nlohmann_json::nlohmann_json LABELS chip TIMEOUT 300)
+endif()

@@ -2,7 +2,11 @@
 // solve of the assembled system (Eigen's CHOLMOD wrapper called here, not hfgrid's solver).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include <Eigen/CholmodSupport>
 #include <nlohmann/json.hpp>
@@ -11,6 +15,7 @@
 #include "hfgrid/core/laplace_system.h"
 #include "hfgrid/core/map_io.h"
 #include "hfgrid/core/npy.h"
+#include "pty_run.h"
 
 namespace hfgrid {
 namespace {
@@ -32,6 +37,48 @@ TEST(Cli, VersionAndHelpOnEverySubcommand) {
   }
   EXPECT_EQ(run_cli("").code, 2);
   EXPECT_EQ(run_cli("frobnicate").code, 2);
+}
+
+// The optional components (docs/packaging.md): a command or option of one this build was
+// configured without exits 2 naming the CMake option that builds it; one it has runs.
+TEST(Cli, OptionalComponentsAreThereOrSayWhichOptionBuildsThem) {
+  struct Case {
+    const char* args;
+    bool built;
+    const char* option;
+  };
+  const std::string map = " --map " + kBerlin;
+  const Case cases[] = {
+      {"emulate", HFGRID_HAVE_EMULATOR != 0, "HFGRID_WITH_SUNDIALS"},
+      {"sweep", HFGRID_HAVE_EMULATOR != 0, "HFGRID_WITH_SUNDIALS"},
+      {"cosim", HFGRID_HAVE_COSIM != 0, "HFGRID_WITH_COSIM"},
+  };
+  for (const Case& c : cases) {
+    if (c.built) {
+      const auto r = run_cli(std::string(c.args) + " --help");
+      EXPECT_EQ(r.code, 0) << c.args << ": " << r.err;
+      EXPECT_EQ(r.out.find("not built"), std::string::npos) << c.args;
+    } else {
+      const auto r = run_cli(std::string(c.args) + map);
+      EXPECT_EQ(r.code, 2) << c.args;
+      EXPECT_NE(r.err.find(std::string("-D") + c.option + "=ON"), std::string::npos)
+          << c.args << ": " << r.err;
+    }
+  }
+  // Options of built commands: refused before any work when their component is missing.
+  if (!HFGRID_HAVE_COSIM) {
+    const auto r = run_cli("plan" + map + " --goal 10,10 --start 20,20 --backend chip");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("-DHFGRID_WITH_COSIM=ON"), std::string::npos) << r.err;
+    const auto q = run_cli("react --random 1:1 --backend chip");
+    EXPECT_EQ(q.code, 2);
+    EXPECT_NE(q.err.find("-DHFGRID_WITH_COSIM=ON"), std::string::npos) << q.err;
+  }
+  if (!HFGRID_HAVE_MPI) {
+    const auto r = run_cli("solve" + map + " --goal 10,10 --mpi");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("-DHFGRID_WITH_MPI=ON"), std::string::npos) << r.err;
+  }
 }
 
 TEST(Cli, SolveWritesTheFieldThatCholmodGives) {
@@ -246,6 +293,170 @@ TEST(Cli, ReactRandomFamilySummary) {
   const auto tiny = run_cli("react --random 0:3 --max-steps 2 --json");
   EXPECT_EQ(tiny.code, 1) << tiny.err;
   EXPECT_EQ(nlohmann::json::parse(tiny.out)["reached"], 0);
+}
+
+// Splits one CSV line of fields without quotes (the digital --scen CSV has none).
+std::vector<std::string> csv_cells(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string f;
+  while (std::getline(ss, f, ',')) out.push_back(f);
+  if (!line.empty() && line.back() == ',') out.push_back("");
+  return out;
+}
+
+// plan --scen --csv: one row per query, the same answers as the JSON, the optimal lengths of the
+// .scen file (read here), and an output that would overwrite an input is refused untouched.
+TEST(Cli, PlanScenCsvHasOneRowPerQueryAgreeingWithTheJsonAndTheScenFile) {
+  const auto dir = temp_dir();
+  const std::string csv = (dir / "scen.csv").string();
+  const std::string scen = kBerlin + ".scen";
+  const auto r = run_cli("plan --map " + kBerlin + " --scen " + scen +
+                         " --sample 12 --seed 3 --bc mixed --k 0 --k 1 --json --csv " + csv);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.size(), 2u);
+  // the .scen file's own lines: bucket map w h sx sy gx gy optimal
+  std::vector<std::string> scen_lines;
+  {
+    std::ifstream in(scen);
+    for (std::string l; std::getline(in, l);) scen_lines.push_back(l);
+  }
+  std::ifstream in(csv, std::ios::binary);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  ASSERT_FALSE(line.empty());
+  ASSERT_EQ(line.back(), '\r');  // RFC 4180 line ends
+  line.pop_back();
+  EXPECT_EQ(line,
+            "map,line,bucket,start_x,start_y,goal_x,goal_y,bc,k,reachable,reached,length,optimal_length,"
+            "length_ratio,escapes,blocked_crossings,field_s,query_s");
+  std::size_t rows = 0;
+  while (std::getline(in, line)) {
+    ASSERT_EQ(line.back(), '\r');
+    line.pop_back();
+    const auto c = csv_cells(line);
+    ASSERT_EQ(c.size(), 18u) << line;
+    EXPECT_EQ(c[0], "Berlin_1_256.map");
+    const std::size_t run = rows / 12, q = rows % 12;
+    const auto& res = j[run]["results"][q];
+    EXPECT_EQ(std::stol(c[1]), res["line"].get<long>());
+    EXPECT_EQ(std::stod(c[8]), j[run]["k"].get<double>());
+    EXPECT_EQ(c[7], "mixed");
+    EXPECT_EQ(c[10], res["reached"].get<bool>() ? "1" : "0");
+    EXPECT_NEAR(std::stod(c[11]), res["length"].get<double>(), 1e-12);
+    EXPECT_EQ(std::stol(c[14]), res["escapes"].get<long>());
+    EXPECT_EQ(c[15], "");  // no --verify: no crossing count
+    // against the .scen file's line (1-based line numbers)
+    std::stringstream sl(scen_lines.at(static_cast<std::size_t>(std::stol(c[1]) - 1)));
+    std::string bucket, map, w, h, sx, sy, gx, gy, opt;
+    sl >> bucket >> map >> w >> h >> sx >> sy >> gx >> gy >> opt;
+    EXPECT_EQ(c[2], bucket);
+    EXPECT_EQ(c[3], sx);
+    EXPECT_EQ(c[4], sy);
+    EXPECT_EQ(c[5], gx);
+    EXPECT_EQ(c[6], gy);
+    EXPECT_EQ(std::stod(c[12]), std::stod(opt));
+    EXPECT_NEAR(std::stod(c[13]), std::stod(c[11]) / std::stod(opt), 1e-12);
+    EXPECT_GE(std::stod(c[16]), 0.0);
+    EXPECT_GE(std::stod(c[17]), 0.0);
+    ++rows;
+  }
+  EXPECT_EQ(rows, 24u);
+
+  // --csv without --scen, and over an input (the .scen copied here, so the shipped one is safe)
+  EXPECT_EQ(run_cli("plan --map " + kBerlin + " --goal 10,10 --start 20,20 --csv " + csv).code, 2);
+  const std::string copy = (dir / "copy.scen").string();
+  std::filesystem::copy_file(scen, copy, std::filesystem::copy_options::overwrite_existing);
+  const std::string before = test::slurp(copy);
+  const auto over = run_cli("plan --map " + kBerlin + " --scen " + copy + " --sample 2 --csv " + copy);
+  EXPECT_EQ(over.code, 2);
+  EXPECT_NE(over.err.find("is the input"), std::string::npos) << over.err;
+  EXPECT_EQ(test::slurp(copy), before);
+}
+
+// On a terminal, a long --scen run draws one progress line, redrawn in place and ended; off a
+// terminal (every other test here) it writes none.
+TEST(Cli, PlanScenShowsProgressOnATerminal) {
+  const auto r = test::run_with_tty_stderr(
+      {HFGRID_BIN, "plan", "--map", kBerlin, "--scen", kBerlin + ".scen", "--sample", "30", "--seed", "2"});
+  ASSERT_EQ(r.code, 0) << r.tty;
+  EXPECT_NE(r.tty.find("\rplan --scen ["), std::string::npos) << r.tty;
+  EXPECT_NE(r.tty.find("] 30/30 elapsed "), std::string::npos) << r.tty;
+  const auto off = run_cli("plan --map " + kBerlin + " --scen " + kBerlin + ".scen --sample 30 --seed 2");
+  ASSERT_EQ(off.code, 0) << off.err;
+  EXPECT_EQ(off.err.find("\r"), std::string::npos) << off.err;
+}
+
+// Metric endpoints and paths on a ROS map with a rotated origin: cells by map_server's rule and
+// path_world by REP 103's transform, both computed here from the YAML's numbers.
+TEST(Cli, PlanInMetresOnARosMap) {
+  const auto dir = temp_dir();
+  // 12 x 6 cells, all free but a wall at x = 6 over the upper 5 rows (grid rows 0..4)
+  const Index w = 12, h = 6;
+  std::string pgm = "P5\n12 6\n255\n";
+  for (Index y = 0; y < h; ++y)
+    for (Index x = 0; x < w; ++x) pgm.push_back(static_cast<char>(x == 6 && y < 5 ? 0 : 254));
+  {
+    std::ofstream(dir / "room.pgm", std::ios::binary) << pgm;
+    std::ofstream(dir / "room.yaml") << "image: room.pgm\nresolution: 0.25\norigin: [2.0, -1.0, 0.5]\n"
+                                        "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  }
+  const double r = 0.25, ox = 2.0, oy = -1.0, yaw = 0.5;
+  const auto to_world = [&](double x, double y) {  // cell centre coordinates -> metres
+    const double lx = (x + 0.5) * r, ly = (static_cast<double>(h) - y - 0.5) * r;
+    return std::array<double, 2>{ox + std::cos(yaw) * lx - std::sin(yaw) * ly,
+                                 oy + std::sin(yaw) * lx + std::cos(yaw) * ly};
+  };
+  // the world points of cells (2, 1) and (10, 2), nudged inside them
+  const auto s = to_world(2.1, 1.2), g = to_world(9.9, 2.3);
+  const std::string map = (dir / "room.yaml").string();
+  const auto fmt = [](const std::array<double, 2>& p) {
+    return std::to_string(p[0]) + "," + std::to_string(p[1]);
+  };
+  const auto res =
+      run_cli("plan --map " + map + " --start-world " + fmt(s) + " --goal-world " + fmt(g) + " --json");
+  ASSERT_EQ(res.code, 0) << res.err;
+  const auto j = nlohmann::json::parse(res.out);
+  ASSERT_TRUE(j["reached"].get<bool>());
+  const auto& path = j["path"];
+  const auto& pw = j["path_world"];
+  ASSERT_EQ(path.size(), pw.size());
+  EXPECT_EQ(path[0][0].get<double>(), 2.0);
+  EXPECT_EQ(path[0][1].get<double>(), 1.0);
+  EXPECT_EQ(std::lround(path.back()[0].get<double>()), 10);
+  EXPECT_EQ(std::lround(path.back()[1].get<double>()), 2);
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const auto e = to_world(path[i][0].get<double>(), path[i][1].get<double>());
+    EXPECT_NEAR(pw[i][0].get<double>(), e[0], 1e-9) << i;
+    EXPECT_NEAR(pw[i][1].get<double>(), e[1], 1e-9) << i;
+  }
+  // the path goes round the wall's free end (grid row 5)
+  bool below = false;
+  for (const auto& p : path) below |= p[1].get<double>() > 4.5;
+  EXPECT_TRUE(below);
+
+  // outside the map, a map without a frame, and a frame given twice: exit 2, saying why
+  const auto out =
+      run_cli("plan --map " + map + " --start-world " + fmt(to_world(-3, 2)) + " --goal-world " + fmt(g));
+  EXPECT_EQ(out.code, 2);
+  EXPECT_NE(out.err.find("outside the map"), std::string::npos) << out.err;
+  const auto nf = run_cli("plan --map " + kBerlin + " --start-world 1,1 --goal 5,5");
+  EXPECT_EQ(nf.code, 2);
+  EXPECT_NE(nf.err.find("no resolution and origin"), std::string::npos) << nf.err;
+  const auto twice = run_cli("plan --map " + map + " --resolution 1 --start 2,1 --goal 10,2");
+  EXPECT_EQ(twice.code, 2);
+  EXPECT_NE(twice.err.find("gives its own resolution"), std::string::npos) << twice.err;
+  // --resolution/--origin give a MovingAI map a frame: a point on a cell's lower-left corner is in it
+  const auto mv = run_cli("plan --map " + kBerlin +
+                          " --resolution 0.5 --origin 10,20 --start-world 126.5,132.5 "
+                          "--goal 231,30 --json");
+  ASSERT_EQ(mv.code, 0) << mv.err;
+  const auto k = nlohmann::json::parse(mv.out);
+  EXPECT_EQ(k["path"][0][0].get<double>(), 233.0);  // (126.5 - 10) / 0.5
+  EXPECT_EQ(k["path"][0][1].get<double>(), 30.0);   // 255 - (132.5 - 20) / 0.5
+  EXPECT_NEAR(k["path_world"][0][0].get<double>(), 126.75, 1e-12);
+  EXPECT_NEAR(k["path_world"][0][1].get<double>(), 132.75, 1e-12);
 }
 
 }  // namespace

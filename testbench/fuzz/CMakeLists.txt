@@ -29,10 +29,14 @@ endfunction()
 foreach(_t fuzz_movingai_map fuzz_scen fuzz_ros_map fuzz_pgm fuzz_png fuzz_npy)
   hfgrid_add_fuzz_target(${_t} LIBS hfgrid::core)
 endforeach()
-hfgrid_add_fuzz_target(fuzz_sweep_config LIBS hfgrid::sweep)
-hfgrid_add_fuzz_target(fuzz_sweep_csv LIBS hfgrid::sweep)
 hfgrid_add_fuzz_target(fuzz_arm_boxes LIBS hfgrid::arm)
-hfgrid_add_fuzz_target(fuzz_apb_bus LIBS hfgrid::rtl)
-# SystemC 2.3.4's sc_vector iterators compare with operators that C++20 also tries reversed; the
-# rtl headers' range-for loops over sc_vector warn under clang (not GCC).
-target_compile_options(fuzz_apb_bus PRIVATE $<$<CXX_COMPILER_ID:Clang>:-Wno-ambiguous-reversed-operator>)
+if(HFGRID_WITH_SUNDIALS)
+  hfgrid_add_fuzz_target(fuzz_sweep_config LIBS hfgrid::sweep)
+  hfgrid_add_fuzz_target(fuzz_sweep_csv LIBS hfgrid::sweep)
+endif()
+if(HFGRID_WITH_SYSTEMC)
+  hfgrid_add_fuzz_target(fuzz_apb_bus LIBS hfgrid::rtl)
+  # SystemC 2.3.4's sc_vector iterators compare with operators that C++20 also tries reversed; the
+  # rtl headers' range-for loops over sc_vector warn under clang (not GCC).
+  target_compile_options(fuzz_apb_bus PRIVATE $<$<CXX_COMPILER_ID:Clang>:-Wno-ambiguous-reversed-operator>)
+endif()

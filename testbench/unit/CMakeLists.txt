@@ -4,7 +4,7 @@
 # core: grid model, grid algorithms, Laplace assembly, solvers
 hfgrid_add_test(hfgrid_core_tests
   SOURCES test_grid.cpp test_grid_algorithms.cpp test_laplace_system.cpp test_solvers.cpp test_field.cpp
-    test_process.cpp
+    test_process.cpp test_csv_progress.cpp
   LIBS hfgrid::core SuiteSparse::CHOLMOD LABELS tsan)
 # core: map formats, field I/O, pictures and the map generator (the tests write PNG variants with
 # libpng directly)
@@ -23,6 +23,7 @@ hfgrid_add_test(hfgrid_arm_tests SOURCES test_arm_model.cpp test_arm_cspace.cpp 
 # react: admittance control, contact, field updates while moving
 hfgrid_add_test(hfgrid_react_tests SOURCES test_react.cpp LIBS hfgrid::react)
 
+if(HFGRID_WITH_SUNDIALS)
 # emulator: CHOLMOD, ngspice and analytic references; the CLI's exit codes are part of the
 # contract, so some tests run the real binary
 hfgrid_add_test(hfgrid_emulator_tests
@@ -41,8 +42,11 @@ hfgrid_add_test(hfgrid_sweep_tests
   DEFINES HFGRID_SWEEPS_DIR="${PROJECT_SOURCE_DIR}/testbench/sweeps"
   LABELS tsan TIMEOUT 120)
 
+endif()
+
 # chip: settle bound, placement and scaling without a chip (no SystemC)
 hfgrid_add_test(hfgrid_chip_tests SOURCES test_chip_settle.cpp LIBS hfgrid::chip Eigen3::Eigen)
+if(HFGRID_WITH_COSIM)
 # chip on the emulated chip. One EmulatedChip per process: every test of a binary shares one
 # chip; ctest runs each test as its own process. test_chip_driver.cpp builds twice: the driver
 # tests on a 16x16 chip (it reconfigures fast), the street-map settle and acceptance tests on the
@@ -54,3 +58,4 @@ foreach(n 16 64)
     DEFINES HFGRID_CHIP_TEST_ARRAY=${n}
     LABELS chip TIMEOUT 300)
 endforeach()
+endif()

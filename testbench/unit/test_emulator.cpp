@@ -22,6 +22,7 @@
 #include "hfgrid/emulator/spice_export.h"
 #include "network_dc.h"
 #include "private_temp.h"
+#include "pty_run.h"
 #include "test_util.h"
 
 namespace hfgrid::emulator {
@@ -632,6 +633,22 @@ TEST(EmulateCli, JsonAndExitCodes) {
   EXPECT_EQ(run_cli("emulate --map " + map + " --t-end 1e-8 --until-settled"), 2);  // both
   EXPECT_EQ(run_cli("emulate --map " + map + " --t-end 1e-8 --goal 99,1"), 2);
   EXPECT_EQ(run_cli("emulate --map /nonexistent.map --t-end 1e-8"), 2);
+}
+
+// On a terminal, --until-settled draws its progress (the error's decay towards the tolerance) on
+// one line that ends "settled".
+TEST(EmulateCli, UntilSettledShowsProgressOnATerminal) {
+  const std::string map = write_map("emu_tty.map");
+  const auto r =
+      test::run_with_tty_stderr({HFGRID_CLI, "emulate", "--map", map, "--goal", "2,2", "--until-settled"});
+  ASSERT_EQ(r.code, 0) << r.tty;
+  EXPECT_NE(r.tty.find("\remulate ["), std::string::npos) << r.tty;
+  EXPECT_NE(r.tty.find("100% elapsed"), std::string::npos) << r.tty;
+  EXPECT_NE(r.tty.find("max |v - v_DC| = "), std::string::npos) << r.tty;
+  // the line ends (a terminal shows "\n" as "\r\n": termios ONLCR)
+  EXPECT_TRUE(r.tty.find(", settled   \n") != std::string::npos ||
+              r.tty.find(", settled   \r\n") != std::string::npos)
+      << r.tty;
 }
 
 // ---- The design rule (docs/analog-model.md, "Clamp topology") ----

@@ -11,6 +11,7 @@
 #include "hfgrid/core/image.h"
 #include "hfgrid/core/map_io.h"
 #include "hfgrid/core/npy.h"
+#include "hfgrid/core/occupancy_grid.h"
 #include "hfgrid/core/png_image.h"
 #include "io_test_util.h"
 
@@ -285,6 +286,83 @@ TEST(RosMap, TrinaryThresholdsNegateAndMetadata) {
   const CellKind expect_n[2][4] = {{F, B, B, B}, {B, B, B, B}};
   for (Index y = 0; y < 2; ++y)
     for (Index x = 0; x < 4; ++x) EXPECT_EQ(n.at(Coord{x, y}), expect_n[y][x]) << x << "," << y;
+}
+
+// map_server's world-to-map rule, by hand: in the map's own axes the cell index is the floor of
+// the offset over the resolution, so a point on a face belongs to the cell above and to the right.
+TEST(MapMetadata, CellAtWorldFollowsMapServerOnFacesCornersAndRotation) {
+  MapMetadata m;
+  m.metric = true;
+  m.resolution_m = 0.5;
+  m.origin = {10.0, 20.0, 0.0};
+  // a 4 x 3 map: x in [10, 12), y in [20, 21.5); grid row 0 is the top row (y in [21, 21.5))
+  EXPECT_EQ(m.cell_at_world(10.0, 20.0, 4, 3), (Coord{0, 2}));    // the origin: lower-left cell
+  EXPECT_EQ(m.cell_at_world(10.5, 20.0, 4, 3), (Coord{1, 2}));    // on a vertical face: the right cell
+  EXPECT_EQ(m.cell_at_world(10.25, 20.5, 4, 3), (Coord{0, 1}));   // on a horizontal face: the cell above
+  EXPECT_EQ(m.cell_at_world(11.0, 21.0, 4, 3), (Coord{2, 0}));    // on a corner: above and right
+  EXPECT_EQ(m.cell_at_world(11.99, 21.49, 4, 3), (Coord{3, 0}));  // the top-right cell
+  EXPECT_FALSE(m.cell_at_world(12.0, 20.1, 4, 3));                // the right edge is outside
+  EXPECT_FALSE(m.cell_at_world(10.1, 21.5, 4, 3));                // the top edge is outside
+  EXPECT_FALSE(m.cell_at_world(9.999, 20.1, 4, 3));
+  EXPECT_FALSE(m.cell_at_world(10.1, 19.999, 4, 3));
+  // yaw = 90 degrees: the map's x axis points along world +y, its y axis along world -x
+  m.origin = {1.0, 2.0, std::numbers::pi / 2};
+  EXPECT_EQ(m.cell_at_world(0.9, 2.7, 4, 3), (Coord{1, 2}));  // local (0.7, 0.1)
+  EXPECT_EQ(m.cell_at_world(0.2, 3.9, 4, 3), (Coord{3, 1}));  // local (1.9, 0.8)
+  EXPECT_FALSE(m.cell_at_world(1.1, 2.7, 4, 3));              // local y < 0
+  // every cell's centre maps back to that cell under any yaw
+  for (double yaw : {0.0, 0.3, -2.0, 3.1}) {
+    m.origin = {-3.0, 7.5, yaw};
+    for (Index y = 0; y < 3; ++y)
+      for (Index x = 0; x < 4; ++x) {
+        const auto w = m.cell_to_world(static_cast<double>(x), static_cast<double>(y), 3);
+        EXPECT_EQ(m.cell_at_world(w[0], w[1], 4, 3), (Coord{x, y})) << yaw << " " << x << "," << y;
+      }
+  }
+}
+
+// nav_msgs/OccupancyGrid: row 0 at the bottom, -1 unknown, map_server's thresholds on value / 100.
+TEST(OccupancyGrid, ToAndFromGridsFlipRowsAndApplyTheThresholds) {
+  const CellKind F = CellKind::Free, B = CellKind::DirichletObstacle;
+  // 3 x 2: the bottom row first
+  const std::vector<std::int8_t> data = {0,  100, -1,   // bottom row (grid row 1)
+                                         19, 20,  66};  // top row (grid row 0)
+  const Grid g = grid_from_occupancy(data, 3, 2);
+  // 19 < 19.6: free; 20 between the thresholds: unknown, blocked; 66 > 65: occupied
+  EXPECT_EQ(g.cells(), (std::vector<CellKind>{F, B, B, F, B, B}));
+  OccupancyOptions open;
+  open.unknown_free = true;
+  EXPECT_EQ(grid_from_occupancy(data, 3, 2, open).cells(), (std::vector<CellKind>{F, F, B, F, B, F}));
+  OccupancyOptions strict;
+  strict.occupied_thresh = 0.5;
+  strict.free_thresh = 0.1;
+  EXPECT_EQ(grid_from_occupancy(std::vector<std::int8_t>{9, 10, 50, 51}, 4, 1, strict).cells(),
+            (std::vector<CellKind>{F, B, B, B}));
+  // back: obstacles 100, every other kind 0, bottom row first
+  Grid k(GridShape({2, 2}));
+  k[0] = CellKind::Goal;
+  k[1] = CellKind::NeumannObstacle;
+  k[2] = CellKind::DirichletObstacle;
+  k[3] = CellKind::Free;
+  EXPECT_EQ(occupancy_from_grid(k), (std::vector<std::int8_t>{100, 0, 0, 100}));
+  EXPECT_EQ(grid_from_occupancy(occupancy_from_grid(g), 3, 2).cells(), g.cells());
+
+  test::expect_input_error([&] { grid_from_occupancy(data, 4, 2); }, {"OccupancyGrid", "6 values", "4 x 2"});
+  test::expect_input_error(
+      [&] {
+        grid_from_occupancy(std::vector<std::int8_t>{0, -2}, 2, 1);
+      },
+      {"value -2", "index 1"});
+  test::expect_input_error([&] { grid_from_occupancy(std::vector<std::int8_t>{101}, 1, 1); }, {"value 101"});
+  test::expect_input_error([&] { grid_from_occupancy({}, 0, 3); }, {"positive"});
+  InputLimits small;
+  small.max_cells = 5;
+  test::expect_input_error([&] { grid_from_occupancy(data, 3, 2, {}, small); }, {"limit of 5"});
+  test::expect_input_error([&] { grid_from_occupancy(data, Index{1} << 40, Index{1} << 40); }, {"limit"});
+  OccupancyOptions bad;
+  bad.free_thresh = 0.7;
+  test::expect_input_error([&] { grid_from_occupancy(data, 3, 2, bad); }, {"thresholds"});
+  test::expect_input_error([&] { occupancy_from_grid(Grid(GridShape({2, 2, 2}))); }, {"2-D"});
 }
 
 TEST(RosMap, ScaleRawAlphaAndRotation) {

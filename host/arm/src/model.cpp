@@ -8,16 +8,6 @@
 
 namespace hfgrid {
 
-namespace {
-
-bool finite_all(const std::vector<double>& v) {
-  for (double x : v)
-    if (!std::isfinite(x)) return false;
-  return true;
-}
-
-}  // namespace
-
 JointRange JointRange::limited(double lo_rad, double hi_rad) {
   if (!(std::isfinite(lo_rad) && std::isfinite(hi_rad) && lo_rad < hi_rad))
     throw InputError("joint range " + std::to_string(lo_rad) + ":" + std::to_string(hi_rad) +
@@ -113,28 +103,6 @@ std::array<std::array<double, 3>, 4> SpatialArm::joint_positions(const std::arra
 
 std::array<double, 3> SpatialArm::end_effector(const std::array<double, 3>& q_rad) const {
   return joint_positions(q_rad)[3];
-}
-
-std::vector<double> parse_number_list(const std::string& text, const std::string& what) {
-  std::vector<double> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    std::size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      throw InputError(what + ": '" + item + "' is not a number (in '" + text + "')");
-    }
-    if (item.find_first_not_of(" \t", used) != std::string::npos || !std::isfinite(v))
-      throw InputError(what + ": '" + item + "' is not a finite number (in '" + text + "')");
-    out.push_back(v);
-  }
-  if (out.empty() || (!text.empty() && text.back() == ','))
-    throw InputError(what + ": expected a comma-separated list of numbers, got '" + text + "'");
-  if (!finite_all(out)) throw InputError(what + ": values must be finite");
-  return out;
 }
 
 std::vector<JointRange> parse_joint_ranges(const std::string& text, int joints, const std::string& what) {

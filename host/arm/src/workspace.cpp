@@ -109,26 +109,18 @@ Workspace2D::Workspace2D(Grid grid, MapMetadata meta) : grid_(std::move(grid)), 
     throw InputError("--resolution: must be a positive number of metres per cell");
   w_ = grid_.shape().extent(0);
   h_ = grid_.shape().extent(1);
-  cos_yaw_ = std::cos(meta_.origin[2]);
-  sin_yaw_ = std::sin(meta_.origin[2]);
   std::vector<char> occ(static_cast<std::size_t>(grid_.size()));
   for (Index i = 0; i < grid_.size(); ++i) occ[static_cast<std::size_t>(i)] = grid_[i] != CellKind::Free;
   dist_cells_ = distance_transform(grid_.shape(), occ);
 }
 
 std::array<double, 2> Workspace2D::to_cell(double x_m, double y_m) const {
-  // The inverse of MapMetadata::cell_to_world (ROS map_server origin convention).
-  const double dx = x_m - meta_.origin[0], dy = y_m - meta_.origin[1];
-  const double lx = cos_yaw_ * dx + sin_yaw_ * dy, ly = -sin_yaw_ * dx + cos_yaw_ * dy;
-  const double r = meta_.resolution_m;
-  return {lx / r - 0.5, static_cast<double>(h_) - 0.5 - ly / r};
+  return meta_.world_to_cell(x_m, y_m, h_);
 }
 
 Index Workspace2D::cell_at(double x_m, double y_m) const {
-  const auto c = to_cell(x_m, y_m);
-  const double fx = std::floor(c[0] + 0.5), fy = std::floor(c[1] + 0.5);
-  if (!(fx >= 0 && fy >= 0 && fx < static_cast<double>(w_) && fy < static_cast<double>(h_))) return -1;
-  return static_cast<Index>(fx) + w_ * static_cast<Index>(fy);
+  const auto c = meta_.cell_at_world(x_m, y_m, w_, h_);
+  return c ? (*c)[0] + w_ * (*c)[1] : -1;
 }
 
 double Workspace2D::clearance_m(double x_m, double y_m) const {

@@ -4,6 +4,7 @@
 
 #include "hfgrid/chip/array_map.h"
 #include "hfgrid/chip/complete.h"
+#include "hfgrid/core/csv.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/planner/planner.h"
 
@@ -60,7 +61,8 @@ void record(ChipScenarioRun& run, ChipScenarioResult res) {
 ChipScenarioReport run_chip_scenarios(ChipFieldSource& source, const Grid& fine_map,
                                       const std::vector<Scenario>& scenarios, const std::string& scen_path,
                                       Index factor, BoundaryMix mix, const std::vector<double>& ks,
-                                      ChipPathMode mode, bool complete) {
+                                      ChipPathMode mode, bool complete,
+                                      const std::function<void(std::size_t, std::size_t)>& progress) {
   if (complete && mix != BoundaryMix::Dirichlet)
     throw InputError(
         "--complete: needs --bc dirichlet (a Neumann dead end is flat: one code over the pocket)");
@@ -110,6 +112,11 @@ ChipScenarioReport run_chip_scenarios(ChipFieldSource& source, const Grid& fine_
   Planner pl;
   pl.set_grid(coarse);
   std::map<Index, std::vector<ChipReadout>> stored;  // goal cell -> readouts of the earlier passes
+  std::size_t settled = 0;
+  const std::size_t to_settle = by_goal.size() * (complete ? 1 : kinds.size());
+  const auto tick = [&] {
+    if (progress) progress(++settled, to_settle);
+  };
   if (complete) {
     CompleteParams cp;
     cp.field = source.params();
@@ -141,6 +148,7 @@ ChipScenarioReport run_chip_scenarios(ChipFieldSource& source, const Grid& fine_
         res.length_cells = cells.empty() ? 0.0 : static_cast<double>(cells.size() - 1);
         record(run, std::move(res));
       }
+      tick();
     }
     return rep;
   }
@@ -152,6 +160,7 @@ ChipScenarioReport run_chip_scenarios(ChipFieldSource& source, const Grid& fine_
       ++rep.settles;
       rep.settle_cycles += rds.back().settle_cycles;
       rep.max_settle_cycles = std::max(rep.max_settle_cycles, rds.back().settle_cycles);
+      tick();
       if (pass + 1 < kinds.size()) continue;  // plan after the last pass
       const Coord goal = coarse.shape().coord(goal_cell);
       pl.set_boundary(mix, mix == BoundaryMix::Mixed ? weights[0] : 0.5);
@@ -197,6 +206,42 @@ ChipScenarioReport run_chip_scenarios(ChipFieldSource& source, const Grid& fine_
       }
     }
   return rep;
+}
+
+std::string chip_scenario_csv(const std::string& map, const ChipScenarioReport& rep, BoundaryMix mix,
+                              ChipPathMode mode, bool complete) {
+  CsvText csv({"map",    "line",           "bucket",         "start_x",       "start_y",       "goal_x",
+               "goal_y", "scaled_start_x", "scaled_start_y", "scaled_goal_x", "scaled_goal_y", "bc",
+               "k",      "chip_path",      "complete",       "reached",       "field_guided",  "saturated",
+               "length", "optimal_length", "escapes",        "reason"});
+  const auto flag = [](bool b) { return std::string(b ? "1" : "0"); };
+  for (const ChipScenarioRun& run : rep.runs)
+    for (const ChipScenarioResult& r : run.results) {
+      const Scenario& s = r.scenario;
+      csv.add_row({map,
+                   std::to_string(s.line),
+                   std::to_string(s.bucket),
+                   std::to_string(s.start[0]),
+                   std::to_string(s.start[1]),
+                   std::to_string(s.goal[0]),
+                   std::to_string(s.goal[1]),
+                   std::to_string(r.start[0]),
+                   std::to_string(r.start[1]),
+                   std::to_string(r.goal[0]),
+                   std::to_string(r.goal[1]),
+                   std::string(to_string(mix)),
+                   csv_number(run.k),
+                   to_string(mode),
+                   flag(complete),
+                   flag(r.reached),
+                   flag(r.field_guided),
+                   flag(r.saturated),
+                   r.reached ? csv_number(r.length_cells) : "",
+                   csv_number(s.optimal_length),
+                   std::to_string(r.escapes),
+                   r.reason});
+    }
+  return csv.text();
 }
 
 }  // namespace hfgrid

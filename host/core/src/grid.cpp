@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <sstream>
 
 #include "hfgrid/core/error.h"
@@ -123,6 +124,27 @@ Coord parse_coord(const std::string& text, const std::string& what) {
   for (const auto& p : split_commas(text)) c.push_back(parse_integer(p, what, text));
   if (c.empty()) throw InputError(what + ": empty coordinate");
   return c;
+}
+
+std::vector<double> parse_number_list(const std::string& text, const std::string& what) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      throw InputError(what + ": '" + item + "' is not a number (in '" + text + "')");
+    }
+    if (item.find_first_not_of(" \t", used) != std::string::npos || !std::isfinite(v))
+      throw InputError(what + ": '" + item + "' is not a finite number (in '" + text + "')");
+    out.push_back(v);
+  }
+  if (out.empty() || (!text.empty() && text.back() == ','))
+    throw InputError(what + ": expected a comma-separated list of numbers, got '" + text + "'");
+  return out;
 }
 
 std::vector<Index> parse_extents(const std::string& text, const std::string& what) {

@@ -26,6 +26,19 @@ std::array<double, 2> MapMetadata::world_to_cell(double x_m, double y_m, Index h
   return {lx / resolution_m - 0.5, static_cast<double>(height_cells) - 0.5 - ly / resolution_m};
 }
 
+std::optional<Coord> MapMetadata::cell_at_world(double x_m, double y_m, Index width_cells,
+                                                Index height_cells) const {
+  const double dx = x_m - origin[0], dy = y_m - origin[1];
+  const double c = std::cos(origin[2]), s = std::sin(origin[2]);
+  // map-frame column and OccupancyGrid row (row 0 at the bottom), as map_server's worldToMap
+  const double mx = std::floor((c * dx + s * dy) / resolution_m);
+  const double my = std::floor((-s * dx + c * dy) / resolution_m);
+  if (!(mx >= 0 && my >= 0 && mx < static_cast<double>(width_cells) &&
+        my < static_cast<double>(height_cells)))
+    return std::nullopt;
+  return Coord{static_cast<Index>(mx), height_cells - 1 - static_cast<Index>(my)};
+}
+
 void apply_periodic(Grid& grid, const std::vector<int>& axes, const std::string& path) {
   for (int axis : axes) {
     if (axis < 0 || axis >= grid.dims())

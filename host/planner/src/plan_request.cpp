@@ -65,4 +65,40 @@ std::vector<Coord> read_starts(const std::string& path, int dims, const InputLim
   return out;
 }
 
+std::vector<std::array<double, 2>> path_world(const Streamline& path, const MapMetadata& meta,
+                                              Index height_cells, Index scale) {
+  if (path.size() > 0 && path.dims != 2)
+    throw InputError("metric path: the map is " + std::to_string(path.dims) + "-D; metres apply to 2-D maps");
+  std::vector<std::array<double, 2>> out;
+  out.reserve(static_cast<std::size_t>(path.size()));
+  for (Index i = 0; i < path.size(); ++i) {
+    const auto p = path.point(i);
+    const double f = static_cast<double>(scale);
+    out.push_back(meta.cell_to_world((p[0] + 0.5) * f - 0.5, (p[1] + 0.5) * f - 0.5, height_cells));
+  }
+  return out;
+}
+
+Coord world_point_cell(const std::array<double, 2>& point_m, const Grid& grid, const MapMetadata& meta,
+                       const std::string& what) {
+  const std::string at = what + " " + std::to_string(point_m[0]) + "," + std::to_string(point_m[1]);
+  if (grid.dims() != 2)
+    throw InputError(at + ": metres apply to 2-D maps, this one is " + std::to_string(grid.dims()) + "-D");
+  if (!meta.metric)
+    throw InputError(at +
+                     ": the map gives no resolution and origin (a ROS YAML does; else give --resolution and "
+                     "--origin)");
+  const Index w = grid.shape().extent(0), h = grid.shape().extent(1);
+  const auto c = meta.cell_at_world(point_m[0], point_m[1], w, h);
+  if (!c) {
+    const auto lo = meta.cell_to_world(-0.5, static_cast<double>(h) - 0.5, h);
+    const auto hi = meta.cell_to_world(static_cast<double>(w) - 0.5, -0.5, h);
+    throw InputError(at + ": outside the map (" + std::to_string(w) + " x " + std::to_string(h) +
+                     " cells of " + std::to_string(meta.resolution_m) + " m, corners " +
+                     std::to_string(lo[0]) + "," + std::to_string(lo[1]) + " and " + std::to_string(hi[0]) +
+                     "," + std::to_string(hi[1]) + ")");
+  }
+  return *c;
+}
+
 }  // namespace hfgrid

@@ -5,6 +5,7 @@
 #include <limits>
 #include <random>
 
+#include "hfgrid/core/csv.h"
 #include "hfgrid/planner/path_check.h"
 
 namespace hfgrid {
@@ -31,7 +32,8 @@ std::vector<std::size_t> sample_scenarios(std::size_t total, std::size_t n, std:
 std::vector<ScenarioRun> run_scenarios(const Grid& map, const std::vector<Scenario>& scenarios,
                                        const std::string& scen_path, BoundaryMix mix,
                                        const std::vector<double>& ks, const StreamlineParams& params,
-                                       bool keep_paths) {
+                                       bool keep_paths,
+                                       const std::function<void(std::size_t, std::size_t)>& progress) {
   for (const auto& s : scenarios) check_scenario(s, map, scen_path);
   std::vector<double> weights =
       mix == BoundaryMix::Mixed ? ks : std::vector<double>{mix == BoundaryMix::Dirichlet ? 1.0 : 0.0};
@@ -68,6 +70,8 @@ std::vector<ScenarioRun> run_scenarios(const Grid& map, const std::vector<Scenar
       res.reason = r.reason;
       res.escapes = r.escapes;
       res.length_cells = r.path.length_cells;
+      res.field_s = field_s;
+      res.query_s = r.query_s;
       if (keep_paths) res.path = r.path;
       if (r.reached) ++run.reached;
       if (r.reachable && !r.reached) ++run.failures;
@@ -85,6 +89,7 @@ std::vector<ScenarioRun> run_scenarios(const Grid& map, const std::vector<Scenar
       }
       run.results.push_back(std::move(res));
     }
+    if (progress) progress(static_cast<std::size_t>(&s - scenarios.data()) + 1, scenarios.size());
   }
   for (std::size_t w = 0; w < weights.size(); ++w) {
     ScenarioRun& run = runs[w];
@@ -122,6 +127,45 @@ Index check_crossings(const Grid& map, ScenarioRun& run) {
     crossing_paths += r.blocked_crossings > 0;
   }
   return crossing_paths;
+}
+
+const std::vector<std::string>& scenario_csv_columns() {
+  static const std::vector<std::string> columns = {"map",
+                                                   "line",
+                                                   "bucket",
+                                                   "start_x",
+                                                   "start_y",
+                                                   "goal_x",
+                                                   "goal_y",
+                                                   "bc",
+                                                   "k",
+                                                   "reachable",
+                                                   "reached",
+                                                   "length",
+                                                   "optimal_length",
+                                                   "length_ratio",
+                                                   "escapes",
+                                                   "blocked_crossings",
+                                                   "field_s",
+                                                   "query_s"};
+  return columns;
+}
+
+std::string scenario_csv(const std::string& map, const std::vector<ScenarioRun>& runs, bool with_crossings) {
+  CsvText csv(scenario_csv_columns());
+  for (const ScenarioRun& run : runs)
+    for (const ScenarioResult& r : run.results) {
+      const Scenario& s = r.scenario;
+      const bool ratio = r.reached && s.optimal_length > 0.0;
+      csv.add_row({map, std::to_string(s.line), std::to_string(s.bucket), std::to_string(s.start[0]),
+                   std::to_string(s.start[1]), std::to_string(s.goal[0]), std::to_string(s.goal[1]),
+                   std::string(to_string(run.mix)), csv_number(run.k), r.reachable ? "1" : "0",
+                   r.reached ? "1" : "0", r.reached ? csv_number(r.length_cells) : "",
+                   csv_number(s.optimal_length), ratio ? csv_number(r.length_cells / s.optimal_length) : "",
+                   std::to_string(r.escapes), with_crossings ? std::to_string(r.blocked_crossings) : "",
+                   csv_number(r.field_s), csv_number(r.query_s)});
+    }
+  return csv.text();
 }
 
 }  // namespace hfgrid

@@ -16,42 +16,12 @@
 #include <mutex>
 #include <thread>
 
+#include "hfgrid/core/csv.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/sweep/sweep_csv.h"
 #include "hfgrid/sweep/sweep_run.h"
 
 namespace hfgrid::sweep {
-
-std::string format_duration(double s) {
-  if (!std::isfinite(s) || s < 0) return "?";
-  const long t = std::lround(s);
-  char buf[32];
-  if (t >= 3600)
-    std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, (t / 60) % 60);
-  else if (t >= 60)
-    std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
-  else
-    std::snprintf(buf, sizeof buf, "%lds", t);
-  return buf;
-}
-
-namespace {
-
-/// Whether paths `a` and `b` name one file: the same file when both exist (hard and symbolic
-/// links included), else the same absolute path once `.`, `..` and symbolic links are resolved.
-bool same_file(const std::string& a, const std::string& b) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec);
-  const auto canon = [](const std::string& p) {
-    std::error_code e;
-    const fs::path c = fs::weakly_canonical(p, e);
-    return e ? fs::absolute(p, e).lexically_normal() : c;
-  };
-  return canon(a) == canon(b);
-}
-
-}  // namespace
 
 DriverSummary run_sweep(const SweepConfig& cfg, const DriverOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -116,6 +86,9 @@ DriverSummary run_sweep(const SweepConfig& cfg, const DriverOptions& opt) {
   };
   for (const auto* g : todo_groups) cost_total += cost(g);
 
+  // On a terminal: one line redrawn in place, every run (the runs are seconds to minutes long).
+  ProgressLine tty_line("", todo_runs, log);
+  tty_line.min_interval_s = 0.0;
   auto report = [&](const RunSpec& r, const RunResult& res, double group_cost) {
     // under mu
     ++done;
@@ -126,13 +99,7 @@ DriverSummary run_sweep(const SweepConfig& cfg, const DriverOptions& opt) {
     const double eta = cost_done > 0 ? el * std::max(0.0, cost_total - cost_done) / cost_done : NAN;
     const double frac = static_cast<double>(done) / static_cast<double>(todo_runs);
     if (opt.tty) {
-      const int width = 30, fill = static_cast<int>(std::lround(frac * width));
-      std::string bar = "\r[" + std::string(static_cast<std::size_t>(fill), '#') +
-                        std::string(static_cast<std::size_t>(width - fill), ' ') + "] " +
-                        std::to_string(done) + "/" + std::to_string(todo_runs) + " elapsed " +
-                        format_duration(el) + " ETA " + format_duration(eta) + "   ";
-      if (done == todo_runs) bar += "\n";
-      log(bar);
+      tty_line.update(done, cost_total > 0 ? cost_done / cost_total : frac);
     } else {
       char buf[64];
       std::snprintf(buf, sizeof buf, "%.1f s", res.wall_s);

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -54,7 +55,9 @@ class Emulator {
   /// integrator fails.
   void advance_to(double t_s);
   /// Integrates until max |v - v_DC| stays <= tol_volt (see SettleResult) or until t_max_s.
-  SettleResult run_until_settled(double tol_volt, double t_max_s);
+  /// `on_step(t_s, max_error_volt)` is called after every integrator step (progress reports).
+  SettleResult run_until_settled(double tol_volt, double t_max_s,
+                                 const std::function<void(double, double)>& on_step = {});
 
   /// Cells change kind (same shape): the network is rebuilt and the integrator re-initialised at
   /// the present time with every node voltage preserved (a node that becomes ideally clamped

@@ -27,6 +27,8 @@
 #include <string>
 #include <vector>
 
+#include "hfgrid/core/grid.h"  // parse_number_list
+
 namespace hfgrid {
 
 inline constexpr double kPi = 3.14159265358979323846;
@@ -74,8 +76,6 @@ struct SpatialArm {
   std::array<double, 3> end_effector(const std::array<double, 3>& q_rad) const;
 };
 
-/// Parses a comma-separated list of numbers ("1.0,0.5"); `what` names the option in errors.
-std::vector<double> parse_number_list(const std::string& text, const std::string& what);
 /// Parses joint ranges: one entry per joint, each `full` or `LO:HI` (radians), comma-separated,
 /// e.g. "full,-2.5:2.5".
 std::vector<JointRange> parse_joint_ranges(const std::string& text, int joints, const std::string& what);

@@ -44,7 +44,8 @@ class Workspace2D {
 
   /// Continuous cell coordinates (centres at integers) of a metric point.
   std::array<double, 2> to_cell(double x_m, double y_m) const;
-  /// The cell containing a metric point, or -1 outside the map.
+  /// The cell containing a metric point (MapMetadata::cell_at_world: a point on a face belongs to
+  /// the cell above and to the right), or -1 outside the map.
   Index cell_at(double x_m, double y_m) const;
   /// A lower bound on the distance (metres) from the point to the nearest obstacle; <= 0 means
   /// the point may lie in an obstacle.
@@ -56,7 +57,6 @@ class Workspace2D {
   Grid grid_;
   MapMetadata meta_;
   std::vector<float> dist_cells_;  // D(c) per cell, in cells
-  double cos_yaw_ = 1, sin_yaw_ = 0;
   Index w_ = 0, h_ = 0;
 };
 

@@ -14,6 +14,7 @@
 //    counts field_guided.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -68,10 +69,20 @@ Index start_plateau_cells(const Grid& grid, const std::vector<ChipReadout>& read
 /// 1 or 0. Descent mode needs Dirichlet or Neumann. `complete`: per scaled goal, successive goal
 /// expansion (chip/complete.h; Dirichlet only) instead of one settle, and each path the chip's
 /// descent across its rounds (the snapshots' steps, or the descent unit in descent mode): no
-/// plateau search, so a reached path is field-guided.
+/// plateau search, so a reached path is field-guided. `progress(done, total)` is called after each
+/// settle (each round set of a goal with `complete`).
 ChipScenarioReport run_chip_scenarios(ChipFieldSource& source, const Grid& fine_map,
                                       const std::vector<Scenario>& scenarios, const std::string& scen_path,
                                       Index factor, BoundaryMix mix, const std::vector<double>& ks,
-                                      ChipPathMode mode, bool complete = false);
+                                      ChipPathMode mode, bool complete = false,
+                                      const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+/// One CSV row per query of `rep` (hfgrid/core/csv.h): map, line, bucket, start_x, start_y,
+/// goal_x, goal_y (fine cells), scaled_start_x, scaled_start_y, scaled_goal_x, scaled_goal_y, bc, k,
+/// chip_path, complete, reached, field_guided, saturated, length (scaled cells), optimal_length
+/// (fine cells), escapes, reason. Scenarios that do not survive the scaling are not queries and
+/// have no row (ChipScenarioReport::not_scalable counts them).
+std::string chip_scenario_csv(const std::string& map, const ChipScenarioReport& rep, BoundaryMix mix,
+                              ChipPathMode mode, bool complete);
 
 }  // namespace hfgrid

@@ -98,6 +98,8 @@ class Grid {
 
 /// Parses "X,Y[,Z...]" into a coordinate; `what` names the option in the error message.
 Coord parse_coord(const std::string& text, const std::string& what);
+/// Parses a comma-separated list of finite numbers ("1.0,0.5"); `what` names the option in errors.
+std::vector<double> parse_number_list(const std::string& text, const std::string& what);
 /// Parses "W,H[,D...]" (positive integers).
 std::vector<Index> parse_extents(const std::string& text, const std::string& what);
 /// Parses a comma-separated list of axis numbers, e.g. "0,1".

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,11 @@ struct MapMetadata {
   std::array<double, 2> cell_to_world(double x, double y, Index height_cells) const;
   /// The inverse of cell_to_world: continuous cell coordinates of a metric point.
   std::array<double, 2> world_to_cell(double x_m, double y_m, Index height_cells) const;
+  /// The cell (x, y) of a `width_cells` x `height_cells` grid that contains a metric point, by
+  /// map_server's rule (map_server's world-to-map: floor of the offset from the origin over the
+  /// resolution, in the map's own axes): a point on a cell face belongs to the cell above and to
+  /// the right of it. std::nullopt outside the map.
+  std::optional<Coord> cell_at_world(double x_m, double y_m, Index width_cells, Index height_cells) const;
 };
 
 /// Options of load_map(). `invert` and `threshold` apply to plain PGM/PNG images only (a ROS map

@@ -2,11 +2,13 @@
 // SimpleSetup). `hfgrid plan` and the Python module are thin layers over plan_paths().
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "hfgrid/core/input_limits.h"
+#include "hfgrid/core/map_io.h"
 #include "hfgrid/planner/planner.h"
 
 namespace hfgrid {
@@ -39,5 +41,17 @@ PlanResponse plan_paths(const PlanRequest& request);
 /// have `dims` coordinates. InputError naming the file and line.
 std::vector<Coord> read_starts(const std::string& path, int dims,
                                const InputLimits& limits = default_input_limits());
+
+/// The points of a 2-D path in metres (MapMetadata::cell_to_world of each point) on a metric map
+/// of `height_cells` rows. `scale`: the path is on the map downscaled by this factor (coarse cell
+/// c covers fine cells cF .. cF + F - 1, so its point p is the fine point (p + 1/2) F - 1/2).
+/// InputError when the path is not 2-D.
+std::vector<std::array<double, 2>> path_world(const Streamline& path, const MapMetadata& meta,
+                                              Index height_cells, Index scale = 1);
+
+/// The cell of a 2-D map that holds the metric point (MapMetadata::cell_at_world). InputError
+/// naming `what` when the map gives no resolution and origin, or the point lies outside the map.
+Coord world_point_cell(const std::array<double, 2>& point_m, const Grid& grid, const MapMetadata& meta,
+                       const std::string& what);
 
 }  // namespace hfgrid

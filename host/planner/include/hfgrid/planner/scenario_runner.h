@@ -3,7 +3,9 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "hfgrid/core/map_io.h"
@@ -18,6 +20,8 @@ struct ScenarioResult {
   std::string reason;
   Index escapes = 0;
   double length_cells = 0.0;
+  double field_s = 0.0;         ///< the scenario's field (both components with Mixed), seconds
+  double query_s = 0.0;         ///< this query's path, seconds
   Streamline path;              ///< kept only when asked for
   Index blocked_crossings = 0;  ///< segments crossing a blocked cell (check_crossings; 0 until checked)
 };
@@ -50,10 +54,21 @@ std::vector<Scenario> select_scenarios(const std::vector<Scenario>& all, std::op
 /// Runs every scenario on `map`. With BoundaryMix::Mixed the two components are solved once per
 /// scenario and every weight in `ks` is planned on them; otherwise `ks` is ignored. Scenarios are
 /// checked against the map first (check_scenario, errors name `scen_path` and the line).
+/// `progress(done, total)` is called after each scenario (all its weights planned).
 std::vector<ScenarioRun> run_scenarios(const Grid& map, const std::vector<Scenario>& scenarios,
                                        const std::string& scen_path, BoundaryMix mix,
                                        const std::vector<double>& ks, const StreamlineParams& params = {},
-                                       bool keep_paths = false);
+                                       bool keep_paths = false,
+                                       const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+/// The columns of scenario_csv, in order.
+const std::vector<std::string>& scenario_csv_columns();
+/// One CSV row per query of `runs` (hfgrid/core/csv.h): map, line, bucket, start_x, start_y,
+/// goal_x, goal_y, bc, k, reachable, reached, length, optimal_length, length_ratio (length /
+/// optimal_length; empty when not reached or the optimum is 0), escapes, blocked_crossings (empty
+/// unless `with_crossings`: check_crossings ran), field_s, query_s. `map` names the map in the
+/// first column.
+std::string scenario_csv(const std::string& map, const std::vector<ScenarioRun>& runs, bool with_crossings);
 
 /// The independent crossing check (path_check.h) of every reached path of `run` (kept with
 /// keep_paths) on `map` with the scenario's goal placed: sets each result's blocked_crossings and

@@ -5,6 +5,7 @@
 #include <functional>
 #include <string>
 
+#include "hfgrid/core/progress.h"
 #include "hfgrid/sweep/sweep_config.h"
 #include "hfgrid/sweep/sweep_run.h"
 
@@ -36,7 +37,7 @@ struct DriverSummary {
 /// file itself, a CSV another sweep holds, a file that is not a CSV of this sweep (see CsvSink).
 DriverSummary run_sweep(const SweepConfig& config, const DriverOptions& options);
 
-/// "1h02m", "3m05s", "42s".
-std::string format_duration(double seconds);
+/// "1h02m", "3m05s", "42s" (hfgrid/core/progress.h).
+using hfgrid::format_duration;
 
 }  // namespace hfgrid::sweep
