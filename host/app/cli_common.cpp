@@ -35,6 +35,8 @@ void throw_unbuilt(const std::string& what, const std::string& cmake_option) {
 void add_unbuilt_command(CLI::App& app, std::function<int()>& run, const std::string& name,
                          const std::string& what, const std::string& cmake_option) {
   auto* cmd = app.add_subcommand(name, what + " (not built: " + cmake_option + "=OFF)");
+  // every argument after the name is kept here unparsed, not passed up to the main options
+  cmd->fallthrough(false);
   cmd->allow_extras();
   cmd->callback([&run, name, cmake_option] {
     run = [name, cmake_option]() -> int { throw_unbuilt("hfgrid " + name, cmake_option); };
