@@ -36,14 +36,19 @@ void add_chip_options(CLI::App& cmd, EmulatedChipOptions& o, bool vcd) {
   cmd.add_option("--plateau-search", o.plateau_search_cells,
                  "Cells a search may cross where 1 - phi is below one LSB (top code) before the query fails")
       ->capture_default_str();
+  cmd.add_option(
+         "--host-bus", o.host_bus,
+         "How the driver reaches the registers: apb (pin-level APB) or tlm (the TLM-2.0 target socket)")
+      ->capture_default_str();
   if (vcd) cmd.add_option("--vcd", o.vcd, "Write a VCD of the run (digital signals and traced analog nodes)");
 }
 
 void reject_chip_options(const CLI::App& cmd, std::initializer_list<const char*> extra) {
   static constexpr const char* kChipOptions[] = {
-      "--array",          "--adc-bits",  "--adcs",          "--mode",          "--clock-hz",
-      "--model",          "--process",   "--mismatch-seed", "--noise-seed",    "--ideal-clamps",
-      "--clamp-topology", "--gate-code", "--settle-cycles", "--settle-margin", "--plateau-search"};
+      "--array",         "--adc-bits",      "--adcs",           "--mode",
+      "--clock-hz",      "--model",         "--process",        "--mismatch-seed",
+      "--noise-seed",    "--ideal-clamps",  "--clamp-topology", "--gate-code",
+      "--settle-cycles", "--settle-margin", "--plateau-search", "--host-bus"};
   for (const char* opt : kChipOptions)
     if (cmd.count(opt)) throw InputError(std::string(opt) + ": goes with --backend chip");
   for (const char* opt : extra)

@@ -108,6 +108,31 @@ TEST(CliChip, ParallelConvertersReadTheSameCodesAsOne) {
   EXPECT_GE(readout[2], 384);
 }
 
+// --host-bus tlm: the driver reaches the registers through the chip's TLM-2.0 target socket, each
+// transaction one APB transfer, so the codes, the cycle counts and the settles are the APB run's
+// exactly (docs/cosim.md, "TLM-2.0 target socket").
+TEST(CliChip, TlmHostBusReadsWhatApbReads) {
+  std::vector<std::string> codes;
+  std::vector<nlohmann::json> runs;
+  for (const char* bus : {"apb", "tlm"}) {
+    const auto file = temp_dir() / (std::string("codes_") + bus + ".npy");
+    const auto r =
+        run_cli("cosim --map " + small_map() + " --goal 20,8 --bc dirichlet --array 64 --adcs 8 --host-bus " +
+                bus + " --codes " + file.string() + " --json");
+    ASSERT_EQ(r.code, 0) << bus << ": " << r.err;
+    runs.push_back(nlohmann::json::parse(r.out));
+    codes.push_back(slurp(file));
+  }
+  EXPECT_EQ(codes[0], codes[1]) << "the TLM run read other codes";
+  ASSERT_EQ(runs[0]["settles"].size(), runs[1]["settles"].size());
+  for (std::size_t i = 0; i < runs[0]["settles"].size(); ++i)
+    EXPECT_EQ(runs[0]["settles"][i], runs[1]["settles"][i]) << i;
+  EXPECT_EQ(runs[0]["max_lsb_error_vs_reference"], runs[1]["max_lsb_error_vs_reference"]);
+  const auto bad = run_cli("cosim --map " + small_map() + " --goal 20,8 --array 64 --host-bus pci");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--host-bus"), std::string::npos) << bad.err;
+}
+
 TEST(CliChip, BadConverterCountsExit2NamingTheOption) {
   for (const std::string k : {"0", "3", "300", "128"}) {
     const auto r = run_cli("cosim --map " + small_map() + " --goal 20,8 --array 64 --adcs " + k);

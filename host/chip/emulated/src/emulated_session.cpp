@@ -91,6 +91,7 @@ ChipSession::ChipSession(const EmulatedChipOptions& o) : options_(o) {
   cfg.vcd_path = o.vcd;
   cfg.traced_nodes = o.traced_nodes;
   cfg.noise_seed = o.noise_seed;
+  cfg.host_bus = cosim::parse_host_bus(o.host_bus, "--host-bus");
   analog_ = cfg.analog;
   spec_ = emulated_chip_spec(cfg.analog, o.gate_code, o.clock_hz);
   chip_ = std::make_unique<cosim::EmulatedChip>(cfg);

@@ -43,6 +43,10 @@ struct EmulatedChipOptions {
   std::vector<Index> traced_nodes;  ///< analog nodes traced into the VCD
   /// kT/C noise at the sample-and-hold, seeded (CosimConfig::noise_seed); none when empty.
   std::optional<std::uint64_t> noise_seed;
+  /// How the host reaches the registers: apb (pin-level AMBA 3 APB transfers) or tlm (the chip's
+  /// TLM-2.0 target socket, each transaction one APB transfer: the same registers and cycles;
+  /// docs/cosim.md, "TLM-2.0 target socket").
+  std::string host_bus = "apb";
   emulator::EmulatorParams::LinearSolver solver = emulator::EmulatorParams::LinearSolver::Auto;
 };
 
