@@ -94,7 +94,8 @@ if(NOT HFGRID_WITH_COSIM STREQUAL "OFF")
     set(_cosim_ok TRUE)
   endif()
   hfgrid_component_resolve(HFGRID_WITH_COSIM _cosim_ok
-    "HFGRID_WITH_SYSTEMC and HFGRID_WITH_SUNDIALS (the emulated chip is the rtl and the analog emulator in one SystemC simulation)")
+    "HFGRID_WITH_SYSTEMC and HFGRID_WITH_SUNDIALS (the emulated chip is the rtl and the analog emulator in one SystemC simulation)"
+    "Switch both on (their packages installed)")
 endif()
 if(NOT HFGRID_WITH_MPI STREQUAL "OFF")
   find_package(MPI QUIET COMPONENTS C CXX)

@@ -30,17 +30,21 @@ function(hfgrid_component_option var doc)
   endif()
 endfunction()
 
-# hfgrid_component_resolve(<var> <found-var> <needs>): turns AUTO into ON when <found-var> is true
-# and into OFF (with the reason in the summary) when not; ON with <found-var> false is a configure
-# error that names <needs>.
+# hfgrid_component_resolve(<var> <found-var> <needs> [<remedy>]): turns AUTO into ON when
+# <found-var> is true and into OFF (with the reason in the summary) when not; ON with <found-var>
+# false is a configure error that names <needs> and the remedy (default: install the packages).
 function(hfgrid_component_resolve var found needs)
+  set(remedy "Install it (scripts/install-deps.sh installs every package of scripts/debian-packages.txt)")
+  if(ARGC GREATER 3)
+    set(remedy "${ARGV3}")
+  endif()
   if(${found})
     set(${var} ON PARENT_SCOPE)
     return()
   endif()
   if(${var} STREQUAL "ON")
-    message(FATAL_ERROR "${var}=ON needs ${needs}, which this configuration does not have. Install it "
-                        "(scripts/install-deps.sh installs every package of scripts/debian-packages.txt) or set ${var}=OFF.")
+    message(FATAL_ERROR "${var}=ON needs ${needs}, which this configuration does not have. ${remedy} or set "
+                        "${var}=OFF.")
   endif()
   set(${var} OFF PARENT_SCOPE)
   set_property(GLOBAL PROPERTY HFGRID_COMPONENT_WHY_${var} "not found: ${needs}")

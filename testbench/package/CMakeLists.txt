@@ -26,3 +26,11 @@ if(HFGRID_CHECK_PLANNER_ONLY)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_planner_only.cmake)
   set_tests_properties(package.planner_only_configuration PROPERTIES LABELS package TIMEOUT 1500 PROCESSORS 2)
 endif()
+
+# Configurations that cannot work are refused at configure time with the reason: the emulated chip
+# without the emulator, an option value that is not AUTO|ON|OFF, a component asked for ON whose
+# package is made unfindable.
+add_test(NAME package.impossible_configurations_are_refused
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/refused-configs
+          -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_refused_configs.cmake)
+set_tests_properties(package.impossible_configurations_are_refused PROPERTIES LABELS package TIMEOUT 300)
