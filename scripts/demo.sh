@@ -14,8 +14,10 @@ out="out/demo"
 mkdir -p "$out"
 goal="128,127"
 # Starts: the start cells of the map's longest benchmark scenarios (free cells by construction).
-awk -F'\t' 'NR > 1 && $1 >= 60 { print $5 "," $6 }' data/maps/Berlin_1_256.map.scen | awk 'NR % 40 == 1' | head -n 8 \
-  > "$out/starts.txt"
+# (one awk that stops by itself: under pipefail a `| head` would end the demo whenever the writer
+# was still writing when head closed the pipe, SIGPIPE's exit 141)
+awk -F'\t' 'NR > 1 && $1 >= 60 && n++ % 40 == 0 { print $5 "," $6; if (++k == 8) exit }' \
+  data/maps/Berlin_1_256.map.scen > "$out/starts.txt"
 echo "== hfgrid demo: $map, goal $goal =="
 echo "-- the field by multigrid (Dirichlet obstacles), written as phi, log(1 - phi) and a picture"
 "$hfgrid" solve --map "$map" --goal "$goal" --bc dirichlet --method mg \
@@ -28,15 +30,17 @@ for k in 0 0.5 1; do
 done
 echo "-- 30 benchmark scenarios of the map's .scen file (k = 0.5)"
 "$hfgrid" plan --map "$map" --scen data/maps/Berlin_1_256.map.scen --sample 30 --seed 1 --bc mixed --k 0.5 --json \
-  | head -c 300; echo
+  > "$out/scen.json"
+head -c 300 "$out/scen.json"; echo
 echo "-- the emulated chip: Berlin at its own size on the 256x256 array, Neumann obstacles, clamp"
 echo "   switches on the rail topology, sixteen 12-bit SAR converters in parallel; settle, read out,"
 echo "   score against the digital field"
 chip_goal="126,130"
 "$hfgrid" cosim --map "$map" --goal "$chip_goal" --array 256 --adcs 16 --bc neumann --adc-bits 12 \
   --json > "$out/chip_cosim.json"
-grep -o '"cycles":[0-9]*\|"settle_cycles":[0-9]*\|"readout_cycles":[0-9]*\|"max_lsb_error_vs_reference":[0-9.e-]*' \
-  "$out/chip_cosim.json" | head -n 4
+grep -o -m 1 '"cycles":[0-9]*\|"settle_cycles":[0-9]*\|"readout_cycles":[0-9]*\|"max_lsb_error_vs_reference":[0-9.e-]*' \
+  "$out/chip_cosim.json" > "$out/chip_cosim_keys.txt" || true
+head -n 4 "$out/chip_cosim_keys.txt"
 echo "-- a complete field through the chip (goal expansion, Dirichlet obstacles, kT/C noise on) and"
 echo "   paths from the same starts, every step from the chip's read-outs; the picture shows the rounds"
 "$hfgrid" plan --map "$map" --starts "$out/starts.txt" --goal "$chip_goal" --backend chip --complete --array 256 \
