@@ -74,6 +74,8 @@ hfgrid_component_option(HFGRID_WITH_SUNDIALS "the analog array emulator (SUNDIAL
 hfgrid_component_option(HFGRID_WITH_COSIM
   "the emulated chip: the co-simulation, plan/react --backend chip, co-simulated sweeps (needs SystemC and SUNDIALS)")
 hfgrid_component_option(HFGRID_WITH_MPI "distributed solves with hypre over MPI (solve --mpi)")
+hfgrid_component_option(HFGRID_WITH_PYTHON
+  "the Python module hfgrid (pybind11, NumPy arrays; docs/python.md)")
 hfgrid_component_option(HFGRID_BUILD_BENCHMARKS "the Google Benchmark cases (make bench; needs hypre for the peer)")
 
 if(NOT HFGRID_WITH_SYSTEMC STREQUAL "OFF")
@@ -104,6 +106,22 @@ if(NOT HFGRID_WITH_MPI STREQUAL "OFF")
     set(_mpi_ok TRUE)
   endif()
   hfgrid_component_resolve(HFGRID_WITH_MPI _mpi_ok "MPI (libopenmpi-dev) and hypre (libhypre-dev)")
+endif()
+if(NOT HFGRID_WITH_PYTHON STREQUAL "OFF")
+  # Debian's interpreter, where python3-numpy and python3-pytest install: a pyenv or virtualenv
+  # python3 earlier on PATH often has neither. -DPython3_EXECUTABLE=... chooses another one.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter the module is built for")
+  endif()
+  find_package(Python3 3.9 QUIET COMPONENTS Interpreter Development.Module NumPy)
+  # found after Python3, pybind11 builds for that interpreter (pybind11's FindPython mode)
+  find_package(pybind11 2.6 CONFIG QUIET)
+  set(_python_ok FALSE)
+  if(Python3_Interpreter_FOUND AND Python3_Development.Module_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND)
+    set(_python_ok TRUE)
+  endif()
+  hfgrid_component_resolve(HFGRID_WITH_PYTHON _python_ok
+    "pybind11 (pybind11-dev), the Python 3 headers (python3-dev) and NumPy (python3-numpy) of ${Python3_EXECUTABLE}")
 endif()
 if(NOT HFGRID_BUILD_BENCHMARKS STREQUAL "OFF")
   find_package(benchmark QUIET)
@@ -138,6 +156,9 @@ add_subdirectory(host/app)
 
 if(HFGRID_BUILD_TESTS)
   enable_testing()
+endif()
+if(HFGRID_WITH_PYTHON)
+  add_subdirectory(python)  # binds the library calls of host/app; after enable_testing for its pytest runs
 endif()
 if(HFGRID_BUILD_TESTS OR HFGRID_BUILD_BENCHMARKS)
   add_subdirectory(testbench)

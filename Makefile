@@ -32,7 +32,7 @@ endif
 
 # make run / make test build every component: a missing package is a configure error here, not a
 # smaller build (docs/packaging.md lists the components and their packages).
-CMAKE_FLAGS += -DHFGRID_WITH_SYSTEMC=ON -DHFGRID_WITH_SUNDIALS=ON -DHFGRID_WITH_COSIM=ON -DHFGRID_WITH_MPI=ON
+CMAKE_FLAGS += -DHFGRID_WITH_SYSTEMC=ON -DHFGRID_WITH_SUNDIALS=ON -DHFGRID_WITH_COSIM=ON -DHFGRID_WITH_MPI=ON -DHFGRID_WITH_PYTHON=ON
 
 .PHONY: deps configure build run test bench accept sweep clean format
 deps:
