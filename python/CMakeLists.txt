@@ -17,7 +17,9 @@ if(HFGRID_WITH_COSIM)
   list(APPEND _libs hfgrid::chip hfgrid::chip_emulated)
 endif()
 
-pybind11_add_module(hfgrid_python MODULE ${_sources})
+# NO_EXTRAS: no link-time optimisation or stripping of pybind11's own; the module is built like the
+# libraries it calls (and the sanitizer builds instrument it like them).
+pybind11_add_module(hfgrid_python MODULE NO_EXTRAS ${_sources})
 set(_pkg_dir ${PROJECT_BINARY_DIR}/python/hfgrid)
 # RPATH of the installed module: from <prefix>/<install dir>/hfgrid to <prefix>/<libdir>, where
 # libhfgrid_*.so live (the build tree's RPATH is CMake's absolute one).
@@ -44,11 +46,19 @@ install(TARGETS hfgrid_python LIBRARY DESTINATION ${HFGRID_PYTHON_INSTALL_DIR}/h
 # pytest under ctest (label python), one ctest test per file so that ctest -j spreads them. The
 # tests import the module from the build tree and run the built CLI (HFGRID_BIN).
 if(HFGRID_BUILD_TESTS)
+  set(_env "PYTHONPATH=${PROJECT_BINARY_DIR}/python;HFGRID_BIN=$<TARGET_FILE:hfgrid_cli>;HFGRID_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+  if(HFGRID_SANITIZE)
+    # An instrumented module in an uninstrumented interpreter: ASan's runtime must be the first
+    # library loaded (LD_PRELOAD); the interpreter's own allocations at exit are not ours to leak-check.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE _asan
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND _env "LD_PRELOAD=${_asan}" "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0")
+  endif()
   set(_tests maps solve planner arm emulator chip sweep errors stubs gil)
   foreach(t IN LISTS _tests)
     add_test(NAME python.${t}
       COMMAND ${Python3_EXECUTABLE} -m pytest ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${t}.py -q -p no:cacheprovider)
     set_tests_properties(python.${t} PROPERTIES LABELS python TIMEOUT 120
-      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;HFGRID_BIN=$<TARGET_FILE:hfgrid_cli>;HFGRID_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+      ENVIRONMENT "${_env}")
   endforeach()
 endif()
