@@ -5,14 +5,18 @@
 # component (with every other package made unfindable), builds and plans on the shipped Berlin map
 # with its own independent checks; the same program built from `pkg-config hfgrid`.
 set(_sanitize_flags "")
+set(_python "")
 if(HFGRID_SANITIZE)
   set(_sanitize_flags "-fsanitize=address,undefined")
+elseif(HFGRID_WITH_PYTHON)
+  # (a sanitized module needs ASan preloaded into the interpreter: the python.* tests do that)
+  set(_python ${Python3_EXECUTABLE})
 endif()
 add_test(NAME package.install_and_consume
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package-check -DMAP=${PROJECT_SOURCE_DIR}/data/maps/Berlin_1_256.map
           -DSCEN=${PROJECT_SOURCE_DIR}/data/maps/Berlin_1_256.map.scen -DCXX=${CMAKE_CXX_COMPILER}
-          "-DCXX_FLAGS=${_sanitize_flags}" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_package.cmake)
+          "-DCXX_FLAGS=${_sanitize_flags}" "-DPYTHON=${_python}" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_package.cmake)
 set_tests_properties(package.install_and_consume PROPERTIES LABELS package TIMEOUT 300)
 
 # The planner-only configuration (every optional component off, their packages unfindable) in

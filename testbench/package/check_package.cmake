@@ -5,6 +5,7 @@
 #   -DMAP= -DSCEN= the shipped street map and its scenarios
 #   -DCXX=         the C++ compiler; -DCXX_FLAGS= flags the hfgrid build used that a consumer
 #                  must share (the sanitizer runtimes)
+#   -DPYTHON=      the interpreter the Python module was built for (empty: no module to check)
 # Every step is an argument list (no shell); the first that fails stops the test with its output.
 cmake_minimum_required(VERSION 3.25)
 include(${CMAKE_CURRENT_LIST_DIR}/package_steps.cmake)
@@ -58,3 +59,16 @@ step("compile with pkg-config's flags" ${CXX} -std=c++20 -O1 ${extra} ${SOURCE_D
   ${pc_flags} -o ${WORK}/plan_berlin_pc)
 step("run the pkg-config build" ${WORK}/plan_berlin_pc ${MAP} ${SCEN} 10)
 message(STATUS "${step_out}")
+
+# The Python module from the prefix alone: PYTHONPATH names the install's package folder, and the
+# module finds libhfgrid_*.so through its own RPATH (no LD_LIBRARY_PATH).
+if(PYTHON)
+  set(py_dir ${prefix}/lib/python3/dist-packages)
+  if(NOT EXISTS ${py_dir}/hfgrid/__init__.pyi)
+    message(FATAL_ERROR "the install has no Python package with its stubs in ${py_dir}/hfgrid")
+  endif()
+  unset(ENV{LD_LIBRARY_PATH})
+  set(ENV{PYTHONPATH} ${py_dir})
+  step("the installed Python module" ${PYTHON} ${SOURCE_DIR}/testbench/package/consumer/plan_berlin.py ${MAP} ${SCEN} 10)
+  message(STATUS "${step_out}")
+endif()
