@@ -50,9 +50,13 @@ if(HFGRID_BUILD_TESTS)
   if(HFGRID_SANITIZE)
     # An instrumented module in an uninstrumented interpreter: ASan's runtime must be the first
     # library loaded (LD_PRELOAD); the interpreter's own allocations at exit are not ours to leak-check.
+    # libstdc++ too: the interpreter does not link it, and ASan's __cxa_throw interceptor needs the
+    # real one at start-up ("real___cxa_throw != 0").
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE _asan
                     OUTPUT_STRIP_TRAILING_WHITESPACE)
-    list(APPEND _env "LD_PRELOAD=${_asan}" "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0")
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so OUTPUT_VARIABLE _stdcxx
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND _env "LD_PRELOAD=${_asan}:${_stdcxx}" "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0")
   endif()
   set(_tests maps solve planner arm emulator chip sweep errors stubs gil)
   foreach(t IN LISTS _tests)

@@ -18,6 +18,13 @@
 #include "hfgrid/rtl/built_chips.h"
 #include "tlm_host_initiator.h"
 
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/asan_interface.h>
+namespace {
+constexpr std::size_t kUnusedStackBytes = 256 * 1024;  // below the current frame, of the 8 MiB main stack
+}
+#endif
+
 namespace hfgrid::cosim {
 
 namespace {
@@ -68,11 +75,22 @@ Elaboration::Elaboration(const CosimConfig& config, SimOptions options) {
   engine = std::make_unique<AnalogEngine>(config.array, config.array, config.adc_bits, config.analog,
                                           config.noise_seed, config.comparator_offset_volt,
                                           config.record_samples, config.adc_lanes);
-  if (g_elaborated.exchange(true))
+  if (g_elaborated.exchange(true)) {
+#if defined(__SANITIZE_ADDRESS__)
+    // SystemC's coroutines (QuickThreads) switch stacks without telling AddressSanitizer (Debian's
+    // libsystemc has no __sanitizer_start_switch_fiber annotations), so after a simulation ASan no
+    // longer knows the main stack's bounds: its handler of the throw below leaves the redzones of
+    // frames that ran deeper before it in place, and then reports its own write into them as an
+    // overflow (google/sanitizers issue 189, "False positive error reports may follow"). The stack
+    // below this frame is unused: clear its stale shadow before throwing.
+    char here = 0;
+    __asan_unpoison_memory_region(&here - kUnusedStackBytes, kUnusedStackBytes);
+#endif
     throw Error(
         "EmulatedChip, TlmChip: one emulated chip per process (SystemC elaborates one design per "
         "process and cannot start another after a simulation ran); run a second chip in another "
         "process");
+  }
   if (options.quiet) {
     setenv("SYSTEMC_DISABLE_COPYRIGHT_MESSAGE", "1", 0);  // keep stdout clean (the CLI's JSON)
     sc_core::sc_report_handler::set_actions(sc_core::SC_INFO,
