@@ -22,7 +22,8 @@
 #include <sanitizer/asan_interface.h>
 namespace {
 constexpr std::size_t kUnusedStackBytes = 256 * 1024;  // below the current frame, of the 8 MiB main stack
-}
+constexpr std::size_t kUnwoundStackBytes = 32 * 1024;  // above it: the frames up to the caller's catch
+}  // namespace
 #endif
 
 namespace hfgrid::cosim {
@@ -80,11 +81,12 @@ Elaboration::Elaboration(const CosimConfig& config, SimOptions options) {
     // SystemC's coroutines (QuickThreads) switch stacks without telling AddressSanitizer (Debian's
     // libsystemc has no __sanitizer_start_switch_fiber annotations), so after a simulation ASan no
     // longer knows the main stack's bounds: its handler of the throw below leaves the redzones of
-    // frames that ran deeper before it in place, and then reports its own write into them as an
-    // overflow (google/sanitizers issue 189, "False positive error reports may follow"). The stack
-    // below this frame is unused: clear its stale shadow before throwing.
+    // the frames this exception unwinds (and of deeper ones that ran before) in place, and then
+    // reports its own write into them as an overflow (google/sanitizers issue 189, "False positive
+    // error reports may follow"). Clear the shadow of the stack below this frame (unused) and of
+    // the few frames above it that the throw unwinds to its catch, before throwing.
     char here = 0;
-    __asan_unpoison_memory_region(&here - kUnusedStackBytes, kUnusedStackBytes);
+    __asan_unpoison_memory_region(&here - kUnusedStackBytes, kUnusedStackBytes + kUnwoundStackBytes);
 #endif
     throw Error(
         "EmulatedChip, TlmChip: one emulated chip per process (SystemC elaborates one design per "
