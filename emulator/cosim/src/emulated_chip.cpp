@@ -82,9 +82,10 @@ Elaboration::Elaboration(const CosimConfig& config, SimOptions options) {
     // libsystemc has no __sanitizer_start_switch_fiber annotations), so after a simulation ASan no
     // longer knows the main stack's bounds: its handler of the throw below leaves the redzones of
     // the frames this exception unwinds (and of deeper ones that ran before) in place, and then
-    // reports its own write into them as an overflow (google/sanitizers issue 189, "False positive
-    // error reports may follow"). Clear the shadow of the stack below this frame (unused) and of
-    // the few frames above it that the throw unwinds to its catch, before throwing.
+    // reports its own write into them as an overflow (its warning says "False positive error
+    // reports may follow" and cites github.com/google/sanitizers/issues/189, stack switching).
+    // Clear the shadow of the stack below this frame (unused) and of the few frames above it that
+    // the throw unwinds to its catch, before throwing.
     char here = 0;
     __asan_unpoison_memory_region(&here - kUnusedStackBytes, kUnusedStackBytes + kUnwoundStackBytes);
 #endif
