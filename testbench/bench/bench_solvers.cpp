@@ -1,13 +1,31 @@
 // Google Benchmark cases of the digital Laplace solvers, with hypre's PFMG-preconditioned CG
-// (struct interface) run side by side on the same matrix. See docs/performance.md.
+// (struct interface) run side by side on the same problem. See docs/performance.md.
 //
 // Maps: "empty" (every cell free), "random" (each cell a Dirichlet obstacle with probability 0.2,
 // generate_random with seed kSeed), "serpentine<W>" and "maze<W>" (generate_maze, corridors W
-// wide, Neumann walls); the centre cell is the goal (forced free); the ghost ring holds phi = 1. Every solve
-// goes to the relative residual 1e-10 (||b - A u|| / ||b||). Times are wall-clock seconds of the whole solve:
-// for CHOLMOD analyse + factor + solve, for multigrid the hierarchy set-up + FCG, for hypre building its
-// struct matrix and vectors + PFMG set-up + PCG solve. The assembly of the hfgrid system itself is not timed
-// for any solver.
+// wide, Neumann walls); the centre cell is the goal (forced free); the ghost ring holds phi = 1.
+// Every solve goes to the relative residual 1e-10 (||b - A u|| / ||b||) from u = 0.
+//
+// What each timed region (wall-clock seconds a solve) contains:
+//  - hfgrid's solvers (BM_Cholmod, BM_Multigrid, BM_MultigridChecked, BM_Relax, BM_Sweep) start from hfgrid's
+//    assembled system (assemble_laplace: the unknowns, the floating-component analysis, A and b),
+//    which is built once per map, outside every timed region. CHOLMOD: the copy of A to 64-bit
+//    indices, analyse + factor + solve and the residual check. Multigrid: the hierarchy set-up
+//    from A (counter setup_s) and the FCG iterations; BM_MultigridChecked's "fresh" cases also
+//    construct the solver object and allocate its workspace, the others reuse it. Relaxations
+//    (BM_Relax, BM_Sweep): their sweeps and residual checks.
+//  - hypre (BM_HyprePfmgPcg) starts from the map's cell kinds, as a native hypre user would, and
+//    pays all of its own work: HYPRE_StructGrid and stencil creation, the 5-point stencil values
+//    and right-hand side computed from the cell kinds, matrix and vector SetBoxValues + Assemble
+//    (together counter build_s), PCG + PFMG set-up (counter setup_s), the PCG solve, reading the
+//    solution back into a field over all cells, and destroying hypre's objects. It uses nothing
+//    of hfgrid's system, not even its unknown mask (no mask is precomputed): it takes every free
+//    cell as an unknown, which holds on the maps it runs on (Dirichlet obstacles only, so every
+//    free component touches a clamped cell or the ring and none floats) and is checked before
+//    timing (LaplaceSystem::floating_cells == 0). Mapping the solution onto hfgrid's numbering of
+//    the unknowns, for the checks, is not timed.
+// Before timing, BM_HyprePfmgPcg and BM_MultigridChecked check their solution against CHOLMOD's
+// (max relative difference < 1e-8; hypre also a true residual < 1e-9 against hfgrid's system).
 #include <HYPRE_struct_ls.h>
 #include <HYPRE_utilities.h>
 #include <benchmark/benchmark.h>
@@ -136,30 +154,47 @@ void run_sweeps(benchmark::State& state, Method method, std::vector<Index> exten
   state.SetLabel(size_label("empty", extents) + ", " + std::to_string(sweeps) + " sweeps");
 }
 
-// ---- hypre: PFMG-preconditioned CG on the same matrix ----
-
-/// hypre's struct matrix of the same system on the full W x H box: the rows of the unknowns are
-/// the rows of A (links to clamped cells and to the ring removed, as in A); every other cell
-/// (obstacle, goal, floating free cell) gets an identity row with right-hand side 0, hypre's usual
-/// treatment of cells outside the domain. Solves to kTol with PCG (two-norm residual criterion)
-/// preconditioned by one PFMG V-cycle; returns the unknowns' values.
-struct HypreRun {
-  Eigen::VectorXd u;
-  HYPRE_Int iterations = 0;
-  double residual = 0.0;
-};
+// ---- hypre: PFMG-preconditioned CG, set up from the map as a native hypre user would ----
 
 /// PFMG options: relaxation (hypre: 1 weighted Jacobi, the default; 2 symmetric red-black
-/// Gauss-Seidel) and coarse operator (0 Galerkin, the default; 1 non-Galerkin 5-point).
+/// Gauss-Seidel) and coarse operator (0 Galerkin, the default; 1 non-Galerkin 5-point). With
+/// red-black Gauss-Seidel PFMG always uses the non-Galerkin operator (hypre_PFMGSetup sets
+/// rap_type 1 for relax_type 2 or 3), so kPfmgRbgs and kPfmgRbgsRap1 run the same solver.
 struct PfmgConfig {
   int relax_type = 1;
   int rap_type = 0;
 };
 
-HypreRun hypre_pfmg_pcg(const Problem& p, const PfmgConfig& cfg) {
-  const GridShape& shape = p.grid.shape();
-  const LaplaceSystem& s = p.system;
-  const auto w = static_cast<HYPRE_Int>(shape.extent(0)), h = static_cast<HYPRE_Int>(shape.extent(1));
+// The three configurations compared on random_1024. Red-black Gauss-Seidel was hypre's fastest
+// there (docs/performance.md), so kPfmgRbgs runs the other side-by-side cases.
+constexpr PfmgConfig kPfmgDefault{1, 0};   // weighted Jacobi, Galerkin: hypre's defaults
+constexpr PfmgConfig kPfmgRbgs{2, 0};      // symmetric red-black Gauss-Seidel (non-Galerkin, see above)
+constexpr PfmgConfig kPfmgRbgsRap1{2, 1};  // the same, non-Galerkin asked for explicitly
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+struct HypreRun {
+  std::vector<double> x;  // u on every cell of the W x H box, in cell order (0 where not an unknown)
+  HYPRE_Int iterations = 0;
+  double build_s = 0.0;  // struct grid, stencil, stencil values, matrix and vectors (seconds)
+  double setup_s = 0.0;  // PCG + PFMG set-up (seconds)
+};
+
+/// hypre's struct system built from the cell kinds alone, not from hfgrid's assembled matrix.
+/// Every free cell is an unknown (true without floating free cells; the caller checks), with the
+/// 5-point row of eq. (3) in laplace_system.h: each side whose neighbour is not a Neumann obstacle
+/// adds 1 to the diagonal (a side on the ghost ring too: u = 0 there), a free neighbour gives -1,
+/// a goal neighbour 1 on the right-hand side. Every other cell gets an identity row with
+/// right-hand side 0, hypre's usual treatment of cells outside the domain. Solves to kTol with PCG
+/// (two-norm residual criterion) preconditioned by one PFMG V-cycle and reads the solution back.
+HypreRun hypre_pfmg_pcg(const Grid& map, const PfmgConfig& cfg) {
+  const auto t0 = Clock::now();
+  const auto w = static_cast<HYPRE_Int>(map.shape().extent(0)),
+             h = static_cast<HYPRE_Int>(map.shape().extent(1));
   HYPRE_Int lo[2] = {0, 0}, hi[2] = {w - 1, h - 1};
 
   HYPRE_StructGrid grid;
@@ -171,25 +206,33 @@ HypreRun hypre_pfmg_pcg(const Problem& p, const PfmgConfig& cfg) {
   HYPRE_Int offsets[5][2] = {{0, 0}, {-1, 0}, {1, 0}, {0, -1}, {0, 1}};
   for (HYPRE_Int k = 0; k < 5; ++k) HYPRE_StructStencilSetElement(stencil, k, offsets[k]);
 
-  const Index cells = shape.size();
-  std::vector<double> values(static_cast<std::size_t>(5 * cells), 0.0),
-      rhs(static_cast<std::size_t>(cells), 0.0), x(static_cast<std::size_t>(cells), 0.0);
-  const int dir_axis[5] = {0, 0, 0, 1, 1}, dir_step[5] = {0, -1, 1, -1, 1};
-  for (Index c = 0; c < cells; ++c) {
-    double* v = &values[static_cast<std::size_t>(5 * c)];
-    const Index j = s.unknown_of_cell[static_cast<std::size_t>(c)];
-    if (j < 0) {
-      v[0] = 1.0;
-      continue;
+  const std::vector<CellKind>& kind = map.cells();
+  const std::size_t cells = kind.size();
+  std::vector<double> values(5 * cells, 0.0), rhs(cells, 0.0);
+  HypreRun run;
+  run.x.assign(cells, 0.0);
+  // Stencil entry k of cell c: the side towards `nb`, or the ghost ring when !inside.
+  auto side = [&kind](double* v, double& b, int k, bool inside, std::size_t nb) {
+    if (inside && kind[nb] == CellKind::NeumannObstacle) return;  // no flux across this face
+    v[0] += 1.0;
+    if (!inside) return;
+    if (kind[nb] == CellKind::Free) v[k] = -1.0;
+    if (kind[nb] == CellKind::Goal) b += 1.0;  // u = 1 at a goal
+  };
+  const auto row = static_cast<std::size_t>(w);
+  for (HYPRE_Int y = 0; y < h; ++y)
+    for (HYPRE_Int x = 0; x < w; ++x) {
+      const std::size_t c = static_cast<std::size_t>(x) + row * static_cast<std::size_t>(y);
+      double* v = &values[5 * c];
+      if (kind[c] != CellKind::Free) {
+        v[0] = 1.0;
+        continue;
+      }
+      side(v, rhs[c], 1, x > 0, c - 1);
+      side(v, rhs[c], 2, x + 1 < w, c + 1);
+      side(v, rhs[c], 3, y > 0, c - row);
+      side(v, rhs[c], 4, y + 1 < h, c + row);
     }
-    v[0] = s.a.coeff(static_cast<int>(j), static_cast<int>(j));
-    for (int k = 1; k < 5; ++k) {
-      const Index nb = shape.neighbor(c, dir_axis[k], dir_step[k]);
-      const Index jn = nb < 0 ? -1 : s.unknown_of_cell[static_cast<std::size_t>(nb)];
-      if (jn >= 0) v[k] = s.a.coeff(static_cast<int>(jn), static_cast<int>(j));
-    }
-    rhs[static_cast<std::size_t>(c)] = s.b[j];
-  }
   HYPRE_StructMatrix a;
   HYPRE_StructMatrixCreate(MPI_COMM_WORLD, grid, stencil, &a);
   HYPRE_StructMatrixInitialize(a);
@@ -202,10 +245,12 @@ HypreRun hypre_pfmg_pcg(const Problem& p, const PfmgConfig& cfg) {
   HYPRE_StructVectorInitialize(b);
   HYPRE_StructVectorInitialize(xv);
   HYPRE_StructVectorSetBoxValues(b, lo, hi, rhs.data());
-  HYPRE_StructVectorSetBoxValues(xv, lo, hi, x.data());
+  HYPRE_StructVectorSetBoxValues(xv, lo, hi, run.x.data());
   HYPRE_StructVectorAssemble(b);
   HYPRE_StructVectorAssemble(xv);
+  run.build_s = seconds_since(t0);
 
+  const auto t1 = Clock::now();
   HYPRE_StructSolver pcg, pfmg;
   HYPRE_StructPCGCreate(MPI_COMM_WORLD, &pcg);
   HYPRE_StructPCGSetMaxIter(pcg, 500);
@@ -223,14 +268,10 @@ HypreRun hypre_pfmg_pcg(const Problem& p, const PfmgConfig& cfg) {
   HYPRE_StructPFMGSetNumPostRelax(pfmg, 1);
   HYPRE_StructPCGSetPrecond(pcg, HYPRE_StructPFMGSolve, HYPRE_StructPFMGSetup, pfmg);
   HYPRE_StructPCGSetup(pcg, a, b, xv);
+  run.setup_s = seconds_since(t1);
   HYPRE_StructPCGSolve(pcg, a, b, xv);
-  HypreRun run;
   HYPRE_StructPCGGetNumIterations(pcg, &run.iterations);
-  HYPRE_StructPCGGetFinalRelativeResidualNorm(pcg, &run.residual);
-  HYPRE_StructVectorGetBoxValues(xv, lo, hi, x.data());
-  run.u.resize(s.unknowns());
-  for (Index j = 0; j < s.unknowns(); ++j)
-    run.u[j] = x[static_cast<std::size_t>(s.cell_of_unknown[static_cast<std::size_t>(j)])];
+  HYPRE_StructVectorGetBoxValues(xv, lo, hi, run.x.data());
 
   HYPRE_StructPFMGDestroy(pfmg);
   HYPRE_StructPCGDestroy(pcg);
@@ -242,12 +283,29 @@ HypreRun hypre_pfmg_pcg(const Problem& p, const PfmgConfig& cfg) {
   return run;
 }
 
+/// The unknowns' values of a field over all cells (hfgrid's numbering, for the checks).
+Eigen::VectorXd unknowns_of(const LaplaceSystem& s, const std::vector<double>& x) {
+  Eigen::VectorXd u(s.unknowns());
+  for (Index j = 0; j < s.unknowns(); ++j)
+    u[j] = x[static_cast<std::size_t>(s.cell_of_unknown[static_cast<std::size_t>(j)])];
+  return u;
+}
+
 void BM_HyprePfmgPcg(benchmark::State& state, std::string map, std::vector<Index> extents, PfmgConfig cfg) {
   Problem& p = problem(map, extents);
-  // Same matrix, same answer: without this check the comparison would be meaningless.
-  const HypreRun check = hypre_pfmg_pcg(p, cfg);
-  const double err = max_rel_diff(check.u, reference(p));
-  const double true_res = relative_residual(p.system, check.u);
+  // hypre_pfmg_pcg takes every free cell as an unknown, which only a floating free component
+  // (one enclosed by Neumann obstacles alone) would contradict; with Dirichlet obstacles every
+  // free component touches a clamped cell or the ring.
+  if (p.grid.dims() != 2 || p.grid.shape().periodic(0) || p.grid.shape().periodic(1) ||
+      p.system.floating_cells != 0) {
+    state.SkipWithError("hypre_pfmg_pcg needs a non-periodic 2-D grid without floating free cells");
+    return;
+  }
+  // Same system, same answer: without this check the comparison would be meaningless.
+  const HypreRun check = hypre_pfmg_pcg(p.grid, cfg);
+  const Eigen::VectorXd u_check = unknowns_of(p.system, check.x);
+  const double err = max_rel_diff(u_check, reference(p));
+  const double true_res = relative_residual(p.system, u_check);
   if (!(err < 1e-8) || !(true_res < 1e-9)) {
     state.SkipWithError(("hypre disagrees with CHOLMOD: max rel diff " + std::to_string(err) + ", residual " +
                          std::to_string(true_res))
@@ -255,14 +313,20 @@ void BM_HyprePfmgPcg(benchmark::State& state, std::string map, std::vector<Index
     return;
   }
   HypreRun run;
+  double build_s = 0.0, setup_s = 0.0;
   for (auto _ : state) {
-    run = hypre_pfmg_pcg(p, cfg);
-    benchmark::DoNotOptimize(run.u.data());
+    run = hypre_pfmg_pcg(p.grid, cfg);
+    build_s += run.build_s;
+    setup_s += run.setup_s;
+    benchmark::DoNotOptimize(run.x.data());
   }
+  const auto n = static_cast<double>(state.iterations());
   state.counters["its"] = static_cast<double>(run.iterations);
-  state.counters["residual"] = relative_residual(p.system, run.u);
+  state.counters["residual"] = relative_residual(p.system, unknowns_of(p.system, run.x));
   state.counters["err_vs_cholmod"] = err;
   state.counters["unknowns"] = static_cast<double>(p.system.unknowns());
+  state.counters["build_s"] = build_s / n;
+  state.counters["setup_s"] = setup_s / n;
   state.SetLabel(size_label(map, extents) + " relax=" + std::to_string(cfg.relax_type) +
                  " rap=" + std::to_string(cfg.rap_type) + " (1 MPI process)");
 }
@@ -320,43 +384,43 @@ void BM_Sweep(benchmark::State& state, Method method, std::vector<Index> extents
 
 using V = std::vector<Index>;
 
-// The side-by-side comparison of the performance target (docs/performance.md).
-BENCHMARK_CAPTURE(BM_HyprePfmgPcg, random_1024_default, std::string("random"), V{1024, 1024},
-                  PfmgConfig{1, 0})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->MinTime(2.0);
-BENCHMARK_CAPTURE(BM_HyprePfmgPcg, random_1024_rbgs, std::string("random"), V{1024, 1024}, PfmgConfig{2, 0})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->MinTime(2.0);
-BENCHMARK_CAPTURE(BM_HyprePfmgPcg, random_1024_rbgs_rap1, std::string("random"), V{1024, 1024},
-                  PfmgConfig{2, 1})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->MinTime(2.0);
-BENCHMARK_CAPTURE(BM_MultigridChecked, random_1024_2threads, std::string("random"), V{1024, 1024}, 2, false)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->MinTime(2.0);
-BENCHMARK_CAPTURE(BM_MultigridChecked, random_1024_2threads_fresh, std::string("random"), V{1024, 1024}, 2,
-                  true)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->MinTime(2.0);
-BENCHMARK_CAPTURE(BM_MultigridChecked, random_1024_1thread, std::string("random"), V{1024, 1024}, 1, false)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->MinTime(2.0);
-BENCHMARK_CAPTURE(BM_MultigridChecked, random_1024_1thread_fresh, std::string("random"), V{1024, 1024}, 1,
-                  true)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->MinTime(2.0);
+// hypre with the PFMG configuration `config` on the n x n grid `map`, named map_n_name.
+#define HFGRID_HYPRE(map, n, name, config, min_time)                                         \
+  BENCHMARK_CAPTURE(BM_HyprePfmgPcg, map##_##n##_##name, std::string(#map), V{n, n}, config) \
+      ->Unit(benchmark::kMillisecond)                                                        \
+      ->UseRealTime()                                                                        \
+      ->MinTime(min_time)
+// Checked multigrid on `threads` threads (`fresh`: see BM_MultigridChecked), named map_n_name.
+#define HFGRID_MG_CHECKED(map, n, name, threads, fresh, min_time)                                        \
+  BENCHMARK_CAPTURE(BM_MultigridChecked, map##_##n##_##name, std::string(#map), V{n, n}, threads, fresh) \
+      ->Unit(benchmark::kMillisecond)                                                                    \
+      ->UseRealTime()                                                                                    \
+      ->MinTime(min_time)
+
+// The side-by-side comparison of the performance target (docs/performance.md): every PFMG
+// configuration, multigrid on 2 and 1 threads with a reused and a fresh solver object, CHOLMOD.
+HFGRID_HYPRE(random, 1024, default, kPfmgDefault, 2.0);
+HFGRID_HYPRE(random, 1024, rbgs, kPfmgRbgs, 2.0);
+HFGRID_HYPRE(random, 1024, rbgs_rap1, kPfmgRbgsRap1, 2.0);
+HFGRID_MG_CHECKED(random, 1024, 2threads, 2, false, 2.0);
+HFGRID_MG_CHECKED(random, 1024, 2threads_fresh, 2, true, 2.0);
+HFGRID_MG_CHECKED(random, 1024, 1thread, 1, false, 2.0);
+HFGRID_MG_CHECKED(random, 1024, 1thread_fresh, 1, true, 2.0);
 BENCHMARK_CAPTURE(BM_Cholmod, random_1024, std::string("random"), V{1024, 1024})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(2);
+
+// The same comparison on the empty map and at 2048^2: hypre's fastest configuration on random_1024
+// (kPfmgRbgs; an HFGRID_HYPRE line with another name and configuration runs the others) against
+// multigrid on 1 and 2 threads.
+#define HFGRID_SIDE_BY_SIDE(map, n, min_time)             \
+  HFGRID_HYPRE(map, n, rbgs, kPfmgRbgs, min_time);        \
+  HFGRID_MG_CHECKED(map, n, 1thread, 1, false, min_time); \
+  HFGRID_MG_CHECKED(map, n, 2threads, 2, false, min_time)
+HFGRID_SIDE_BY_SIDE(random, 2048, 1.0);
+HFGRID_SIDE_BY_SIDE(empty, 1024, 2.0);
+HFGRID_SIDE_BY_SIDE(empty, 2048, 1.0);
 
 // Multigrid and CHOLMOD on the size ladder.
 #define HFGRID_DIRECT_AND_MG(map, name, ...)                                       \
