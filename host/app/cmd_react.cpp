@@ -174,6 +174,8 @@ int run_react(const ReactOptions& o, const CLI::App& cmd) {
   if (!chip) reject_chip_options(cmd, {"--chip-bc", "--chip-step-cycles", "--chip-window"});
 #else
   if (chip) throw_unbuilt("--backend chip (the emulated chip)", "HFGRID_WITH_COSIM");
+  for (const char* opt : {"--chip-bc", "--chip-step-cycles", "--chip-window"})
+    if (cmd.count(opt)) throw InputError(std::string(opt) + ": goes with --backend chip");
 #endif
   if (chip && cmd.count("--iters-per-step"))
     throw InputError(

@@ -1,66 +1,58 @@
 // hfgrid: harmonic-function path planning on grids (Connolly & Grupen 1993) and its analog chip.
+//
+// The commands of the heavy components (the emulator and sweeps with SUNDIALS, the co-simulated
+// chip with SystemC, distributed solves with MPI and hypre) live in a module loaded only when
+// the command line asks for one of them: loading those libraries and running their static
+// initialisers costs about 30 ms, as much as a 512^2 multigrid solve, and the planner and the
+// digital solvers need none of it (docs/performance.md, "Whole process"). Every other command
+// line runs the same code compiled into this executable without them; what that code cannot
+// parse goes to the module, whose error message is the one to print.
+#include <dlfcn.h>
+
 #include <iostream>
+#include <string_view>
 
 #include "cli_common.h"
-#include "hfgrid/core/error.h"
-#include "hfgrid/core/input_limits.h"
+
+namespace {
+
+#ifdef HFGRID_CLI_MODULE
+/// True when some argument names a heavy command or option (or asks for help, which lists every
+/// command's options). Conservative: an argument "chip" anywhere (the value of --backend) loads
+/// the module; a mistaken load costs only its time.
+bool needs_module(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    for (std::string_view heavy :
+         {"emulate", "sweep", "cosim", "chip", "--mpi", "-h", "--help", "--help-all"})
+      if (a == heavy) return true;
+    if (a.starts_with("--backend=") || a.starts_with("--mpi")) return true;
+  }
+  return false;
+}
+#endif
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  using namespace hfgrid;
-  CLI::App app{
-      "hfgrid: harmonic-function path planning on grid configuration spaces and the analog\n"
-      "resistive-grid chip that computes it (Connolly & Grupen 1993; Tarassenko & Blake 1990)."};
-  app.set_version_flag("--version", std::string("hfgrid ") + HFGRID_VERSION);
-  app.require_subcommand(1);
-  // The input limits (docs/maps.md, "Bad input and limits"), before or after the subcommand.
-  app.fallthrough();
-  InputLimits limits;
-  app.add_option("--max-cells", limits.max_cells,
-                 "Largest grid, image or field any input may declare, in cells (default 2^28)")
-      ->check(CLI::Range(Index{1}, GridShape::kMaxCells))
-      ->capture_default_str();
-  app.add_option("--max-text-bytes", limits.max_text_bytes,
-                 "Largest config, .scen, YAML, JSON, starts or CSV file read, in bytes (default 2^28)")
-      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40))
-      ->capture_default_str();
-  std::function<int()> run;
-  cli::add_solve_command(app, run);
-  cli::add_map_command(app, run);
-#if HFGRID_HAVE_EMULATOR
-  cli::add_emulate_command(app, run);
-#else
-  cli::add_unbuilt_command(app, run, "emulate", "Settle the analog array emulator", "HFGRID_WITH_SUNDIALS");
-#endif
-  cli::add_plan_command(app, run);
-  cli::add_arm_command(app, run);
-  cli::add_react_command(app, run);
-#if HFGRID_HAVE_COSIM
-  cli::add_cosim_command(app, run);
-#else
-  cli::add_unbuilt_command(app, run, "cosim", "Co-simulate the emulated chip", "HFGRID_WITH_COSIM");
-#endif
-#if HFGRID_HAVE_EMULATOR
-  cli::add_sweep_command(app, run);
-#else
-  cli::add_unbuilt_command(app, run, "sweep", "Settling-time and resolution sweeps", "HFGRID_WITH_SUNDIALS");
-#endif
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);  // prints help, version or the parse error
-    return code == 0 ? cli::kOk : cli::kBadInput;
+#ifdef HFGRID_CLI_MODULE
+  // The module also takes every command line the light commands cannot parse: an option of the
+  // chip backend given without it, say, has its own error message there.
+  const int light =
+      needs_module(argc, argv) ? hfgrid::cli::kParseDeferred : hfgrid::cli::run_main(argc, argv, true);
+  if (light == hfgrid::cli::kParseDeferred) {
+    // found through this executable's RUNPATH (the build's lib/, or $ORIGIN/../lib installed)
+    if (void* module = dlopen(HFGRID_CLI_MODULE, RTLD_NOW | RTLD_LOCAL)) {
+      using Main = int (*)(int, char**);
+      if (auto run = reinterpret_cast<Main>(dlsym(module, "hfgrid_cli_main"))) return run(argc, argv);
+    }
+    const char* why = dlerror();
+    std::cerr << "hfgrid: error: cannot load the CLI module " << HFGRID_CLI_MODULE << ": "
+              << (why != nullptr ? why : "no entry point") << "\n";
+    return hfgrid::cli::kFailed;
   }
-  try {
-    set_default_input_limits(limits);
-    return run();
-  } catch (const InputError& e) {
-    std::cerr << "hfgrid: error: " << e.what() << "\n";
-    return cli::kBadInput;
-  } catch (const std::bad_alloc&) {
-    std::cerr << "hfgrid: error: out of memory (the grid is too large for this machine)\n";
-    return cli::kBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "hfgrid: failed: " << e.what() << "\n";
-    return cli::kFailed;
-  }
+  return light;
+#else
+  return hfgrid::cli::run_main(argc, argv);
+#endif
 }

@@ -4,6 +4,7 @@ hfgrid_add_library(planner
   SOURCES
     src/wide_cholesky.cpp
     src/wide_field.cpp
+    src/wide_multigrid.cpp
     src/planning_field.cpp
     src/streamline.cpp
     src/planner.cpp

@@ -24,3 +24,8 @@ hfgrid_add_benchmark(hfgrid_bench_cosim SOURCES cosim_bench.cpp ${PROJECT_SOURCE
   LIBS hfgrid::cosim hfgrid::chip hfgrid::core)
 target_include_directories(hfgrid_bench_cosim PRIVATE ${PROJECT_SOURCE_DIR}/testbench/cosim)
 endif()
+# hfgrid_bench_process: the whole `hfgrid solve` process next to the solve time it reports
+# (docs/performance.md, "Whole process").
+hfgrid_add_benchmark(hfgrid_bench_process SOURCES process_bench.cpp LIBS hfgrid::core nlohmann_json::nlohmann_json)
+target_compile_definitions(hfgrid_bench_process PRIVATE HFGRID_CLI="$<TARGET_FILE:hfgrid_cli>")
+add_dependencies(hfgrid_bench_process hfgrid_cli)

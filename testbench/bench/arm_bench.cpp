@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "hfgrid/arm/cspace.h"
+#include "hfgrid/planner/planning_field.h"
 
 namespace {
 
@@ -74,6 +75,44 @@ void BM_CSpaceSpatialBoxes(benchmark::State& state) {
 BENCHMARK(BM_CSpaceSpatialBoxes)
     ->Arg(64)
     ->Arg(128)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
+
+// The complete field of the spatial arm of Fig. 4 (docs/paper-figures.md: the table, the box,
+// the joint limits) in its 3-D C-space of n^3 cells, by the layered multigrid (solver 0, the
+// default) and by the banded wide Cholesky factorisation (solver 1, the method before it, up to
+// 64^3). The goal is the free cell nearest (0.6, 0.8, 0.4) n in index order; the C-space is built
+// once, outside the timed region.
+void BM_Field_Fig4(benchmark::State& state) {
+  const Index n = state.range(0);
+  const auto ws =
+      Workspace3D::from_boxes({{{-2, -2, -0.2}, {2, 2, -0.05}}, {{0.35, -0.25, -0.05}, {0.6, 0.25, 0.7}}});
+  SpatialArm arm;
+  arm.column_m = 0.3;
+  arm.lengths_m = {0.45, 0.4};
+  arm.widths_m = {0.08, 0.05, 0.04};
+  arm.joints = {JointRange::limited(-2.5, 2.5), JointRange::limited(-0.5, 2.5),
+                JointRange::limited(-2.8, 2.8)};
+  Grid g = build_spatial_cspace(arm, ws, {n}).grid;
+  Index goal = g.shape().index(std::vector<Index>{6 * n / 10, 8 * n / 10, 4 * n / 10});
+  while (g[goal] != CellKind::Free) goal = (goal + 1) % g.size();
+  g[goal] = CellKind::Goal;
+  const WideSolver solver = state.range(1) == 0 ? WideSolver::Multigrid : WideSolver::Cholesky;
+  PlanningFieldStats st;
+  for (auto _ : state) {
+    PlanningField f = PlanningField::compute(g, BoundaryMix::Dirichlet, 1.0, &st, solver);
+    benchmark::DoNotOptimize(f);
+  }
+  state.counters["cells"] = static_cast<double>(g.size());
+  state.counters["free_cells"] = static_cast<double>(g.count(CellKind::Free));
+  state.counters["layers"] = static_cast<double>(st.layers);
+  state.counters["nnz_L"] = st.nnz_l;
+}
+BENCHMARK(BM_Field_Fig4)
+    ->ArgNames({"n", "solver(0=mg,1=chol)"})
+    ->ArgsProduct({{32, 64}, {0, 1}})
+    ->ArgsProduct({{96, 128}, {0}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(1);

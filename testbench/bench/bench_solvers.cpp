@@ -7,13 +7,16 @@
 // Every solve goes to the relative residual 1e-10 (||b - A u|| / ||b||) from u = 0.
 //
 // What each timed region (wall-clock seconds a solve) contains:
-//  - hfgrid's solvers (BM_Cholmod, BM_Multigrid, BM_MultigridChecked, BM_Relax, BM_Sweep) start from hfgrid's
-//    assembled system (assemble_laplace: the unknowns, the floating-component analysis, A and b),
-//    which is built once per map, outside every timed region. CHOLMOD: the copy of A to 64-bit
-//    indices, analyse + factor + solve and the residual check. Multigrid: the hierarchy set-up
-//    from A (counter setup_s) and the FCG iterations; BM_MultigridChecked's "fresh" cases also
-//    construct the solver object and allocate its workspace, the others reuse it. Relaxations
-//    (BM_Relax, BM_Sweep): their sweeps and residual checks.
+//  - BM_MultigridChecked (the side-by-side cases) starts from the map's cell kinds, as hypre does:
+//    the system's assembly in stencil form (counter assemble_s: the unknowns, the floating-component
+//    analysis, the diagonal and b; no matrix), the hierarchy set-up (counter setup_s) and the FCG
+//    iterations; its "fresh" cases also construct the solver object and allocate its workspace,
+//    the others reuse it.
+//  - hfgrid's other cases (BM_Cholmod, BM_Multigrid, BM_Relax, BM_Sweep) start from hfgrid's
+//    assembled system with its matrix (assemble_laplace), built once per map, outside the timed
+//    region. CHOLMOD: the copy of A to 64-bit indices, analyse + factor + solve and the residual
+//    check. Multigrid: the hierarchy set-up from A and the FCG iterations. Relaxations (BM_Relax,
+//    BM_Sweep): their sweeps and residual checks.
 //  - hypre (BM_HyprePfmgPcg) starts from the map's cell kinds, as a native hypre user would, and
 //    pays all of its own work: HYPRE_StructGrid and stencil creation, the 5-point stencil values
 //    and right-hand side computed from the cell kinds, matrix and vector SetBoxValues + Assemble
@@ -342,27 +345,33 @@ void BM_MultigridChecked(benchmark::State& state, std::string map, std::vector<I
   params.threads = threads;
   MultigridSolver mg(params);
   Eigen::VectorXd u;
-  SolveReport r = mg.solve(p.system, u);
+  // Like hypre, multigrid starts from the cell kinds: its timed region includes the system's
+  // assembly in stencil form (the unknowns, the floating-component analysis, the diagonal and b).
+  SolveReport r = mg.solve(assemble_laplace(p.grid, LaplaceForm::Stencil), u);
   const double err = max_rel_diff(u, reference(p));
   if (!(err < 1e-8)) {
     state.SkipWithError(("multigrid disagrees with CHOLMOD: " + std::to_string(err)).c_str());
     return;
   }
-  double setup_s = 0.0;
+  double setup_s = 0.0, assemble_s = 0.0;
   for (auto _ : state) {
     u.resize(0);
+    const auto t0 = std::chrono::steady_clock::now();
+    const LaplaceSystem system = assemble_laplace(p.grid, LaplaceForm::Stencil);
+    assemble_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (fresh) {
       MultigridSolver once(params);
-      r = once.solve(p.system, u);
+      r = once.solve(system, u);
       setup_s += once.setup_seconds();
     } else {
-      r = mg.solve(p.system, u);
+      r = mg.solve(system, u);
       setup_s += mg.setup_seconds();
     }
     benchmark::DoNotOptimize(u.data());
   }
   report(state, p, r);
   state.counters["err_vs_cholmod"] = err;
+  state.counters["assemble_s"] = assemble_s / static_cast<double>(state.iterations());
   state.counters["setup_s"] = setup_s / static_cast<double>(state.iterations());
   state.counters["levels"] = mg.levels();
   state.SetLabel(size_label(map, extents) +

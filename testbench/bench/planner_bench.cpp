@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <random>
 
 #include "hfgrid/core/map_generator.h"
@@ -37,44 +38,73 @@ Grid maze_with_goal(Index size, Index width) {
   return g;
 }
 
-void field_case(benchmark::State& state, const Grid& g, BoundaryMix mix) {
+// The complete field (PlanningField::compute: everything between the map in memory and the field
+// ready for queries) by `solver`: the layered multigrid (the default) or the banded wide Cholesky
+// factorisation (the reference, and the method before it).
+void field_case(benchmark::State& state, const Grid& g, BoundaryMix mix, WideSolver solver) {
   PlanningFieldStats st;
   for (auto _ : state) {
-    PlanningField f = PlanningField::compute(g, mix, 0.5, &st);
+    PlanningField f = PlanningField::compute(g, mix, 0.5, &st, solver);
     benchmark::DoNotOptimize(f);
   }
   state.counters["free_cells"] = static_cast<double>(g.count(CellKind::Free));
-  state.counters["nnz_L"] = st.nnz_l;
-  state.counters["bands"] = st.bands;
+  state.counters["cells"] = static_cast<double>(g.size());
+  if (st.solver == WideSolver::Cholesky) {
+    state.counters["nnz_L"] = st.nnz_l;
+    state.counters["bands"] = st.bands;
+  } else {
+    state.counters["layers"] = static_cast<double>(st.layers);
+    state.counters["solves"] = static_cast<double>(st.solves);
+    state.counters["its"] = static_cast<double>(st.iterations);
+  }
 }
 
-void BM_Field_Street256(benchmark::State& state) {
-  static const Grid g = street_with_goal();
-  field_case(state, g, static_cast<BoundaryMix>(state.range(0)));
-}
-BENCHMARK(BM_Field_Street256)->Arg(0)->Arg(2)->Unit(benchmark::kMillisecond)->ArgName("bc(0=D,2=mixed)");
+WideSolver solver_arg(std::int64_t a) { return a == 0 ? WideSolver::Multigrid : WideSolver::Cholesky; }
 
-void BM_Field_Street1024(benchmark::State& state) {
-  static const Grid g = street_with_goal(4);
-  field_case(state, g, static_cast<BoundaryMix>(state.range(0)));
+// Milan_2_256 scaled by 1, 2, 4, 8 (256^2 .. 2048^2), Dirichlet and mixed (k = 0.5), by both
+// methods side by side; Cholesky up to 1024^2 (2048^2 takes minutes).
+void BM_Field_Street(benchmark::State& state) {
+  static std::map<Index, Grid> maps;
+  const Index n = state.range(0);
+  auto it = maps.find(n);
+  if (it == maps.end()) it = maps.emplace(n, street_with_goal(n / 256)).first;
+  field_case(state, it->second, static_cast<BoundaryMix>(state.range(1)), solver_arg(state.range(2)));
 }
-BENCHMARK(BM_Field_Street1024)
-    ->Arg(0)
-    ->Arg(2)
+BENCHMARK(BM_Field_Street)
+    ->ArgNames({"N", "bc(0=D,2=mixed)", "solver(0=mg,1=chol)"})
+    ->ArgsProduct({{256}, {0, 2}, {0, 1}})
+    ->ArgsProduct({{512, 1024}, {0, 2}, {0, 1}})
+    ->ArgsProduct({{2048}, {0, 2}, {0}})
     ->Unit(benchmark::kMillisecond)
-    ->Iterations(1)
-    ->ArgName("bc(0=D,2=mixed)");
+    ->UseRealTime()
+    ->MinTime(0.5);
 
 void BM_Field_Maze1024(benchmark::State& state) {
   static const Grid g = maze_with_goal(1024, 4);
-  field_case(state, g, static_cast<BoundaryMix>(state.range(0)));
+  field_case(state, g, static_cast<BoundaryMix>(state.range(0)), solver_arg(state.range(1)));
 }
 BENCHMARK(BM_Field_Maze1024)
-    ->Arg(0)
-    ->Arg(2)
+    ->ArgNames({"bc(0=D,2=mixed)", "solver(0=mg,1=chol)"})
+    ->ArgsProduct({{0, 2}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
-    ->Iterations(1)
-    ->ArgName("bc(0=D,2=mixed)");
+    ->UseRealTime()
+    ->Iterations(1);
+
+// n-D: an empty grid of extent E on every axis (4-D: E^4 cells), the goal at (E/4, ...), the
+// ghost ring held at phi = 1 (Dirichlet).
+void BM_Field_Empty4D(benchmark::State& state) {
+  const Index e = state.range(0);
+  Grid g{GridShape({e, e, e, e})};
+  g.set(std::vector<Index>{e / 4, e / 4, e / 4, e / 4}, CellKind::Goal);
+  field_case(state, g, BoundaryMix::Dirichlet, solver_arg(state.range(1)));
+}
+BENCHMARK(BM_Field_Empty4D)
+    ->ArgNames({"E", "solver(0=mg,1=chol)"})
+    ->ArgsProduct({{12}, {0, 1}})
+    ->ArgsProduct({{16, 24, 32}, {0}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
 
 // The peer: log-space Gauss-Seidel of Wray et al. 2016 on the Dirichlet problem. Each free cell
 // holds v = log u (u = 1 - phi); a sweep sets, in natural order,

@@ -20,7 +20,8 @@ TEST(LaplaceSystem, ChainIsLinearBetweenGoalAndRing) {
   const auto sys = assemble_laplace(g);
   ASSERT_EQ(sys.unknowns(), n - 1);
   const auto u = scatter_field(g, sys, cholmod_reference(sys));
-  for (Index x = 0; x < n; ++x) EXPECT_NEAR(u[static_cast<std::size_t>(x)], 1.0 - double(x) / double(n), 1e-13);
+  for (Index x = 0; x < n; ++x)
+    EXPECT_NEAR(u[static_cast<std::size_t>(x)], 1.0 - double(x) / double(n), 1e-13);
 }
 
 TEST(LaplaceSystem, NeumannEndCarriesNoFluxSoTheChainIsAtTheGoal) {
@@ -55,7 +56,8 @@ TEST(LaplaceSystem, PeriodicCylinderIsLinearAcrossItsAxis) {
   const auto u = scatter_field(g, sys, cholmod_reference(sys));
   for (Index y = 0; y < h; ++y)
     for (Index x = 0; x < w; ++x)
-      EXPECT_NEAR(u[static_cast<std::size_t>(g.shape().index(Coord{x, y}))], 1.0 - double(y) / double(h), 1e-12);
+      EXPECT_NEAR(u[static_cast<std::size_t>(g.shape().index(Coord{x, y}))], 1.0 - double(y) / double(h),
+                  1e-12);
 }
 
 TEST(LaplaceSystem, ComponentWithoutClampCarriesNoFlow) {
@@ -108,8 +110,10 @@ TEST(LaplaceSystem, HarmonicPolynomials2D) {
 }
 
 TEST(LaplaceSystem, HarmonicPolynomials3DAnd4D) {
-  check_polynomial({9, 8, 7}, [](const Coord& c) { return double(c[0] * c[0] + c[1] * c[1] - 2 * c[2] * c[2]); });
-  check_polynomial({5, 6, 4, 5}, [](const Coord& c) { return double(c[0] * c[3] - c[1] * c[1] + c[2] * c[2]); });
+  check_polynomial({9, 8, 7},
+                   [](const Coord& c) { return double(c[0] * c[0] + c[1] * c[1] - 2 * c[2] * c[2]); });
+  check_polynomial({5, 6, 4, 5},
+                   [](const Coord& c) { return double(c[0] * c[3] - c[1] * c[1] + c[2] * c[2]); });
 }
 
 TEST(LaplaceSystem, MatrixIsSymmetricMMatrix) {
@@ -119,9 +123,137 @@ TEST(LaplaceSystem, MatrixIsSymmetricMMatrix) {
   EXPECT_EQ((sys.a - at).norm(), 0.0);
   for (int k = 0; k < sys.a.outerSize(); ++k)
     for (SparseMatrix::InnerIterator it(sys.a, k); it; ++it) {
-      if (it.row() == it.col()) EXPECT_GT(it.value(), 0.0);
-      else EXPECT_LT(it.value(), 0.0);
+      if (it.row() == it.col())
+        EXPECT_GT(it.value(), 0.0);
+      else
+        EXPECT_LT(it.value(), 0.0);
     }
+}
+
+// The assembly against a brute-force one written here from the paper's equations: unknowns are
+// the free cells a breadth-first search from the clamped cells and the ring reaches through free
+// cells (§3.2), and every row sums its faces with Coord arithmetic (no GridShape::neighbor),
+// entries accumulated as triplets. Random maps of both obstacle kinds and their mixture, with
+// periodic axes of extents 1, 2 and more, Neumann pockets and a fully periodic grid without a
+// clamp (no unknown at all).
+void expect_assembly_matches_brute_force(const Grid& g) {
+  const GridShape& s = g.shape();
+  const int n = s.dims();
+  auto step = [&](const Coord& c, int a, int d, Coord& out) {
+    out = c;
+    Index& x = out[static_cast<std::size_t>(a)];
+    x += d;
+    if (x >= 0 && x < s.extent(a)) return true;
+    if (!s.periodic(a)) return false;  // the ring
+    x = (x + s.extent(a)) % s.extent(a);
+    return true;
+  };
+  // flowing free cells by breadth-first search from every free cell next to a clamp or the ring
+  std::vector<char> flow(static_cast<std::size_t>(g.size()), 0);
+  std::vector<Index> queue;
+  for (Index c = 0; c < g.size(); ++c) {
+    if (g[c] != CellKind::Free) continue;
+    const Coord cc = s.coord(c);
+    bool seed = false;
+    for (int a = 0; a < n; ++a)
+      for (int d = -1; d <= 1; d += 2) {
+        Coord nb;
+        seed = seed || !step(cc, a, d, nb) || is_clamped(g.at(nb));
+      }
+    if (seed) {
+      flow[static_cast<std::size_t>(c)] = 1;
+      queue.push_back(c);
+    }
+  }
+  for (std::size_t q = 0; q < queue.size(); ++q) {
+    const Coord cc = s.coord(queue[q]);
+    for (int a = 0; a < n; ++a)
+      for (int d = -1; d <= 1; d += 2) {
+        Coord nb;
+        if (!step(cc, a, d, nb) || g.at(nb) != CellKind::Free) continue;
+        const Index k = s.index(nb);
+        if (!flow[static_cast<std::size_t>(k)]) {
+          flow[static_cast<std::size_t>(k)] = 1;
+          queue.push_back(k);
+        }
+      }
+  }
+  std::vector<Index> id(static_cast<std::size_t>(g.size()), -1);
+  Index m = 0, floating = 0;
+  for (Index c = 0; c < g.size(); ++c) {
+    if (flow[static_cast<std::size_t>(c)])
+      id[static_cast<std::size_t>(c)] = m++;
+    else if (g[c] == CellKind::Free)
+      ++floating;
+  }
+  std::vector<Eigen::Triplet<double>> t;
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(m);
+  for (Index c = 0; c < g.size(); ++c) {
+    const Index i = id[static_cast<std::size_t>(c)];
+    if (i < 0) continue;
+    const Coord cc = s.coord(c);
+    for (int a = 0; a < n; ++a)
+      for (int d = -1; d <= 1; d += 2) {
+        Coord nb;
+        if (!step(cc, a, d, nb)) {  // the ring: u = 0
+          t.emplace_back(i, i, 1.0);
+          continue;
+        }
+        const Index k = s.index(nb);
+        if (k == c) continue;  // extent 1, periodic: the cell itself
+        const CellKind kind = g[k];
+        if (kind == CellKind::NeumannObstacle) continue;
+        t.emplace_back(i, i, 1.0);
+        if (kind == CellKind::Goal) b[i] += 1.0;
+        if (id[static_cast<std::size_t>(k)] >= 0) t.emplace_back(id[static_cast<std::size_t>(k)], i, -1.0);
+      }
+  }
+  SparseMatrix ref(static_cast<int>(m), static_cast<int>(m));
+  ref.setFromTriplets(t.begin(), t.end());
+
+  for (LaplaceForm form : {LaplaceForm::Matrix, LaplaceForm::Stencil}) {
+    const auto sys = assemble_laplace(g, form);
+    ASSERT_EQ(sys.unknowns(), m) << s.to_string();
+    EXPECT_EQ(sys.floating_cells, floating);
+    for (Index c = 0; c < g.size(); ++c)
+      ASSERT_EQ(sys.unknown_of_cell[static_cast<std::size_t>(c)], id[static_cast<std::size_t>(c)]);
+    EXPECT_EQ((sys.b - b).norm(), 0.0);
+    EXPECT_EQ(sys.has_matrix(), form == LaplaceForm::Matrix || m == 0);
+    const SparseMatrix a = form == LaplaceForm::Matrix ? sys.a : stencil_matrix(sys);
+    ASSERT_TRUE(a.isCompressed());
+    EXPECT_EQ(SparseMatrix(a - ref).norm(), 0.0) << s.to_string();
+    for (int j = 0; j < a.outerSize(); ++j)  // each column in ascending row order, no duplicates
+      for (int q = a.outerIndexPtr()[j] + 1; q < a.outerIndexPtr()[j + 1]; ++q)
+        ASSERT_LT(a.innerIndexPtr()[q - 1], a.innerIndexPtr()[q]);
+    // the residual in both forms: the stencil's own against the reference matrix's
+    if (m > 0) {
+      const Eigen::VectorXd u = Eigen::VectorXd::LinSpaced(m, 0.0, 1.0);
+      const double expect = (b - ref * u).norm() / (b.norm() > 0.0 ? b.norm() : 1.0);
+      EXPECT_NEAR(relative_residual(sys, u), expect, 1e-12 * (1.0 + expect));
+    }
+  }
+}
+
+TEST(LaplaceSystem, AssemblyMatchesABruteForceAssembly) {
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    for (CellKind kind : {CellKind::DirichletObstacle, CellKind::NeumannObstacle}) {
+      expect_assembly_matches_brute_force(test::random_grid({23, 19}, {false, false}, 0.3, seed, kind));
+      expect_assembly_matches_brute_force(
+          test::random_grid({17, 2, 9}, {true, true, false}, 0.25, seed, kind));
+      expect_assembly_matches_brute_force(
+          test::random_grid({7, 1, 6, 5}, {false, true, true, true}, 0.2, seed, kind));
+    }
+    // both kinds in one map, Neumann pockets (floating cells) included
+    Grid g = test::random_grid({31, 29}, {true, false}, 0.35, seed, CellKind::NeumannObstacle);
+    for (Index c = 0; c < g.size(); c += 7)
+      if (g[c] == CellKind::NeumannObstacle) g[c] = CellKind::DirichletObstacle;
+    expect_assembly_matches_brute_force(g);
+  }
+  // every axis periodic, no clamp: nothing flows, no unknown
+  Grid torus{GridShape({6, 5}, {true, true})};
+  expect_assembly_matches_brute_force(torus);
+  torus.set(Coord{2, 2}, CellKind::Source);  // one clamp: every cell flows
+  expect_assembly_matches_brute_force(torus);
 }
 
 }  // namespace

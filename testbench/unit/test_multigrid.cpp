@@ -121,6 +121,16 @@ void expect_matches_cholmod(const Grid& g, long max_iterations = 60) {
   EXPECT_LE(relative_residual(s.system, s.u), 1e-12);
   const Eigen::VectorXd ref = cholmod_reference(s.system);
   EXPECT_LT(max_rel_diff(s.u, ref), 1e-8) << g.shape().to_string();
+  // the same system as a stencil only (no matrix): the fine level is read off the grid's links
+  const LaplaceSystem stencil = assemble_laplace(g, LaplaceForm::Stencil);
+  ASSERT_FALSE(stencil.has_matrix());
+  MultigridSolver mg(p);
+  Eigen::VectorXd u;
+  const SolveReport rep = mg.solve(stencil, u);
+  EXPECT_EQ(rep.status, SolveStatus::Converged) << rep.reason;
+  EXPECT_EQ(rep.iterations, s.report.iterations) << g.shape().to_string();
+  EXPECT_LE(relative_residual(s.system, u), 1e-12);
+  EXPECT_LT(max_rel_diff(u, ref), 1e-8) << g.shape().to_string();
 }
 
 TEST(Multigrid, Random2DDirichletMatchesCholmod) {

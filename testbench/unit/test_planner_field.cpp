@@ -7,11 +7,15 @@
 #include <numbers>
 #include <random>
 
+#include "hfgrid/core/error.h"
+#include "hfgrid/core/grid_algorithms.h"
 #include "hfgrid/core/laplace_system.h"
 #include "hfgrid/core/map_generator.h"
+#include "hfgrid/core/map_io.h"
 #include "hfgrid/planner/planning_field.h"
 #include "hfgrid/planner/wide.h"
 #include "hfgrid/planner/wide_field.h"
+#include "hfgrid/planner/wide_multigrid.h"
 
 namespace hfgrid {
 namespace {
@@ -187,6 +191,140 @@ TEST(WideField, SerpentineMazeKeepsEveryReachableCellPositiveWithTheCorridorRate
     ++n;
   }
   EXPECT_NEAR(rate_sum / n, a4, 1e-6);
+}
+
+// ---- the layered multigrid field (wide_multigrid.h) ----
+
+/// Relative error of log u of the layered multigrid field against the wide Cholesky field, at
+/// every cell where either is nonzero: |log u - log u_ref| / |log u_ref| (0 at goals, log u = 0
+/// exactly in both). Also asserts that both vanish at the same cells.
+double layered_vs_cholesky(const Grid& g, WideMultigridStats* stats = nullptr) {
+  const WideField ref = solve_wide(g);
+  const WideField got = solve_wide_multigrid(g, stats);
+  double worst = 0.0;
+  for (Index c = 0; c < g.size(); ++c) {
+    const Wide& r = ref.u[static_cast<std::size_t>(c)];
+    const Wide& x = got.u[static_cast<std::size_t>(c)];
+    EXPECT_EQ(r.is_zero(), x.is_zero()) << g.shape().to_string() << " cell " << c;
+    if (r.is_zero() || x.is_zero()) continue;
+    const double lr = r.log(), lx = x.log();
+    worst = std::max(worst, lr == 0.0 ? std::abs(lx) : std::abs(lx - lr) / std::abs(lr));
+  }
+  return worst;
+}
+
+TEST(WideMultigrid, MatchesTheWideCholeskyFieldOnTheStreetMaps) {
+  // the four shared MovingAI maps, each with a goal at a scenario's goal, both conditions
+  const std::pair<const char*, std::vector<Index>> maps[] = {{"Berlin_1_256.map", {231, 224}},
+                                                             {"Boston_2_256.map", {20, 200}},
+                                                             {"Denver_2_256.map", {128, 128}},
+                                                             {"Milan_2_256.map", {128, 128}}};
+  for (const auto& [name, goal] : maps) {
+    Grid g = read_movingai_map(std::string(HFGRID_MOVINGAI_DIR) + "/" + name);
+    std::vector<Index> at = goal;
+    // the nearest free cell along the row, should the given one be blocked
+    while (g.at(at) != CellKind::Free) at[0] = (at[0] + 1) % 256;
+    g.set(at, CellKind::Goal);
+    for (CellKind kind : {CellKind::DirichletObstacle, CellKind::NeumannObstacle}) {
+      Grid gk = g;
+      gk.set_obstacle_kind(kind);
+      WideMultigridStats st;
+      EXPECT_LT(layered_vs_cholesky(gk, &st), 1e-6) << name << " kind " << static_cast<int>(kind);
+      EXPECT_GE(st.layers, 1);
+      EXPECT_LE(st.worst_residual, 1e-11);
+    }
+  }
+}
+
+TEST(WideMultigrid, MatchesTheWideCholeskyFieldIn3DAnd4DWithPeriodicAxes) {
+  for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+    Grid g3 = generate_random({26, 22, 18}, 0.3, seed);
+    g3.shape().set_periodic(0, true);  // a revolute joint
+    g3[77] = CellKind::Goal;
+    EXPECT_LT(layered_vs_cholesky(g3), 1e-6);
+    g3.set_obstacle_kind(CellKind::NeumannObstacle);
+    EXPECT_LT(layered_vs_cholesky(g3), 1e-6);
+    Grid g4 = generate_random({9, 8, 7, 6}, 0.25, seed + 5);
+    g4.shape().set_periodic(3, true);
+    g4[11] = CellKind::Goal;
+    EXPECT_LT(layered_vs_cholesky(g4), 1e-6);
+  }
+}
+
+TEST(WideMultigrid, StraightCorridorFollowsTheAnalyticDecayThroughManyLayers) {
+  for (Index w : {1, 2, 4}) {
+    const Index len = 3000;
+    Grid g{GridShape({len, w})};
+    for (Index y = 0; y < w; ++y) g.set(std::vector<Index>{0, y}, CellKind::Goal);
+    WideMultigridStats st;
+    const WideField f = solve_wide_multigrid(g, &st);
+    double worst = 0.0;
+    for (Index x = 1; x < len; ++x)
+      for (Index y = 0; y < w; ++y) {
+        const double ref = corridor_log_u(w, len, x, y);
+        const double got = f.u[static_cast<std::size_t>(g.shape().index(std::vector<Index>{x, y}))].log();
+        worst = std::max(worst, std::abs(got - ref) / std::abs(ref));
+      }
+    EXPECT_LT(worst, 1e-6) << "w = " << w;
+    EXPECT_GT(st.layers, 50) << "w = " << w;  // far beyond one double range: many layers
+    // the cut windows keep the work linear in the corridor's length
+    EXPECT_LT(static_cast<double>(st.cells_solved), 40.0 * static_cast<double>(len * w)) << "w = " << w;
+  }
+}
+
+TEST(WideMultigrid, EveryReachableCellHasAPositiveValueAndARisingNeighbour) {
+  // wide-range completeness (docs/planner.md): u > 0 wherever a goal is reachable, 0 elsewhere,
+  // and in the Dirichlet field every such cell that is not a goal has a neighbour above it
+  // (so a descent leads to the goal); checked against the breadth-first goal distance.
+  Grid g = generate_maze({96, 96}, 3);  // serpentine corridors: u falls to about 1e-700
+  g.set_obstacle_kind(CellKind::DirichletObstacle);
+  g.set(std::vector<Index>{0, 0}, CellKind::Goal);
+  for (Index c = 5000; c < 5200; ++c)
+    if (g[c] == CellKind::Free && c % 3 == 0) g[c] = CellKind::DirichletObstacle;  // cut some off
+  const WideField f = solve_wide_multigrid(g);
+  const auto dist = goal_distance(g);
+  double lowest = 0.0;
+  for (Index c = 0; c < g.size(); ++c) {
+    if (g[c] != CellKind::Free) continue;
+    const Wide& u = f.u[static_cast<std::size_t>(c)];
+    ASSERT_EQ(u.is_zero(), dist[static_cast<std::size_t>(c)] < 0) << "cell " << c;
+    if (u.is_zero()) continue;
+    lowest = std::min(lowest, u.log());
+    Wide best{};
+    for (int a = 0; a < 2; ++a)
+      for (int d = -1; d <= 1; d += 2) {
+        const Index nb = g.shape().neighbor(c, a, d);
+        if (nb >= 0 && best < f.u[static_cast<std::size_t>(nb)]) best = f.u[static_cast<std::size_t>(nb)];
+      }
+    ASSERT_TRUE(u < best) << "cell " << c;
+  }
+  EXPECT_LT(lowest / std::log(10.0), -300.0);  // the premise: far below the double range
+}
+
+TEST(WideMultigrid, GivesUpPastItsWorkLimitAndRejectsBadParameters) {
+  Grid g = generate_maze({128, 128}, 3, 1);
+  g.set_obstacle_kind(CellKind::DirichletObstacle);
+  g.set(std::vector<Index>{0, 0}, CellKind::Goal);
+  WideMultigridStats whole;
+  (void)solve_wide_multigrid(g, &whole);
+  // the premise: 3-cell corridors take a layer per 20 cells or so, well over 8 cells solved per cell
+  ASSERT_GT(static_cast<double>(whole.cells_solved) + kSolveCost * static_cast<double>(whole.solves),
+            8.0 * static_cast<double>(whole.unknowns));
+  WideMultigridParams p;
+  p.max_work = 4.0;
+  WideMultigridStats st;
+  const WideField f = solve_wide_multigrid(g, &st, p);
+  EXPECT_TRUE(st.abandoned);
+  EXPECT_TRUE(f.u.empty());
+  // the planner (limit 8 in 2-D) then factors: the same field as the wide Cholesky solve
+  PlanningFieldStats ps;
+  const PlanningField pf = PlanningField::compute(g, BoundaryMix::Dirichlet, 1.0, &ps);
+  EXPECT_EQ(ps.solver, WideSolver::Cholesky);
+  const WideField ref = solve_wide(g);
+  for (Index c = 0; c < g.size(); ++c) ASSERT_TRUE(pf.value(c) == ref.u[static_cast<std::size_t>(c)]);
+  for (auto bad : {WideMultigridParams{0.0}, WideMultigridParams{1e-12, 0.0}, WideMultigridParams{1e-12, 0.1},
+                   WideMultigridParams{1e-12, 1e-8, -1}})
+    EXPECT_THROW((void)solve_wide_multigrid(g, nullptr, bad), InputError);
 }
 
 TEST(PlanningField, MixedDirectionFollowsDirichletWhereNeumannIsFlat) {

@@ -18,7 +18,7 @@ SolveReport CholmodSolver::solve(const LaplaceSystem& system, Eigen::VectorXd& u
   // CHOLMOD's long-index interface (cholmod_l_*): the factor of a 3-D grid outgrows 32-bit
   // indices long before the matrix does (128^3 fails with "problem too large" in cholmod_*).
   using LongMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, SuiteSparse_long>;
-  const LongMatrix a(system.a);
+  const LongMatrix a(system.has_matrix() ? system.a : stencil_matrix(system));
   Eigen::CholmodSupernodalLLT<LongMatrix, Eigen::Lower> llt;
   llt.analyzePattern(a);
   if (llt.info() != Eigen::Success) {

@@ -59,7 +59,9 @@ Field solve_one(const Grid& grid, CellKind obstacle, Method method, const Solver
                 SolveReport& total) {
   Grid g = grid;
   if (obstacle != CellKind::Free) g.set_obstacle_kind(obstacle);
-  const LaplaceSystem sys = assemble_laplace(g);
+  // multigrid reads the stencil itself; the direct and the relaxation solvers need the matrix
+  const LaplaceSystem sys =
+      assemble_laplace(g, method == Method::Multigrid ? LaplaceForm::Stencil : LaplaceForm::Matrix);
   auto solver = make_solver(method, params);
   Eigen::VectorXd u;
   const SolveReport rep = solver->solve(sys, u);

@@ -49,8 +49,9 @@ std::string in_iteration(long it) { return " in iteration " + std::to_string(it)
 
 void check_sizes(const LaplaceSystem& system) {
   const Index m = system.unknowns();
-  if (static_cast<Index>(system.unknown_of_cell.size()) != system.shape.size() || system.a.rows() != m ||
-      system.a.cols() != m || system.b.size() != m)
+  const bool operator_given = system.has_matrix() || static_cast<Index>(system.diagonal.size()) == m;
+  if (static_cast<Index>(system.unknown_of_cell.size()) != system.shape.size() || !operator_given ||
+      static_cast<Index>(system.cell_of_unknown.size()) != m || system.b.size() != m)
     throw InputError("multigrid: the Laplace system's sizes do not match its grid " +
                      system.shape.to_string());
 }

@@ -84,7 +84,9 @@ SolveReport RelaxationSolver::solve(const LaplaceSystem& system, Eigen::VectorXd
   r.method = std::string(name());
   const double bnorm = system.b.norm();
   const double scale = bnorm > 0.0 ? bnorm : 1.0;
-  const RowView rows = rows_of(system.a);
+  SparseMatrix own;  // the matrix of a system given as a stencil only (the sweeps read rows)
+  if (!system.has_matrix()) own = stencil_matrix(system);
+  const RowView rows = rows_of(system.has_matrix() ? system.a : own);
   // omega = 1 for Gauss-Seidel (eq. 5); the SOR update is u += omega (u_GS - u) (eq. 6).
   const double omega = (kind_ == Relaxation::Sor || kind_ == Relaxation::RedBlackSor) ? params_.omega : 1.0;
 

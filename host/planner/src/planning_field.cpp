@@ -4,8 +4,11 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <exception>
+#include <future>
 
 #include "hfgrid/core/error.h"
+#include "hfgrid/planner/wide_multigrid.h"
 
 namespace hfgrid {
 
@@ -164,7 +167,24 @@ Wide from_scaled(double v, std::int64_t shift) {
 
 }  // namespace
 
-PlanningField PlanningField::compute(const Grid& grid, BoundaryMix mix, double k, PlanningFieldStats* stats) {
+namespace {
+/// Layered multigrid work (bounding-box cells solved per unknown) beyond which a 2-D component
+/// is solved by the wide Cholesky factorisation instead: the four street maps need 2-4, a
+/// serpentine maze of 4-cell corridors over 100 (docs/planner.md).
+constexpr double kMaxLayeredWork2D = 8.0;
+
+PlanningFieldStats factor_stats(const WideFactorStats& fs) {
+  PlanningFieldStats st;
+  st.solver = WideSolver::Cholesky;
+  st.unknowns = fs.unknowns;
+  st.nnz_l = fs.nnz_l;
+  st.bands = fs.bands;
+  return st;
+}
+}  // namespace
+
+PlanningField PlanningField::compute(const Grid& grid, BoundaryMix mix, double k, PlanningFieldStats* stats,
+                                     WideSolver solver) {
   if (!(k >= 0.0 && k <= 1.0)) throw InputError("--k: must lie in [0, 1], got " + std::to_string(k));
   const auto t0 = std::chrono::steady_clock::now();
   PlanningField pf;
@@ -172,30 +192,73 @@ PlanningField PlanningField::compute(const Grid& grid, BoundaryMix mix, double k
   pf.mix_ = mix;
   pf.k_ = mix == BoundaryMix::Mixed ? k : (mix == BoundaryMix::Dirichlet ? 1.0 : 0.0);
   PlanningFieldStats st;
-  auto solve = [&](CellKind obstacle) {
+  st.solver = solver;
+  // One component; `threads` for its multigrid solves.
+  auto solve = [&grid, solver](CellKind obstacle, int threads, PlanningFieldStats& out) {
     Grid g = grid;
     g.set_obstacle_kind(obstacle);
+    if (solver == WideSolver::Multigrid) {
+      WideMultigridStats ms;
+      WideMultigridParams params;
+      params.threads = threads;
+      // In 2-D the wide Cholesky factor stays small (fill n log n): where a field needs many
+      // layers (a maze's corridors) the factorisation is the faster of the two.
+      params.max_work = g.dims() == 2 ? kMaxLayeredWork2D : 0.0;
+      WideField layered = solve_wide_multigrid(g, &ms, params);
+      if (!ms.abandoned) {
+        out.unknowns = ms.unknowns;
+        out.layers = ms.layers;
+        out.solves = ms.solves;
+        out.iterations = ms.iterations;
+        return std::make_shared<const WideField>(std::move(layered));
+      }
+    }
     WideFactorStats fs;
     auto f = std::make_shared<const WideField>(solve_wide(g, &fs));
-    st.unknowns = std::max(st.unknowns, fs.unknowns);
-    st.nnz_l += fs.nnz_l;
-    st.bands = std::max(st.bands, fs.bands);
+    out = factor_stats(fs);
     return f;
   };
+  auto merge = [&st](const PlanningFieldStats& c) {
+    if (c.solver == WideSolver::Cholesky) st.solver = WideSolver::Cholesky;
+    st.unknowns = std::max(st.unknowns, c.unknowns);
+    st.nnz_l += c.nnz_l;
+    st.bands = std::max(st.bands, c.bands);
+    st.layers = std::max(st.layers, c.layers);
+    st.solves += c.solves;
+    st.iterations += c.iterations;
+  };
   if (mix == BoundaryMix::Mixed) {
-    // one ordering and symbolic analysis for both components, numeric work on two threads
-    WideFieldPair pair = solve_wide_pair(grid);
-    auto fd = std::make_shared<const WideField>(std::move(pair.dirichlet));
-    auto fn = std::make_shared<const WideField>(std::move(pair.neumann));
-    st.unknowns = std::max(pair.dirichlet_stats.unknowns, pair.neumann_stats.unknowns);
-    st.nnz_l = pair.dirichlet_stats.nnz_l + pair.neumann_stats.nnz_l;
-    st.bands = std::max(pair.dirichlet_stats.bands, pair.neumann_stats.bands);
+    std::shared_ptr<const WideField> fd, fn;
+    if (solver == WideSolver::Cholesky) {
+      // one ordering and symbolic analysis for both components, numeric work on two threads
+      WideFieldPair pair = solve_wide_pair(grid);
+      fd = std::make_shared<const WideField>(std::move(pair.dirichlet));
+      fn = std::make_shared<const WideField>(std::move(pair.neumann));
+      merge(factor_stats(pair.dirichlet_stats));
+      merge(factor_stats(pair.neumann_stats));
+    } else {
+      // the two components on two threads, each solving on one
+      PlanningFieldStats sd, sn;
+      auto neumann = std::async(std::launch::async, [&] { return solve(CellKind::NeumannObstacle, 1, sn); });
+      std::exception_ptr failure;
+      try {
+        fd = solve(CellKind::DirichletObstacle, 1, sd);
+      } catch (...) {
+        failure = std::current_exception();
+      }
+      fn = neumann.get();  // rethrows the Neumann solve's failure
+      if (failure) std::rethrow_exception(failure);
+      merge(sd);
+      merge(sn);
+    }
     pf.add_component(std::move(fd), false, pf.k_);
     pf.add_component(std::move(fn), true, 1.0 - pf.k_);
-  } else if (mix == BoundaryMix::Dirichlet) {
-    pf.add_component(solve(CellKind::DirichletObstacle), false, pf.k_);
   } else {
-    pf.add_component(solve(CellKind::NeumannObstacle), true, 1.0 - pf.k_);
+    PlanningFieldStats one;
+    const bool dirichlet = mix == BoundaryMix::Dirichlet;
+    pf.add_component(solve(dirichlet ? CellKind::DirichletObstacle : CellKind::NeumannObstacle, 0, one),
+                     !dirichlet, dirichlet ? pf.k_ : 1.0 - pf.k_);
+    merge(one);
   }
   if (mix == BoundaryMix::Mixed) pf.tie_comp_ = 0;
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -36,6 +36,11 @@ void Hierarchy::build_fine(const LaplaceSystem& sys) {
   lv0.unit = false;
   lv0.krylov = false;
   lv0.init(n, e, per, SeamOrder::SeamLines);
+  if (!sys.has_matrix()) {
+    build_fine_stencil(sys);
+    finish_level(lv0);
+    return;
+  }
   lv0.d.resize(uz(cells));
   lv0.w.resize(uz(n));
   std::array<float*, kMaxDims> wf{};
@@ -58,6 +63,54 @@ void Hierarchy::build_fine(const LaplaceSystem& sys) {
   fine_clamp(sys);
   make_unit(lv0);
   finish_level(lv0);
+}
+
+// The fine level of a system without a matrix, in the unit form straight from its stencil: bit a
+// of mask[c] is set when c and its +1 neighbour along level axis a (the wrap on a periodic axis)
+// are both unknowns, deg[c] = a_cc, and the clamp term is a_cc minus the links of c.
+void Hierarchy::build_fine_stencil(const LaplaceSystem& sys) {
+  const GridShape& shape = sys.shape;
+  Level& lv = levels_[0];
+  const Index cells = shape.size();
+  if (static_cast<Index>(sys.diagonal.size()) != sys.unknowns())
+    throw InputError("multigrid: the Laplace system has neither a matrix nor a stencil");
+  std::array<int, kMaxDims> axis_of{};  // level axis -> grid axis (extent-1 axes are dropped)
+  for (int a = 0, k = 0; a < shape.dims(); ++a)
+    if (shape.extent(a) > 1) axis_of[uz(k++)] = a;
+  lv.mask.resize(uz(cells));
+  lv.deg.resize(uz(cells));
+  clamp_.assign(uz(cells), 0.0);
+  const Index* uoc = sys.unknown_of_cell.data();
+  int bad = 0;
+  for (CellCursor cur(shape); cur.valid(); cur.next()) {
+    const Index c = cur.cell();
+    const Index j = uoc[c];
+    if (j < 0) {
+      lv.mask[uz(c)] = 0;
+      lv.deg[uz(c)] = 0;
+      continue;
+    }
+    unsigned m = 0;
+    int links = 0;
+    for (int a = 0; a < lv.n && shape.extent(axis_of[0]) > 1; ++a)
+      for (int d = -1; d <= 1; d += 2) {
+        const Index nb = cur.neighbor(axis_of[uz(a)], d);
+        if (nb < 0 || uoc[nb] < 0) continue;
+        ++links;
+        if (d > 0) m |= 1u << a;
+      }
+    const int deg = sys.diagonal[uz(j)];
+    if (deg < links || deg == 0) bad = 1;
+    lv.mask[uz(c)] = static_cast<std::uint8_t>(m);
+    lv.deg[uz(c)] = static_cast<std::uint8_t>(deg);
+    clamp_[uz(c)] = double(deg - links);
+  }
+  if (bad) throw InputError("multigrid: the Laplace stencil is not diagonally dominant");
+  lv.inv_table.assign(256, 0.0f);
+  for (int k = 1; k < 256; ++k) lv.inv_table[uz(k)] = static_cast<float>(1.0 / k);
+  lv.unit = true;
+  fine_exact_ = true;
+  fine_double_ = {};
 }
 
 // Reads the stencil of the fine level off the matrix: column j of the symmetric matrix is row j,

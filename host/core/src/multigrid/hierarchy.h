@@ -1,6 +1,6 @@
 // The core multigrid's hierarchy and its preconditioner (private to hfgrid::core). See
 // hfgrid/core/multigrid_solver.h for the method and its sources.
-//   fine_level.cpp  the fine level read off the assembled matrix, its clamp term, the unit form
+//   fine_level.cpp  the fine level from the stencil or read off the matrix, its clamp term, the unit form
 //   hierarchy.cpp   the coarsening by 2^n boxes (Galerkin stencils) and the coarsest factorisation
 //   cycle.cpp       the cycle and the K-cycle (smoother, residual and restriction, prolongation)
 //
@@ -55,6 +55,7 @@ class Hierarchy {
  private:
   // fine_level.cpp
   void build_fine(const LaplaceSystem& sys);
+  void build_fine_stencil(const LaplaceSystem& sys);
   template <class T>
   int fill_fine(const LaplaceSystem& sys, Level& lv, T* d, const std::array<T*, kMaxDims>& w);
   void fine_clamp(const LaplaceSystem& sys);

@@ -65,6 +65,47 @@ class GridShape {
   Index size_ = 0;
 };
 
+/// Walks the cells of a shape in index order keeping their coordinates, so that a neighbour
+/// step costs a comparison instead of the division GridShape::neighbor needs to find the
+/// coordinate. `neighbor` has GridShape::neighbor's meaning (periodic axes wrap; -1 for the ring).
+///
+///   for (CellCursor c(shape); c.valid(); c.next()) ... c.cell() ... c.neighbor(axis, dir) ...
+class CellCursor {
+ public:
+  explicit CellCursor(const GridShape& shape) : dims_(shape.dims()), size_(shape.size()) {
+    for (int a = 0; a < dims_; ++a) {
+      const auto k = static_cast<std::size_t>(a);
+      e_[k] = shape.extent(a);
+      s_[k] = shape.stride(a);
+      per_[k] = shape.periodic(a);
+    }
+  }
+  bool valid() const { return cell_ < size_; }
+  Index cell() const { return cell_; }
+  Index coord(int axis) const { return x_[static_cast<std::size_t>(axis)]; }
+  void next() {
+    ++cell_;
+    for (std::size_t a = 0; a < static_cast<std::size_t>(dims_); ++a) {
+      if (++x_[a] < e_[a]) return;
+      x_[a] = 0;
+    }
+  }
+  Index neighbor(int axis, int dir) const {
+    const auto a = static_cast<std::size_t>(axis);
+    const Index nx = x_[a] + dir;
+    if (nx >= 0 && nx < e_[a]) return cell_ + dir * s_[a];
+    if (!per_[a]) return -1;
+    return cell_ + (dir > 0 ? -(e_[a] - 1) : e_[a] - 1) * s_[a];  // the wrap to the far face
+  }
+
+ private:
+  int dims_;
+  Index size_;
+  Index cell_ = 0;
+  std::array<Index, kMaxDims> x_{}, e_{}, s_{};
+  std::array<bool, kMaxDims> per_{};
+};
+
 /// A grid of cell kinds.
 class Grid {
  public:

@@ -34,11 +34,20 @@ struct PotentialKey {
   Wide tie;
 };
 
+/// How the wide-range components are computed: layered multigrid (wide_multigrid.h), the
+/// default, with a cost about linear in the cells; or the banded wide Cholesky factorisation
+/// (wide_field.h), the reference it is tested against, whose 3-D fill grows like n^(4/3).
+enum class WideSolver { Multigrid, Cholesky };
+
 struct PlanningFieldStats {
   double seconds = 0.0;  ///< wall time of the whole field computation
   Index unknowns = 0;    ///< unknowns of the largest component system
-  double nnz_l = 0.0;    ///< entries of the Cholesky factors, summed over components
-  int bands = 0;         ///< elimination bands (largest over components)
+  WideSolver solver = WideSolver::Multigrid;
+  double nnz_l = 0.0;   ///< Cholesky: entries of the factors, summed over components
+  int bands = 0;        ///< Cholesky: elimination bands (largest over components)
+  Index layers = 0;     ///< multigrid: layers (largest over components)
+  Index solves = 0;     ///< multigrid: solves, summed over components
+  long iterations = 0;  ///< multigrid: outer iterations, summed over components
 };
 
 class PlanningField {
@@ -48,7 +57,8 @@ class PlanningField {
   /// Solves the components `mix` needs (Dirichlet, Neumann, or both for Mixed) on `grid` (goals
   /// placed). Throws InputError when k is outside [0, 1].
   static PlanningField compute(const Grid& grid, BoundaryMix mix, double k,
-                               PlanningFieldStats* stats = nullptr);
+                               PlanningFieldStats* stats = nullptr,
+                               WideSolver solver = WideSolver::Multigrid);
   /// A field given per cell (u = 1 - phi), e.g. read from a file: one component. With
   /// `neumann_walls` obstacles mirror their free neighbours in the interpolation (no flux);
   /// otherwise they are held at u = 0 (phi = 1).

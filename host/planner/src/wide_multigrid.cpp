@@ -1,0 +1,337 @@
+#include "hfgrid/planner/wide_multigrid.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <string>
+
+#include "hfgrid/core/error.h"
+#include "hfgrid/core/laplace_system.h"
+#include "hfgrid/core/multigrid_solver.h"
+
+namespace hfgrid {
+
+namespace {
+
+using std::size_t;
+constexpr auto uz = [](Index i) { return static_cast<size_t>(i); };
+
+/// The coordinates of a cell, without allocating (GridShape::coord returns a vector).
+std::array<Index, kMaxDims> coords_of(const GridShape& shape, Index c) {
+  std::array<Index, kMaxDims> x{};
+  for (int a = 0; a < shape.dims(); ++a) {
+    x[uz(a)] = c % shape.extent(a);
+    c /= shape.extent(a);
+  }
+  return x;
+}
+
+class LayeredSolve {
+ public:
+  LayeredSolve(const Grid& grid, const WideMultigridParams& p, WideMultigridStats& st)
+      : grid_(grid), shape_(grid.shape()), p_(p), st_(st) {
+    MultigridParams mg;
+    mg.tol = p.tol;
+    mg.threads = p.threads;
+    mg.max_iter = 200;
+    solver_ = std::make_unique<MultigridSolver>(mg);
+  }
+
+  WideField run() {
+    sys_ = assemble_laplace(grid_, LaplaceForm::Stencil);
+    const Index m = sys_.unknowns();
+    st_.unknowns = m;
+    u_.assign(uz(m), Wide{});
+    warm_.assign(uz(m), Wide{});
+    accepted_.assign(uz(m), 0);
+    stamp_.assign(uz(m), 0);
+    depth_.assign(uz(m), 0);
+    // The frontier: pending unknowns with a datum (a goal face or an accepted neighbour).
+    std::vector<Index> frontier;
+    for (Index i = 0; i < m; ++i)
+      if (has_datum(i)) frontier.push_back(i);
+    Index window = kWhole;  // the first layer solves every unknown that a goal reaches at once
+    while (!frontier.empty()) {
+      if (p_.max_layers > 0 && st_.layers >= p_.max_layers)
+        throw Error("wide field: cells still unresolved after " + std::to_string(p_.max_layers) + " layers");
+      if (p_.max_work > 0.0 && work_ > p_.max_work * static_cast<double>(m)) {
+        st_.abandoned = true;
+        return {};
+      }
+      ++st_.layers;
+      std::vector<Index> accepted_now;
+      Index deepest = 0;
+      const Window w = search(frontier, window);
+      for (const auto& comp : components(w.cells))
+        deepest = std::max(deepest, solve_part(comp, window, w, accepted_now));
+      window = 3 * deepest + 16;
+      // the next frontier: this one's cells still pending, and the pending neighbours of the
+      // cells accepted now
+      const std::uint32_t in = next_stamp();
+      std::vector<Index> next;
+      auto add = [&](Index j) {
+        if (accepted_[uz(j)] || stamp_[uz(j)] == in) return;
+        stamp_[uz(j)] = in;
+        next.push_back(j);
+      };
+      for (Index i : frontier) add(i);
+      for (Index i : accepted_now)
+        each_neighbour(i, [&](Index nb) {
+          const Index j = sys_.unknown_of_cell[uz(nb)];
+          if (j >= 0 && !u_[uz(i)].is_zero()) add(j);
+        });
+      frontier.swap(next);
+    }
+    // Unknowns no goal reaches (their components carry data from none): u = 0, as accepted.
+    WideField f{shape_, std::vector<Wide>(uz(shape_.size()))};
+    for (Index c = 0; c < shape_.size(); ++c) {
+      if (grid_[c] == CellKind::Goal) f.u[uz(c)] = Wide{1.0, 0};
+      const Index i = sys_.unknown_of_cell[uz(c)];
+      if (i >= 0) f.u[uz(c)] = u_[uz(i)];
+    }
+    return f;
+  }
+
+ private:
+  static constexpr Index kWhole = std::numeric_limits<Index>::max();
+  /// A solve cut off at a depth is kept when its values on the last ring of the cut are below
+  /// accept * kCutTol: the cut (u = 0 beyond it) then changes an accepted value (>= accept) by
+  /// at most about kCutTol / (2 a) relative, a the decay rate per cell there (maximum principle:
+  /// the change is harmonic with boundary values u beyond the cut, about the ring's values / 2a).
+  static constexpr double kCutTol = 1e-12;
+  /// A solve that stalls near the round-off floor is still accurate enough for the cells it
+  /// accepts (their relative error is about residual / accept).
+  static constexpr double kStallOk = 1e-11;
+
+  /// The pending unknowns within `depth` steps of `sources` (breadth-first, through pending
+  /// unknowns), with their depths in depth_; `cut` when pending unknowns lie beyond.
+  struct Window {
+    std::vector<Index> cells;  ///< by depth
+    bool cut = false;
+    std::uint32_t stamp = 0;  ///< stamp_ of the window's cells
+  };
+  Window search(const std::vector<Index>& sources, Index depth) {
+    Window w;
+    w.stamp = next_stamp();
+    for (Index i : sources) {
+      if (accepted_[uz(i)] || stamp_[uz(i)] == w.stamp) continue;
+      stamp_[uz(i)] = w.stamp;
+      depth_[uz(i)] = 0;
+      w.cells.push_back(i);
+    }
+    for (std::size_t q = 0; q < w.cells.size(); ++q) {
+      const Index i = w.cells[q];
+      each_neighbour(i, [&](Index nb) {
+        const Index j = sys_.unknown_of_cell[uz(nb)];
+        if (j < 0 || accepted_[uz(j)] || stamp_[uz(j)] == w.stamp) return;
+        if (depth_[uz(i)] >= depth) {
+          w.cut = true;
+          return;
+        }
+        stamp_[uz(j)] = w.stamp;
+        depth_[uz(j)] = depth_[uz(i)] + 1;
+        w.cells.push_back(j);
+      });
+    }
+    return w;
+  }
+
+  template <class F>
+  void each_neighbour(Index i, F&& f) const {
+    const Index c = sys_.cell_of_unknown[uz(i)];
+    for (int a = 0; a < shape_.dims(); ++a)
+      for (int d = -1; d <= 1; d += 2) {
+        const Index nb = shape_.neighbor(c, a, d);
+        if (nb >= 0 && nb != c) f(nb);
+      }
+  }
+
+  /// The connected parts of a window's cells (links between two of them), each by depth.
+  std::vector<std::vector<Index>> components(const std::vector<Index>& cells) {
+    std::vector<std::vector<Index>> parts;
+    const std::uint32_t open = next_stamp(), done = next_stamp();
+    for (Index i : cells) stamp_[uz(i)] = open;
+    std::vector<Index> stack;
+    for (Index seed : cells) {
+      if (stamp_[uz(seed)] != open) continue;
+      auto& part = parts.emplace_back();
+      stamp_[uz(seed)] = done;
+      stack.push_back(seed);
+      while (!stack.empty()) {
+        const Index i = stack.back();
+        stack.pop_back();
+        part.push_back(i);
+        each_neighbour(i, [&](Index nb) {
+          const Index j = sys_.unknown_of_cell[uz(nb)];
+          if (j < 0 || stamp_[uz(j)] != open) return;
+          stamp_[uz(j)] = done;
+          stack.push_back(j);
+        });
+      }
+      std::stable_sort(part.begin(), part.end(),
+                       [this](Index x, Index y) { return depth_[uz(x)] < depth_[uz(y)]; });
+    }
+    return parts;
+  }
+
+  bool has_datum(Index i) const {
+    bool datum = false;
+    each_datum(i, [&](const Wide&) { datum = true; });
+    return datum;
+  }
+
+  /// The Dirichlet data of unknown i: its goal faces (u = 1) and its accepted neighbours.
+  template <class F>
+  void each_datum(Index i, F&& f) const {
+    each_neighbour(i, [&](Index nb) {
+      if (grid_[nb] == CellKind::Goal) {
+        f(Wide{1.0, 0});
+        return;
+      }
+      const Index j = sys_.unknown_of_cell[uz(nb)];
+      if (j >= 0 && accepted_[uz(j)] && !u_[uz(j)].is_zero()) f(u_[uz(j)]);
+    });
+  }
+
+  /// Solves one connected part of a layer's window (cells by depth, cut at `window` when the
+  /// window is cut), deeper where the cut is not negligible. Accepted cells are appended to
+  /// `accepted_now`. Returns the largest depth accepted.
+  Index solve_part(std::vector<Index> part, Index window, const Window& w, std::vector<Index>& accepted_now) {
+    std::int64_t emax = std::numeric_limits<std::int64_t>::min();
+    for (Index i : part) each_datum(i, [&](const Wide& d) { emax = std::max(emax, d.e); });
+    bool cut = w.cut && depth_[uz(part.back())] >= window;
+    for (;;) {
+      std::vector<Index> cells = part;
+      std::sort(cells.begin(), cells.end());  // unknowns in cell order (laplace_system.h)
+      Eigen::VectorXd x = solve_cells(cells, emax);
+      if (cut) {  // the cut's effect, from the values on its last ring
+        double ring = 0.0;
+        for (std::size_t k = 0; k < cells.size(); ++k)
+          if (depth_[uz(cells[k])] == window) ring = std::max(ring, x[static_cast<Eigen::Index>(k)]);
+        if (!(ring <= p_.accept * kCutTol)) {
+          // again from this part's sources, four times as deep
+          std::vector<Index> sources;
+          for (Index i : part)
+            if (depth_[uz(i)] == 0) sources.push_back(i);
+          window = window >= kWhole / 4 ? kWhole : 4 * window;
+          Window deeper = search(sources, window);
+          part = std::move(deeper.cells);
+          cut = deeper.cut;
+          emax = std::numeric_limits<std::int64_t>::min();
+          for (Index i : part) each_datum(i, [&](const Wide& d) { emax = std::max(emax, d.e); });
+          continue;
+        }
+      }
+      Index deepest = 0;
+      for (std::size_t k = 0; k < cells.size(); ++k) {
+        const double v = x[static_cast<Eigen::Index>(k)];
+        const Index i = cells[k];
+        Wide wv = Wide::from_double(std::isfinite(v) ? std::max(v, 0.0) : 0.0);
+        if (!wv.is_zero()) wv.e += emax;
+        if (v >= p_.accept && std::isfinite(v)) {
+          u_[uz(i)] = wv;
+          accepted_[uz(i)] = 1;
+          accepted_now.push_back(i);
+          deepest = std::max(deepest, depth_[uz(i)]);
+        } else {
+          warm_[uz(i)] = wv;  // the start of the next layer's solve
+        }
+      }
+      return deepest;
+    }
+  }
+
+  /// Solves the equations of `cells` (unknowns, ascending) with every other unknown held at its
+  /// accepted value (0 if none), in the bounding box of the cells and in units of 2^emax.
+  Eigen::VectorXd solve_cells(const std::vector<Index>& cells, std::int64_t emax) {
+    const int dims = shape_.dims();
+    std::array<Index, kMaxDims> lo{}, hi{};
+    lo.fill(std::numeric_limits<Index>::max());
+    hi.fill(-1);
+    for (Index i : cells) {
+      const auto x = coords_of(shape_, sys_.cell_of_unknown[uz(i)]);
+      for (int a = 0; a < dims; ++a) {
+        lo[uz(a)] = std::min(lo[uz(a)], x[uz(a)]);
+        hi[uz(a)] = std::max(hi[uz(a)], x[uz(a)]);
+      }
+    }
+    // periodic axes stay periodic where the box spans them (only then can a link wrap)
+    std::vector<Index> extents(uz(dims));
+    std::vector<bool> periodic(uz(dims));
+    for (int a = 0; a < dims; ++a) {
+      extents[uz(a)] = hi[uz(a)] - lo[uz(a)] + 1;
+      periodic[uz(a)] = shape_.periodic(a) && extents[uz(a)] == shape_.extent(a);
+    }
+    LaplaceSystem sub;
+    sub.shape = GridShape(extents, periodic);
+    const auto n = static_cast<Index>(cells.size());
+    sub.unknown_of_cell.assign(uz(sub.shape.size()), -1);
+    sub.cell_of_unknown.resize(uz(n));
+    sub.diagonal.resize(uz(n));
+    sub.b.resize(n);
+    // Warm start: a cell's value from the solve before, in this solve's units. Below that
+    // solve's acceptance it still carries several correct digits near the top of this layer.
+    Eigen::VectorXd x(n);
+    for (Index k = 0; k < n; ++k) {
+      const Index i = cells[uz(k)];
+      const auto xc = coords_of(shape_, sys_.cell_of_unknown[uz(i)]);
+      Index sc = 0;
+      for (int a = 0; a < dims; ++a) sc += (xc[uz(a)] - lo[uz(a)]) * sub.shape.stride(a);
+      sub.unknown_of_cell[uz(sc)] = k;
+      sub.cell_of_unknown[uz(k)] = sc;
+      sub.diagonal[uz(k)] = sys_.diagonal[uz(i)];
+      double bk = 0.0;
+      each_datum(i, [&](const Wide& w) { bk += w.scaled(emax); });
+      sub.b[k] = bk;
+      // a start far above the data (a value from a much earlier, coarser scale) is no start
+      const double start = warm_[uz(i)].scaled(emax);
+      x[k] = start <= 2.0 * kMaxDims ? start : 0.0;
+    }
+    const SolveReport rep = solver_->solve(sub, x);
+    ++st_.solves;
+    work_ += static_cast<double>(sub.shape.size()) + kSolveCost;
+    st_.iterations += rep.iterations;
+    st_.cells_solved += sub.shape.size();
+    if (!rep && !(rep.status == SolveStatus::Stagnated && rep.residual <= kStallOk))
+      throw Error("wide field: a layer's multigrid solve failed (" + rep.reason + ")");
+    st_.worst_residual = std::max(st_.worst_residual, rep.residual);
+    return x;
+  }
+
+  std::uint32_t next_stamp() { return ++stamp_count_; }
+
+  const Grid& grid_;
+  const GridShape& shape_;
+  WideMultigridParams p_;
+  WideMultigridStats& st_;
+  std::unique_ptr<MultigridSolver> solver_;
+  LaplaceSystem sys_;
+  std::vector<Wide> u_;
+  std::vector<Wide> warm_;  ///< a pending cell's value from the last solve (the next one's start)
+  std::vector<char> accepted_;
+  std::vector<std::uint32_t> stamp_;  ///< per unknown: the last search that marked it
+  std::uint32_t stamp_count_ = 0;
+  std::vector<Index> depth_;
+  double work_ = 0.0;  ///< bounding-box cells solved so far
+};
+
+}  // namespace
+
+WideField solve_wide_multigrid(const Grid& grid, WideMultigridStats* stats,
+                               const WideMultigridParams& params) {
+  if (!(params.tol > 0.0) || !(params.accept > 0.0 && params.accept <= 1.0 / (2 * kMaxDims)) ||
+      params.max_layers < 0)
+    throw InputError("wide field: tol must be > 0, accept in (0, 1/16] and max_layers >= 0");
+  const auto t0 = std::chrono::steady_clock::now();
+  WideMultigridStats st;
+  LayeredSolve solve(grid, params, st);
+  WideField f = solve.run();
+  st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (stats != nullptr) *stats = st;
+  return f;
+}
+
+}  // namespace hfgrid

@@ -1,0 +1,114 @@
+// hfgrid_bench_process: the whole `hfgrid solve` process (start, read a .npy, set up, solve, print
+// the JSON; no picture) next to the solve_s it reports, on the maps of hfgrid_bench_solvers
+// ("random": 20 % Dirichlet obstacles, generate_random seed 20240601, the goal at the centre),
+// N = 256 .. 2048. Counters: solve_s (the mean of the children's reports), ratio = wall / solve_s,
+// and max_rss_MiB, the largest resident set of any child so far (getrusage(RUSAGE_CHILDREN): the
+// cases run in increasing size, so it is this case's). Each child is started by posix_spawn
+// without a shell (hfgrid/core/process.h). docs/performance.md, "Whole process".
+#include <benchmark/benchmark.h>
+#include <nlohmann/json.hpp>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include "hfgrid/core/map_generator.h"
+#include "hfgrid/core/npy.h"
+#include "hfgrid/core/process.h"
+
+namespace {
+
+using namespace hfgrid;
+
+constexpr std::uint64_t kSeed = 20240601;
+
+/// A scratch folder for the maps, removed at exit.
+const std::filesystem::path& scratch() {
+  static const std::filesystem::path dir = [] {
+    std::string tmpl = (std::filesystem::temp_directory_path() / "hfgrid-bench-XXXXXX").string();
+    if (mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+    return std::filesystem::path(tmpl);
+  }();
+  static const struct Cleanup {
+    ~Cleanup() {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+  } cleanup;
+  return dir;
+}
+
+/// The random N x N map with the centre free, as a .npy of cell kinds (written once).
+std::string map_path(Index n) {
+  static std::map<Index, std::string> paths;
+  auto& p = paths[n];
+  if (p.empty()) {
+    Grid g = generate_random({n, n}, 0.2, kSeed);
+    g.set(std::vector<Index>{n / 2, n / 2}, CellKind::Free);
+    p = (scratch() / ("random_" + std::to_string(n) + ".npy")).string();
+    write_npy_grid(p, g);
+  }
+  return p;
+}
+
+void BM_WholeProcessSolve(benchmark::State& state, std::string method) {
+  const Index n = state.range(0);
+  const std::string path = map_path(n);
+  const std::string goal = std::to_string(n / 2) + "," + std::to_string(n / 2);
+  const std::vector<std::string> argv{HFGRID_CLI, "solve", "--map", path, "--goal", goal, "--method", method, "--json"};
+  ProcessOptions opts;
+  opts.capture_output = true;
+  double solve_s = 0.0, wall_s = 0.0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const ProcessResult r = run_process(argv, opts);
+    wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto brace = r.output.find("\n{");
+    if (!r.ok() || brace == std::string::npos) {
+      state.SkipWithError(("hfgrid solve: " + r.describe() + ": " + r.output).c_str());
+      return;
+    }
+    const auto json = nlohmann::json::parse(r.output.substr(brace + 1));
+    if (!json.at("converged").get<bool>()) {
+      state.SkipWithError("hfgrid solve did not converge");
+      return;
+    }
+    solve_s += json.at("solve_s").get<double>();
+  }
+  rusage ru{};
+  getrusage(RUSAGE_CHILDREN, &ru);
+  const auto its = static_cast<double>(state.iterations());
+  state.counters["solve_s"] = solve_s / its;
+  state.counters["ratio"] = wall_s / solve_s;
+  state.counters["max_rss_MiB"] = static_cast<double>(ru.ru_maxrss) / 1024.0;  // ru_maxrss: KiB
+  state.SetLabel(method + " random " + std::to_string(n) + "^2");
+}
+
+BENCHMARK_CAPTURE(BM_WholeProcessSolve, mg, std::string("mg"))
+    ->Arg(256)
+    ->Arg(512)
+    ->Arg(1024)
+    ->Arg(2048)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
+BENCHMARK_CAPTURE(BM_WholeProcessSolve, cholmod, std::string("cholmod"))
+    ->Arg(256)
+    ->Arg(512)
+    ->Arg(1024)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
+BENCHMARK_CAPTURE(BM_WholeProcessSolve, rbsor, std::string("rbsor"))
+    ->Arg(256)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(2.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();
