@@ -391,6 +391,29 @@ void BM_Sweep(benchmark::State& state, Method method, std::vector<Index> extents
   run_sweeps(state, method, std::move(extents), 20);
 }
 
+// The floor of a multigrid solve: one tight 5-point Jacobi sweep over an N x N grid in single
+// precision on one thread, y = (x_W + x_E + x_N + x_S) / 4 on the interior, no masks, no
+// weights, no residual (the least memory traffic a fine-level pass can have: one read and one
+// write stream). A solve needs some passes of this kind per iteration (docs/performance.md).
+void BM_FloorSweep(benchmark::State& state) {
+  const Index n = state.range(0);
+  std::vector<float> x(static_cast<std::size_t>(n * n), 1.0f), y(x.size(), 0.0f);
+  for (auto _ : state) {
+    for (Index r = 1; r + 1 < n; ++r) {
+      const float* up = x.data() + (r - 1) * n;
+      const float* mid = x.data() + r * n;
+      const float* dn = x.data() + (r + 1) * n;
+      float* out = y.data() + r * n;
+      for (Index i = 1; i + 1 < n; ++i) out[i] = 0.25f * (mid[i - 1] + mid[i + 1] + up[i] + dn[i]);
+    }
+    std::swap(x, y);
+    benchmark::DoNotOptimize(x.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["cells"] = static_cast<double>(n * n);
+}
+BENCHMARK(BM_FloorSweep)->Arg(1024)->Arg(2048)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
 using V = std::vector<Index>;
 
 // hypre with the PFMG configuration `config` on the n x n grid `map`, named map_n_name.

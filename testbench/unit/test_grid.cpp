@@ -81,3 +81,29 @@ TEST(CellKind, CodesAreTheDocumentedTable) {
 
 }  // namespace
 }  // namespace hfgrid
+
+namespace hfgrid {
+namespace {
+
+// CellCursor's neighbour steps against GridShape::neighbor (which finds coordinates by division)
+// on every cell and face of shapes with periodic axes of extents 1, 2 and more.
+TEST(CellCursor, StepsAgreeWithGridShapeNeighbor) {
+  for (const GridShape& s : {GridShape({5, 4}), GridShape({5, 4}, {true, false}),
+                             GridShape({3, 2, 1, 4}, {true, true, true, false}), GridShape({1}, {true}),
+                             GridShape({2, 7}, {true, true})}) {
+    Index visited = 0;
+    for (CellCursor cur(s); cur.valid(); cur.next(), ++visited) {
+      ASSERT_EQ(cur.cell(), visited);
+      const Coord c = s.coord(cur.cell());
+      for (int a = 0; a < s.dims(); ++a) {
+        ASSERT_EQ(cur.coord(a), c[static_cast<std::size_t>(a)]);
+        for (int d = -1; d <= 1; d += 2)
+          ASSERT_EQ(cur.neighbor(a, d), s.neighbor(cur.cell(), a, d)) << s.to_string();
+      }
+    }
+    EXPECT_EQ(visited, s.size());
+  }
+}
+
+}  // namespace
+}  // namespace hfgrid

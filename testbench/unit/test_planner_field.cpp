@@ -316,12 +316,26 @@ TEST(WideMultigrid, GivesUpPastItsWorkLimitAndRejectsBadParameters) {
   const WideField f = solve_wide_multigrid(g, &st, p);
   EXPECT_TRUE(st.abandoned);
   EXPECT_TRUE(f.u.empty());
-  // the planner (limit 8 in 2-D) then factors: the same field as the wide Cholesky solve
+  // the planner gives up at 8 in 2-D and factors: the same field as the wide Cholesky solve (a
+  // 512^2 maze: smaller 2-D grids are factored from the start)
+  Grid big = generate_maze({512, 512}, 3, 1);
+  big.set_obstacle_kind(CellKind::DirichletObstacle);
+  big.set(std::vector<Index>{0, 0}, CellKind::Goal);
   PlanningFieldStats ps;
-  const PlanningField pf = PlanningField::compute(g, BoundaryMix::Dirichlet, 1.0, &ps);
+  const PlanningField pf = PlanningField::compute(big, BoundaryMix::Dirichlet, 1.0, &ps);
   EXPECT_EQ(ps.solver, WideSolver::Cholesky);
-  const WideField ref = solve_wide(g);
-  for (Index c = 0; c < g.size(); ++c) ASSERT_TRUE(pf.value(c) == ref.u[static_cast<std::size_t>(c)]);
+  EXPECT_EQ(ps.layers, 0);
+  const WideField ref = solve_wide(big);
+  for (Index c = 0; c < big.size(); ++c) ASSERT_TRUE(pf.value(c) == ref.u[static_cast<std::size_t>(c)]);
+  // a 2-D map below 512^2 is factored, one at 512^2 with few layers is not
+  PlanningFieldStats small, street;
+  (void)PlanningField::compute(g, BoundaryMix::Dirichlet, 1.0, &small);
+  EXPECT_EQ(small.solver, WideSolver::Cholesky);
+  Grid open{GridShape({512, 512})};
+  open.set(std::vector<Index>{100, 100}, CellKind::Goal);
+  (void)PlanningField::compute(open, BoundaryMix::Dirichlet, 1.0, &street);
+  EXPECT_EQ(street.solver, WideSolver::Multigrid);
+  EXPECT_GE(street.layers, 1);
   for (auto bad : {WideMultigridParams{0.0}, WideMultigridParams{1e-12, 0.0}, WideMultigridParams{1e-12, 0.1},
                    WideMultigridParams{1e-12, 1e-8, -1}})
     EXPECT_THROW((void)solve_wide_multigrid(g, nullptr, bad), InputError);

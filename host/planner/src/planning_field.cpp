@@ -172,6 +172,10 @@ namespace {
 /// is solved by the wide Cholesky factorisation instead: the four street maps need 2-4, a
 /// serpentine maze of 4-cell corridors over 100 (docs/planner.md).
 constexpr double kMaxLayeredWork2D = 8.0;
+/// 2-D grids with fewer cells are factored: at 256^2 the banded Cholesky pair takes 73 ms for a
+/// mixed street-map field on average, the layers 73-97 ms (hfgrid_bench_planner, BM_Field_Street);
+/// from 512^2 on the layers are as fast or faster (1024^2: 2.1 s against 2.7 s).
+constexpr Index kLayeredMinCells2D = Index{512} * 512;
 
 PlanningFieldStats factor_stats(const WideFactorStats& fs) {
   PlanningFieldStats st;
@@ -197,7 +201,8 @@ PlanningField PlanningField::compute(const Grid& grid, BoundaryMix mix, double k
   auto solve = [&grid, solver](CellKind obstacle, int threads, PlanningFieldStats& out) {
     Grid g = grid;
     g.set_obstacle_kind(obstacle);
-    if (solver == WideSolver::Multigrid) {
+    // 2-D grids below kLayeredMinCells2D: the factorisation is as fast (docs/planner.md)
+    if (solver == WideSolver::Multigrid && !(g.dims() == 2 && g.size() < kLayeredMinCells2D)) {
       WideMultigridStats ms;
       WideMultigridParams params;
       params.threads = threads;

@@ -19,16 +19,6 @@ namespace {
 using std::size_t;
 constexpr auto uz = [](Index i) { return static_cast<size_t>(i); };
 
-/// The coordinates of a cell, without allocating (GridShape::coord returns a vector).
-std::array<Index, kMaxDims> coords_of(const GridShape& shape, Index c) {
-  std::array<Index, kMaxDims> x{};
-  for (int a = 0; a < shape.dims(); ++a) {
-    x[uz(a)] = c % shape.extent(a);
-    c /= shape.extent(a);
-  }
-  return x;
-}
-
 class LayeredSolve {
  public:
   LayeredSolve(const Grid& grid, const WideMultigridParams& p, WideMultigridStats& st)
@@ -44,11 +34,28 @@ class LayeredSolve {
     sys_ = assemble_laplace(grid_, LaplaceForm::Stencil);
     const Index m = sys_.unknowns();
     st_.unknowns = m;
+    // Per unknown, its 2n neighbour cells (-1: the ring or the cell itself) and its coordinates,
+    // read once in cell order (CellCursor: no division per step).
+    dims_ = shape_.dims();
+    nbr_.resize(uz(m) * uz(2 * dims_));
+    xyz_.resize(uz(m) * uz(dims_));
+    for (CellCursor cur(shape_); cur.valid(); cur.next()) {
+      const Index i = sys_.unknown_of_cell[uz(cur.cell())];
+      if (i < 0) continue;
+      for (int a = 0; a < dims_; ++a) {
+        xyz_[uz(i * dims_ + a)] = cur.coord(a);
+        for (int d = 0; d < 2; ++d) {
+          const Index nb = cur.neighbor(a, d == 0 ? -1 : 1);
+          nbr_[uz(i * 2 * dims_ + 2 * a + d)] = nb == cur.cell() ? -1 : nb;
+        }
+      }
+    }
     u_.assign(uz(m), Wide{});
     warm_.assign(uz(m), Wide{});
     accepted_.assign(uz(m), 0);
     stamp_.assign(uz(m), 0);
     depth_.assign(uz(m), 0);
+    part_.assign(uz(m), 0);
     // The frontier: pending unknowns with a datum (a goal face or an accepted neighbour).
     std::vector<Index> frontier;
     for (Index i = 0; i < m; ++i)
@@ -141,40 +148,41 @@ class LayeredSolve {
 
   template <class F>
   void each_neighbour(Index i, F&& f) const {
-    const Index c = sys_.cell_of_unknown[uz(i)];
-    for (int a = 0; a < shape_.dims(); ++a)
-      for (int d = -1; d <= 1; d += 2) {
-        const Index nb = shape_.neighbor(c, a, d);
-        if (nb >= 0 && nb != c) f(nb);
-      }
+    const Index* nb = nbr_.data() + i * 2 * dims_;
+    for (int k = 0; k < 2 * dims_; ++k)
+      if (nb[k] >= 0) f(nb[k]);
   }
 
-  /// The connected parts of a window's cells (links between two of them), each by depth.
+  /// The connected parts of a window's cells (links between two of them), each by depth (the
+  /// window's order).
   std::vector<std::vector<Index>> components(const std::vector<Index>& cells) {
-    std::vector<std::vector<Index>> parts;
-    const std::uint32_t open = next_stamp(), done = next_stamp();
+    const std::uint32_t open = next_stamp();
     for (Index i : cells) stamp_[uz(i)] = open;
+    // label by depth-first search, the label kept in depth_'s companion part_
     std::vector<Index> stack;
+    Index parts = 0;
     for (Index seed : cells) {
       if (stamp_[uz(seed)] != open) continue;
-      auto& part = parts.emplace_back();
+      const std::uint32_t done = next_stamp();
       stamp_[uz(seed)] = done;
+      part_[uz(seed)] = parts;
       stack.push_back(seed);
       while (!stack.empty()) {
         const Index i = stack.back();
         stack.pop_back();
-        part.push_back(i);
         each_neighbour(i, [&](Index nb) {
           const Index j = sys_.unknown_of_cell[uz(nb)];
           if (j < 0 || stamp_[uz(j)] != open) return;
           stamp_[uz(j)] = done;
+          part_[uz(j)] = parts;
           stack.push_back(j);
         });
       }
-      std::stable_sort(part.begin(), part.end(),
-                       [this](Index x, Index y) { return depth_[uz(x)] < depth_[uz(y)]; });
+      ++parts;
     }
-    return parts;
+    std::vector<std::vector<Index>> out(uz(parts));
+    for (Index i : cells) out[uz(part_[uz(i)])].push_back(i);
+    return out;
   }
 
   bool has_datum(Index i) const {
@@ -205,7 +213,6 @@ class LayeredSolve {
     bool cut = w.cut && depth_[uz(part.back())] >= window;
     for (;;) {
       std::vector<Index> cells = part;
-      std::sort(cells.begin(), cells.end());  // unknowns in cell order (laplace_system.h)
       Eigen::VectorXd x = solve_cells(cells, emax);
       if (cut) {  // the cut's effect, from the values on its last ring
         double ring = 0.0;
@@ -244,18 +251,19 @@ class LayeredSolve {
     }
   }
 
-  /// Solves the equations of `cells` (unknowns, ascending) with every other unknown held at its
-  /// accepted value (0 if none), in the bounding box of the cells and in units of 2^emax.
-  Eigen::VectorXd solve_cells(const std::vector<Index>& cells, std::int64_t emax) {
+  /// Solves the equations of `cells` (unknowns; put in ascending order here, the order of the
+  /// result) with every other unknown held at its accepted value (0 if none), in the bounding box
+  /// of the cells and in units of 2^emax.
+  Eigen::VectorXd solve_cells(std::vector<Index>& cells, std::int64_t emax) {
     const int dims = shape_.dims();
     std::array<Index, kMaxDims> lo{}, hi{};
     lo.fill(std::numeric_limits<Index>::max());
     hi.fill(-1);
     for (Index i : cells) {
-      const auto x = coords_of(shape_, sys_.cell_of_unknown[uz(i)]);
+      const Index* x = xyz_.data() + i * dims;
       for (int a = 0; a < dims; ++a) {
-        lo[uz(a)] = std::min(lo[uz(a)], x[uz(a)]);
-        hi[uz(a)] = std::max(hi[uz(a)], x[uz(a)]);
+        lo[uz(a)] = std::min(lo[uz(a)], x[a]);
+        hi[uz(a)] = std::max(hi[uz(a)], x[a]);
       }
     }
     // periodic axes stay periodic where the box spans them (only then can a link wrap)
@@ -272,16 +280,27 @@ class LayeredSolve {
     sub.cell_of_unknown.resize(uz(n));
     sub.diagonal.resize(uz(n));
     sub.b.resize(n);
+    // The unknowns in cell order (laplace_system.h): mark each cell of the box with its unknown,
+    // then number them by a sweep of the box (the box is the solve's size anyway).
+    for (Index i : cells) {
+      const Index* xc = xyz_.data() + i * dims;
+      Index sc = 0;
+      for (int a = 0; a < dims; ++a) sc += (xc[a] - lo[uz(a)]) * sub.shape.stride(a);
+      sub.unknown_of_cell[uz(sc)] = i;
+    }
+    Index k = 0;
+    for (Index sc = 0; sc < sub.shape.size(); ++sc) {
+      Index& slot = sub.unknown_of_cell[uz(sc)];
+      if (slot < 0) continue;
+      cells[uz(k)] = slot;
+      sub.cell_of_unknown[uz(k)] = sc;
+      slot = k++;
+    }
     // Warm start: a cell's value from the solve before, in this solve's units. Below that
     // solve's acceptance it still carries several correct digits near the top of this layer.
     Eigen::VectorXd x(n);
-    for (Index k = 0; k < n; ++k) {
+    for (k = 0; k < n; ++k) {
       const Index i = cells[uz(k)];
-      const auto xc = coords_of(shape_, sys_.cell_of_unknown[uz(i)]);
-      Index sc = 0;
-      for (int a = 0; a < dims; ++a) sc += (xc[uz(a)] - lo[uz(a)]) * sub.shape.stride(a);
-      sub.unknown_of_cell[uz(sc)] = k;
-      sub.cell_of_unknown[uz(k)] = sc;
       sub.diagonal[uz(k)] = sys_.diagonal[uz(i)];
       double bk = 0.0;
       each_datum(i, [&](const Wide& w) { bk += w.scaled(emax); });
@@ -315,7 +334,11 @@ class LayeredSolve {
   std::vector<std::uint32_t> stamp_;  ///< per unknown: the last search that marked it
   std::uint32_t stamp_count_ = 0;
   std::vector<Index> depth_;
-  double work_ = 0.0;  ///< bounding-box cells solved so far
+  std::vector<Index> part_;  ///< per unknown: its part in the last components() call
+  int dims_ = 0;
+  std::vector<Index> nbr_;  ///< per unknown: 2n neighbour cells, -1 for none
+  std::vector<Index> xyz_;  ///< per unknown: its coordinates
+  double work_ = 0.0;       ///< bounding-box cells solved so far
 };
 
 }  // namespace

@@ -37,6 +37,9 @@ struct PotentialKey {
 /// How the wide-range components are computed: layered multigrid (wide_multigrid.h), the
 /// default, with a cost about linear in the cells; or the banded wide Cholesky factorisation
 /// (wide_field.h), the reference it is tested against, whose 3-D fill grows like n^(4/3).
+/// Multigrid factors all the same where that is as fast: 2-D grids below 512^2 cells, and 2-D
+/// fields whose layers pass 8 times the cells' work (mazes); PlanningFieldStats::solver says which
+/// ran.
 enum class WideSolver { Multigrid, Cholesky };
 
 struct PlanningFieldStats {
