@@ -41,7 +41,8 @@ if(HFGRID_WITH_SUNDIALS OR HFGRID_WITH_COSIM OR HFGRID_WITH_MPI)
     HFGRID_HAVE_EMULATOR=$<BOOL:${HFGRID_WITH_SUNDIALS}> HFGRID_HAVE_COSIM=$<BOOL:${HFGRID_WITH_COSIM}>
     HFGRID_HAVE_MPI=$<BOOL:${HFGRID_WITH_MPI}>)
   target_link_libraries(hfgrid_cli_hw PRIVATE ${_libs})
-  target_compile_definitions(hfgrid_cli PRIVATE HFGRID_CLI_MODULE="$<TARGET_FILE_NAME:hfgrid_cli_hw>")
+  target_compile_definitions(hfgrid_cli PRIVATE HFGRID_CLI_MODULE="$<TARGET_FILE_NAME:hfgrid_cli_hw>"
+    HFGRID_CLI_MODULE_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
   target_link_libraries(hfgrid_cli PRIVATE ${CMAKE_DL_LIBS})
   add_dependencies(hfgrid_cli hfgrid_cli_hw)
   install(TARGETS hfgrid_cli_hw LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

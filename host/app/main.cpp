@@ -9,6 +9,7 @@
 // parse goes to the module, whose error message is the one to print.
 #include <dlfcn.h>
 
+#include <filesystem>
 #include <iostream>
 #include <string_view>
 
@@ -30,6 +31,21 @@ bool needs_module(int argc, char** argv) {
   }
   return false;
 }
+
+/// The module, found through this executable's RUNPATH (the build's lib/, or $ORIGIN/../lib
+/// installed), else beside it by path: dlopen searches the RUNPATH of its caller, and where a
+/// sanitizer runtime intercepts dlopen the caller is that runtime.
+void* open_module() {
+  if (void* m = dlopen(HFGRID_CLI_MODULE, RTLD_NOW | RTLD_LOCAL)) return m;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return nullptr;
+  for (const char* dir : {"lib", HFGRID_CLI_MODULE_LIBDIR}) {
+    const auto path = exe.parent_path().parent_path() / dir / HFGRID_CLI_MODULE;
+    if (void* m = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL)) return m;
+  }
+  return nullptr;
+}
 #endif
 
 }  // namespace
@@ -41,8 +57,7 @@ int main(int argc, char** argv) {
   const int light =
       needs_module(argc, argv) ? hfgrid::cli::kParseDeferred : hfgrid::cli::run_main(argc, argv, true);
   if (light == hfgrid::cli::kParseDeferred) {
-    // found through this executable's RUNPATH (the build's lib/, or $ORIGIN/../lib installed)
-    if (void* module = dlopen(HFGRID_CLI_MODULE, RTLD_NOW | RTLD_LOCAL)) {
+    if (void* module = open_module()) {
       using Main = int (*)(int, char**);
       if (auto run = reinterpret_cast<Main>(dlsym(module, "hfgrid_cli_main"))) return run(argc, argv);
     }
