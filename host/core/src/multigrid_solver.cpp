@@ -67,8 +67,8 @@ class OuterFcg {
       for (int a = 0; a < f_.n; ++a) exact_op_.w[uz(a)] = h_.fine_double().w[uz(a)].data();
     }
     const Index cells = f_.cells;
-    work.xs.assign(uz(cells), 0.0);
-    work.bs.assign(uz(cells), 0.0);
+    work.xs.resize(uz(cells));  // written by load()
+    work.bs.resize(uz(cells));
     work.p.resize(uz(cells));
     work.q.resize(uz(cells));
     xp_ = work.xs.data();
@@ -79,13 +79,16 @@ class OuterFcg {
     zf_ = f_.x.data();
   }
 
-  /// x and b from the unknowns onto the grid's cells.
+  /// x and b from the unknowns onto the grid's cells (0 on the other cells).
   void load(const LaplaceSystem& system, const Eigen::VectorXd& u) {
-    for (Index j = 0; j < system.unknowns(); ++j) {
-      const Index c = system.cell_of_unknown[uz(j)];
-      xp_[c] = u[j];
-      bp_[c] = system.b[j];
-    }
+    const Index* uoc = system.unknown_of_cell.data();
+    const double* uu = u.data();
+    const double* sb = system.b.data();
+    for_range(f_.cells, threads_, pf_, [&](Index c) {
+      const Index j = uoc[c];
+      xp_[c] = j >= 0 ? uu[j] : 0.0;
+      bp_[c] = j >= 0 ? sb[j] : 0.0;
+    });
   }
   /// u = x on the unknowns.
   void store(const LaplaceSystem& system, Eigen::VectorXd& u) const {
@@ -103,13 +106,12 @@ class OuterFcg {
         double* tmp = multigrid::scratch<double>(f_.e0);
         multigrid::offaxis_sum<double>(f_, st, L, xp, tmp);
         multigrid::add_axis0<double>(st, f_.e0, base, xp + base, tmp);
-        double rr = 0.0;
-        for (Index i = 0; i < f_.e0; ++i) {
-          const double ri = bp[base + i] - (double(st.diag(base + i)) * xp[base + i] - tmp[i]);
-          rf[base + i] = static_cast<float>(ri);
-          rr += ri * ri;
-        }
-        acc[0] += rr;
+        for (Index i = 0; i < f_.e0; ++i)
+          tmp[i] = multigrid::keep(st, base + i,
+                                   bp[base + i] - (double(st.diag(base + i)) * xp[base + i] - tmp[i]));
+        for (Index i = 0; i < f_.e0; ++i) rf[base + i] = static_cast<float>(tmp[i]);
+        acc[0] +=
+            multigrid::lane_sum(f_.e0, [&](Index i) { return std::array<double, 1>{tmp[i] * tmp[i]}; })[0];
       })[0];
     };
     if (!h_.fine_weights_exact()) return run(exact_op_);
@@ -136,6 +138,7 @@ class OuterFcg {
       if (fcg) {
         const double zq = multigrid::sum_blocks<1>(cells, threads_, pf_, [&](Index k0, Index k1) {
           double acc = 0.0;
+#pragma omp simd reduction(+ : acc)
           for (Index i = k0; i < k1; ++i) acc += double(zf[i]) * double(qp[i]);
           return std::array<double, 1>{acc};
         })[0];
@@ -144,6 +147,7 @@ class OuterFcg {
       const auto betaf = static_cast<float>(beta);
       const auto dir = multigrid::sum_blocks<3>(cells, threads_, pf_, [&](Index k0, Index k1) {
         double pr_acc = 0.0, pp_acc = 0.0, zz_acc = 0.0;
+#pragma omp simd reduction(+ : pr_acc, pp_acc, zz_acc)
         for (Index i = k0; i < k1; ++i) {
           pp[i] = fcg ? zf[i] + betaf * pp[i] : zf[i];  // p holds no value before the first iteration
           pr_acc += double(pp[i]) * double(rf[i]);
@@ -177,6 +181,7 @@ class OuterFcg {
     const float* qp = qp_;
     return multigrid::sum_blocks<1>(f_.cells, threads_, pf_, [&](Index k0, Index k1) {
       double acc = 0.0;
+#pragma omp simd reduction(+ : acc)
       for (Index i = k0; i < k1; ++i) {
         xp[i] += alpha * double(pp[i]);
         rf[i] -= alphaf * qp[i];

@@ -14,7 +14,8 @@ void smooth(const Level& lv, int threads, const float* b, float* x, bool forward
   with_stencil(lv, [&](const auto& st) { gauss_seidel(lv, st, threads, b, x, forward, zero_guess); });
 }
 
-/// c.b = P^T (b - A x): the residual of the fine level f summed over each box, line by line.
+/// c.b = P^T (b - A x): the residual of the fine level f summed over each box, line by line (the
+/// residual of a line first, so that both loops vectorise).
 void residual_restrict(const Level& f, Level& c, int threads, const float* b, const float* x) {
   float* cb = c.b.data();
   with_stencil(f, [&](const auto& st) {
@@ -22,15 +23,38 @@ void residual_restrict(const Level& f, Level& c, int threads, const float* b, co
       const Index cbase = L * c.e0;
       std::fill(cb + cbase, cb + cbase + c.e0, 0.0f);
       float* tmp = scratch<float>(f.e0);
+      const Index pairs = f.e0 / 2;
       for (Index k = c.child_begin[uz(L)]; k < c.child_begin[uz(L + 1)]; ++k) {
         const Index fl = c.child_lines[uz(k)];
         const Index fbase = fl * f.e0;
         offaxis_sum<float>(f, st, fl, x, tmp);
         add_axis0<float>(st, f.e0, fbase, x + fbase, tmp);
         for (Index i = 0; i < f.e0; ++i)
-          cb[cbase + i / 2] += b[fbase + i] - st.diag(fbase + i) * x[fbase + i] + tmp[i];
+          tmp[i] = keep(st, fbase + i, b[fbase + i] - st.diag(fbase + i) * x[fbase + i] + tmp[i]);
+        for (Index j = 0; j < pairs; ++j) cb[cbase + j] += tmp[2 * j] + tmp[2 * j + 1];
+        if (f.e0 & 1) cb[cbase + pairs] += tmp[f.e0 - 1];
       }
     });
+  });
+}
+
+/// x += P xc on the fine level f; on a unit level only on its active cells (UnitStencil).
+void prolong(const Level& f, int threads, const float* xc, float* x) {
+  if (!f.unit) {
+    prolong_add(f, threads, xc, x);
+    return;
+  }
+  const UnitStencil st = unit_of(f);
+  const Index pairs = f.e0 / 2;
+  for_range(f.lines, threads, f.cells >= kParallelCells, [&](Index L) {
+    const Index base = L * f.e0, pbase = f.parent_base[uz(L)];
+    float* xl = x + base;
+    for (Index j = 0; j < pairs; ++j) {
+      const float v = xc[pbase + j];
+      xl[2 * j] += keep(st, base + 2 * j, v);
+      xl[2 * j + 1] += keep(st, base + 2 * j + 1, v);
+    }
+    if (f.e0 & 1) xl[f.e0 - 1] += keep(st, base + f.e0 - 1, xc[pbase + pairs]);
   });
 }
 
@@ -50,8 +74,9 @@ void Hierarchy::cycle(int l, const float* b, float* x) {
     kcycle(l + 1);
   else
     cycle(l + 1, c.b.data(), c.x.data());
-  // Inactive cells may pick up values here; every link and diagonal entry of theirs is zero.
-  prolong_add(f, threads_, c.x.data(), x);
+  // Inactive cells of a weighted level may pick up values here; every link and diagonal entry of
+  // theirs is zero. A unit level keeps them at zero.
+  prolong(f, threads_, c.x.data(), x);
   for (int s = 0; s < p_.post_smooth; ++s) smooth(f, threads_, b, x, false, false);
 }
 
@@ -68,9 +93,9 @@ void Hierarchy::kcycle(int l) {
   auto s1 = sum_range<2>(lv.lines, threads_, pl, [&](Index L, double* acc) {
     acc[0] += apply_line<float>(lv, st, L, x, v);  // rho1 = c1.A c1
     const Index base = L * lv.e0;
-    double xb = 0.0;
-    for (Index i = 0; i < lv.e0; ++i) xb += double(x[base + i]) * double(b[base + i]);  // alpha1
-    acc[1] += xb;
+    acc[1] += lane_sum(lv.e0, [&](Index i) {  // alpha1
+      return std::array<double, 1>{double(x[base + i]) * double(b[base + i])};
+    })[0];
   });
   const double rho1 = s1[0], alpha1 = s1[1];
   if (!(rho1 > 0.0)) return;
@@ -78,6 +103,7 @@ void Hierarchy::kcycle(int l) {
   float* rt = lv.rt.data();
   auto s2 = sum_blocks<2>(lv.cells, threads_, pl, [&](Index k0, Index k1) {
     double rr = 0.0, bb = 0.0;
+#pragma omp simd reduction(+ : rr, bb)
     for (Index i = k0; i < k1; ++i) {
       rt[i] = b[i] - a1 * v[i];
       rr += double(rt[i]) * double(rt[i]);
@@ -95,13 +121,12 @@ void Hierarchy::kcycle(int l) {
   auto s3 = sum_range<3>(lv.lines, threads_, pl, [&](Index L, double* acc) {
     acc[1] += apply_line<float>(lv, st, L, c2, wv);  // beta = c2.A c2
     const Index base = L * lv.e0;
-    double cv = 0.0, cr = 0.0;
-    for (Index i = 0; i < lv.e0; ++i) {
-      cv += double(c2[base + i]) * double(v[base + i]);   // gamma
-      cr += double(c2[base + i]) * double(rt[base + i]);  // alpha2
-    }
-    acc[0] += cv;
-    acc[2] += cr;
+    const auto sums = lane_sum<2>(lv.e0, [&](Index i) {
+      return std::array<double, 2>{double(c2[base + i]) * double(v[base + i]),    // gamma
+                                   double(c2[base + i]) * double(rt[base + i])};  // alpha2
+    });
+    acc[0] += sums[0];
+    acc[2] += sums[1];
   });
   const double gamma = s3[0], beta = s3[1], alpha2 = s3[2];
   const double rho2 = beta - gamma * gamma / rho1;

@@ -69,45 +69,72 @@ void Hierarchy::build_fine(const LaplaceSystem& sys) {
 // of mask[c] is set when c and its +1 neighbour along level axis a (the wrap on a periodic axis)
 // are both unknowns, deg[c] = a_cc, and the clamp term is a_cc minus the links of c.
 void Hierarchy::build_fine_stencil(const LaplaceSystem& sys) {
-  const GridShape& shape = sys.shape;
   Level& lv = levels_[0];
-  const Index cells = shape.size();
+  const Index cells = sys.shape.size();
   if (static_cast<Index>(sys.diagonal.size()) != sys.unknowns())
     throw InputError("multigrid: the Laplace system has neither a matrix nor a stencil");
-  std::array<int, kMaxDims> axis_of{};  // level axis -> grid axis (extent-1 axes are dropped)
-  for (int a = 0, k = 0; a < shape.dims(); ++a)
-    if (shape.extent(a) > 1) axis_of[uz(k++)] = a;
+  // The level's cell index is the grid's (extent-1 axes are dropped), so the neighbours are those
+  // of the level's lines: i +- 1 along axis 0 (the wrap on a periodic axis), line_plus and
+  // line_minus along the others (the wrap included, kNone across a face).
   lv.mask.resize(uz(cells));
   lv.deg.resize(uz(cells));
-  clamp_.assign(uz(cells), 0.0);
+  lv.d.resize(uz(cells));
+  clamp_.resize(uz(cells));
   const Index* uoc = sys.unknown_of_cell.data();
+  const std::uint8_t* diag = sys.diagonal.data();
+  const Index e0 = lv.e0;
+  const int n = lv.n;
+  const bool per0 = lv.per[0];
   int bad = 0;
-  for (CellCursor cur(shape); cur.valid(); cur.next()) {
-    const Index c = cur.cell();
-    const Index j = uoc[c];
-    if (j < 0) {
-      lv.mask[uz(c)] = 0;
-      lv.deg[uz(c)] = 0;
-      continue;
+  for_range(lv.lines, threads_, par(lv), [&](Index L) {
+    const Index base = L * e0;
+    std::array<Index, kMaxDims> pb{}, mb{};
+    for (int a = 1; a < n; ++a) {
+      pb[uz(a)] = lv.line_plus[uz(L * (n - 1) + a - 1)];
+      mb[uz(a)] = lv.line_minus[uz(L * (n - 1) + a - 1)];
     }
-    unsigned m = 0;
-    int links = 0;
-    for (int a = 0; a < lv.n && shape.extent(axis_of[0]) > 1; ++a)
-      for (int d = -1; d <= 1; d += 2) {
-        const Index nb = cur.neighbor(axis_of[uz(a)], d);
-        if (nb < 0 || uoc[nb] < 0) continue;
-        ++links;
-        if (d > 0) m |= 1u << a;
+    bool line_bad = false;
+    for (Index i = 0; i < e0; ++i) {
+      const Index c = base + i;
+      const Index j = uoc[c];
+      if (j < 0) {
+        lv.mask[uz(c)] = 0;
+        lv.deg[uz(c)] = 0;
+        lv.d[uz(c)] = 0.0f;
+        clamp_[uz(c)] = 0.0;
+        continue;
       }
-    const int deg = sys.diagonal[uz(j)];
-    if (deg < links || deg == 0) bad = 1;
-    lv.mask[uz(c)] = static_cast<std::uint8_t>(m);
-    lv.deg[uz(c)] = static_cast<std::uint8_t>(deg);
-    clamp_[uz(c)] = double(deg - links);
-  }
+      unsigned m = 0;
+      int links = 0;
+      if (e0 > 1) {
+        const Index plus = i + 1 < e0 ? c + 1 : (per0 ? base : kNone);
+        const Index minus = i > 0 ? c - 1 : (per0 ? base + e0 - 1 : kNone);
+        if (plus != kNone && uoc[plus] >= 0) {
+          ++links;
+          m |= 1u;
+        }
+        if (minus != kNone && uoc[minus] >= 0) ++links;
+      }
+      for (int a = 1; a < n; ++a) {
+        if (pb[uz(a)] != kNone && uoc[pb[uz(a)] + i] >= 0) {
+          ++links;
+          m |= 1u << a;
+        }
+        if (mb[uz(a)] != kNone && uoc[mb[uz(a)] + i] >= 0) ++links;
+      }
+      const int deg = diag[j];
+      line_bad = line_bad || deg < links || deg == 0;
+      lv.mask[uz(c)] = static_cast<std::uint8_t>(m);
+      lv.deg[uz(c)] = static_cast<std::uint8_t>(deg);
+      lv.d[uz(c)] = static_cast<float>(deg);
+      clamp_[uz(c)] = double(deg - links);
+    }
+    if (line_bad) {
+#pragma omp atomic write
+      bad = 1;
+    }
+  });
   if (bad) throw InputError("multigrid: the Laplace stencil is not diagonally dominant");
-  lv.inv_table.assign(256, 0.0f);
-  for (int k = 1; k < 256; ++k) lv.inv_table[uz(k)] = static_cast<float>(1.0 / k);
   lv.unit = true;
   fine_exact_ = true;
   fine_double_ = {};
@@ -197,20 +224,30 @@ void Hierarchy::fine_clamp(const LaplaceSystem& sys) {
   if (bad) throw InputError("multigrid: the system matrix is not a diagonally dominant grid Laplacian");
 }
 
-// Switches the level to the two-byte form when every link weight is 0 or 1 and every diagonal an
-// integer below 256 (always so for assemble_laplace: a link is one face, a diagonal a count).
+// Switches the level to the unit form when every link weight is 0 or 1, every diagonal an integer
+// below 256, and the links are exactly the pairs of neighbouring active cells (always so for
+// assemble_laplace: a link is one face between two unknowns, a diagonal a count of faces).
 void Hierarchy::make_unit(Level& lv) {
   const Index cells = lv.cells;
   int ok = 1;
   for_range(lv.lines, threads_, par(lv), [&](Index L) {
     const Index base = L * lv.e0;
     bool line_ok = true;
-    for (Index c = base; c < base + lv.e0; ++c) {
+    for (Index i = 0; i < lv.e0; ++i) {
+      const Index c = base + i;
       const float dc = lv.d[uz(c)];
       line_ok = line_ok && dc >= 0.0f && dc < 256.0f && dc == std::floor(dc);
       for (int a = 0; a < lv.n; ++a) {
         const float wc = lv.w[uz(a)][uz(c)];
-        line_ok = line_ok && (wc == 0.0f || wc == 1.0f);
+        Index nb = kNone;  // the +1 neighbour along a
+        if (a == 0) {
+          if (lv.e0 > 1) nb = i + 1 < lv.e0 ? c + 1 : (lv.per[0] ? base : kNone);
+        } else {
+          const Index pl = lv.line_plus[uz(L * (lv.n - 1) + a - 1)];
+          nb = pl == kNone ? kNone : pl + i;
+        }
+        const bool linked = nb != kNone && dc > 0.0f && lv.d[uz(nb)] > 0.0f;
+        line_ok = line_ok && wc == (linked ? 1.0f : 0.0f);
       }
     }
     if (!line_ok) {
@@ -230,9 +267,7 @@ void Hierarchy::make_unit(Level& lv) {
       lv.deg[uz(c)] = static_cast<std::uint8_t>(lv.d[uz(c)]);
     }
   });
-  lv.inv_table.assign(256, 0.0f);
-  for (int k = 1; k < 256; ++k) lv.inv_table[uz(k)] = static_cast<float>(1.0 / k);
-  lv.unit = true;  // d and w keep their storage for the next solve
+  lv.unit = true;  // w keeps its storage for the next solve
 }
 
 }  // namespace hfgrid::multigrid

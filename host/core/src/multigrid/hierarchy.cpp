@@ -50,7 +50,8 @@ void Hierarchy::coarsen(Level& f, const std::vector<double>& fclamp, Level& c, s
   coarsen_lines(f, c, SeamOrder::SeamLines);
   cclamp.assign(uz(c.cells), 0.0);
   c.d.assign(uz(c.cells), 0.0f);
-  c.w.assign(uz(n), Buffer<float>(uz(c.cells), 0.0f));
+  c.w.resize(uz(n));
+  for (auto& w : c.w) w.assign(uz(c.cells), 0.0f);
   std::vector<std::uint8_t>& act = act_;
   act.assign(uz(c.cells), 0);
   // Galerkin P^T A P with piecewise-constant P on the active cells; their clamp terms add up.
@@ -77,14 +78,19 @@ void Hierarchy::coarsen(Level& f, const std::vector<double>& fclamp, Level& c, s
 
 void Hierarchy::finish_level(Level& lv) {
   const Index cells = lv.cells;
-  if (!lv.unit) lv.dinv.resize(uz(cells));
-  Index active = 0;
-  for (Index c = 0; c < cells; ++c) {
-    const float dc = lv.diag_at(c);
-    if (!lv.unit) lv.dinv[uz(c)] = dc > 0.0f ? static_cast<float>(1.0 / double(dc)) : 0.0f;
-    if (dc > 0.0f) ++active;
-  }
-  lv.active = active;
+  lv.dinv.resize(uz(cells));
+  if (lv.unit) lv.on.resize(uz(cells));
+  const auto active = sum_blocks<1>(cells, threads_, par(lv), [&](Index k0, Index k1) {
+    double count = 0.0;
+    for (Index c = k0; c < k1; ++c) {
+      const float dc = lv.diag_at(c);
+      lv.dinv[uz(c)] = dc > 0.0f ? static_cast<float>(1.0 / double(dc)) : 0.0f;
+      if (lv.unit) lv.on[uz(c)] = dc > 0.0f ? 1.0f : 0.0f;
+      count += dc > 0.0f ? 1.0 : 0.0;
+    }
+    return std::array<double, 1>{count};
+  });
+  lv.active = static_cast<Index>(active[0]);
   lv.x.resize(uz(cells));
   lv.b.resize(uz(cells));
   if (lv.krylov) {
@@ -97,6 +103,26 @@ void Hierarchy::finish_level(Level& lv) {
 
 double Hierarchy::split_box_fraction(const Level& f) const {
   const int n = f.n;
+  if (n == 2 && f.unit) {
+    // A unit level links exactly its neighbouring active cells, so a box of 2 x 2 cells (or
+    // fewer, at an odd edge) is split only when its active cells are one diagonal pair.
+    const Index e0 = f.e0, e1 = f.e[1];
+    const float* d = f.d.data();
+    const auto counts = sum_range<2>((e1 + 1) / 2, threads_, par(f), [&](Index by, double* acc) {
+      const Index r0 = 2 * by * e0, r1 = 2 * by + 1 < e1 ? r0 + e0 : kNone;
+      double boxes = 0.0, split = 0.0;
+      for (Index i = 0; i < e0; i += 2) {
+        const bool a = d[r0 + i] > 0.0f, b = i + 1 < e0 && d[r0 + i + 1] > 0.0f;
+        const bool c = r1 != kNone && d[r1 + i] > 0.0f;
+        const bool e = r1 != kNone && i + 1 < e0 && d[r1 + i + 1] > 0.0f;
+        boxes += (a || b || c || e) ? 1.0 : 0.0;
+        split += ((a && e && !b && !c) || (b && c && !a && !e)) ? 1.0 : 0.0;
+      }
+      acc[0] += boxes;
+      acc[1] += split;
+    });
+    return counts[0] > 0.0 ? counts[1] / counts[0] : 0.0;
+  }
   std::array<Index, kMaxDims> ce{};
   Index clines = 1;
   for (int a = 0; a < n; ++a) {

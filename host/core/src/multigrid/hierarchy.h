@@ -10,7 +10,7 @@
 //  - Level holds the stencil of one assembled matrix with its diagonal fixed when it is built;
 //    the emulator's operator is CVODE's Newton matrix m I + alpha G with per-node capacitance terms
 //    m and a new alpha at every setup, so it keeps G's links and re-forms only the diagonals;
-//  - the fine level's two-byte unit form (MaskStencil) and the double-precision outer operator
+//  - the fine level's unit form (UnitStencil) and the double-precision outer operator
 //    (DoubleView) serve the outer FCG on an assembled Laplacian to 1e-10; the emulator's links are
 //    conductances and its Krylov tolerance a few digits (single precision throughout);
 //  - the K-cycle is not a fixed linear operator (its Krylov coefficients depend on the residual):

@@ -18,10 +18,12 @@ struct Level : LevelLines {
   Buffer<float> d, dinv;
   std::vector<Buffer<float>> w;  ///< w[a][i]: weight of the link from i to its +1 neighbour along a
 
-  /// Unit-weight form of the same stencil (fine level of an assembled system; d, dinv, w empty).
+  /// Unit-weight form of the same stencil (the fine level of an assembled grid Laplacian; d and
+  /// dinv hold its diagonal, w is unused): bit a of mask[i] is the link i -> +1 along a and deg[i]
+  /// the (integer) diagonal, read while the hierarchy is built; the kernels use UnitStencil.
   bool unit = false;
   Buffer<std::uint8_t> mask, deg;
-  std::vector<float> inv_table;
+  Buffer<float> on;  ///< unit level: 1 on the active cells, 0 on the others
 
   Buffer<float> x, b, v, rt, c2, wv;  // work vectors (not zero-filled)
   bool krylov = false;                ///< solved by the K-cycle (two Krylov steps) from the finer level
@@ -41,17 +43,33 @@ struct DoubleStencil {
 // WeightStencil (single-precision weights: every coarse level, the fine level of a weighted
 // system) is in multigrid_parts.h.
 
-/// Unit weights, the assembled grid Laplacian: bit a of mask[i] is the link i -> +1 along a and
-/// deg[i] the (integer) diagonal. Two bytes a cell instead of 4 (n + 2): the fine level is
-/// bandwidth-bound.
-struct MaskStencil {
-  const std::uint8_t* mask;
-  const std::uint8_t* deg;
-  const float* inv_table;  // 1 / deg
-  float link(int a, Index i) const { return static_cast<float>((mask[i] >> a) & 1u); }
-  float diag(Index i) const { return static_cast<float>(deg[i]); }
-  float inv(Index i) const { return inv_table[deg[i]]; }
+/// Unit weights, the assembled grid Laplacian, where every link joins two active cells and every
+/// two neighbouring active cells are linked (Hierarchy::make_unit checks it): A x needs no link
+/// weights when x is zero on the inactive cells. Every vector these kernels see keeps that: the
+/// smoother sets an inactive cell to dinv * (...) = 0, and the residual, A x and the prolongation
+/// are masked by keep(). d is the diagonal (0 on inactive cells), dinv its inverse (0 there),
+/// `on` 1 on the active cells and 0 on the others (a product, not a branch, so loops vectorise).
+struct UnitStencil {
+  const float* d;
+  const float* dinv;
+  const float* on;
+  float wrap0;  ///< the wrap link of an axis-0 line: 1 on a periodic axis 0, else 0
+  static constexpr float link(int, Index) { return 1.0f; }
+  float diag(Index i) const { return d[i]; }
+  float inv(Index i) const { return dinv[i]; }
 };
+
+inline float wrap_link(const UnitStencil& st, Index) { return st.wrap0; }
+
+/// v on an active cell of a unit level, 0 on an inactive one; v for every other stencil.
+template <class St, class T>
+inline T keep(const St&, Index, T v) {
+  return v;
+}
+template <class T>
+inline T keep(const UnitStencil& st, Index i, T v) {
+  return v * T(st.on[i]);
+}
 
 /// Double-precision weights: the outer operator of a system that single precision would round.
 struct DoubleView {
@@ -67,13 +85,35 @@ inline WeightStencil weights_of(const Level& lv) {
   return st;
 }
 
-inline MaskStencil mask_of(const Level& lv) { return {lv.mask.data(), lv.deg.data(), lv.inv_table.data()}; }
+inline UnitStencil unit_of(const Level& lv) {
+  return {lv.d.data(), lv.dinv.data(), lv.on.data(), lv.per[0] ? 1.0f : 0.0f};
+}
 
 /// Calls f with the level's stencil view (unit masks or weights).
 template <class F>
 decltype(auto) with_stencil(const Level& lv, F&& f) {
-  if (lv.unit) return f(mask_of(lv));
+  if (lv.unit) return f(unit_of(lv));
   return f(weights_of(lv));
+}
+
+/// The sum of f(i) over i in [0, n) in double, in four interleaved partial sums: one running sum
+/// is a chain of dependent additions, four let the processor overlap them.
+template <int K = 1, class F>
+inline std::array<double, K> lane_sum(Index n, F&& f) {
+  std::array<std::array<double, K>, 4> s{};
+  Index i = 0;
+  for (; i + 4 <= n; i += 4)
+    for (int j = 0; j < 4; ++j) {
+      const std::array<double, K> v = f(i + j);
+      for (int k = 0; k < K; ++k) s[uz(j)][uz(k)] += v[uz(k)];
+    }
+  for (; i < n; ++i) {
+    const std::array<double, K> v = f(i);
+    for (int k = 0; k < K; ++k) s[0][uz(k)] += v[uz(k)];
+  }
+  std::array<double, K> out{};
+  for (int k = 0; k < K; ++k) out[uz(k)] = (s[0][uz(k)] + s[1][uz(k)]) + (s[2][uz(k)] + s[3][uz(k)]);
+  return out;
 }
 
 /// y = A x on the line L; returns the line's sum of x * y (for p^T A p).
@@ -83,13 +123,10 @@ inline double apply_line(const LevelLines& lv, const St& st, Index L, const T* x
   T* tmp = scratch<T>(e0);
   offaxis_sum<T>(lv, st, L, x, tmp);
   add_axis0<T>(st, e0, base, x + base, tmp);
-  double dot = 0.0;
-  for (Index i = 0; i < e0; ++i) {
-    const T yi = T(st.diag(base + i)) * x[base + i] - tmp[i];
-    y[base + i] = yi;
-    dot += double(yi) * double(x[base + i]);
-  }
-  return dot;
+  for (Index i = 0; i < e0; ++i)
+    y[base + i] = keep(st, base + i, T(st.diag(base + i)) * x[base + i] - tmp[i]);
+  return lane_sum(
+      e0, [&](Index i) { return std::array<double, 1>{double(y[base + i]) * double(x[base + i])}; })[0];
 }
 
 // ---- parallel reductions (for_range: hfgrid/core/parallel_for.h) ----

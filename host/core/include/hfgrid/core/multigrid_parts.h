@@ -141,6 +141,13 @@ struct WeightStencil {
   float inv(Index i) const { return dinv[i]; }
 };
 
+/// The weight of the wrap link of a line along axis 0, stored at its last cell `last` (0 unless
+/// axis 0 is periodic). A view whose link() does not read weights overloads this.
+template <class St>
+inline auto wrap_link(const St& st, Index last) {
+  return st.link(0, last);
+}
+
 // ---- stencil kernels on one line ----
 
 /// tmp[i] = sum over the links of axes >= 1 of link * x_neighbour, for the line L.
@@ -167,57 +174,111 @@ template <class T, class St>
 inline void add_axis0(const St& st, Index e0, Index base, const T* xl, T* tmp) {
   if (e0 == 1) return;
   const Index last = base + e0 - 1;
-  tmp[0] += T(st.link(0, base)) * xl[1] + T(st.link(0, last)) * xl[e0 - 1];
+  tmp[0] += T(st.link(0, base)) * xl[1] + T(wrap_link(st, last)) * xl[e0 - 1];
   for (Index i = 1; i + 1 < e0; ++i)
     tmp[i] += T(st.link(0, base + i)) * xl[i + 1] + T(st.link(0, base + i - 1)) * xl[i - 1];
-  tmp[e0 - 1] += T(st.link(0, last)) * xl[0] + T(st.link(0, last - 1)) * xl[e0 - 2];
+  tmp[e0 - 1] += T(wrap_link(st, last)) * xl[0] + T(st.link(0, last - 1)) * xl[e0 - 2];
 }
 
 /// Axis-0 neighbour sum of cell i of a line (any i, with the wrap).
 template <class T, class St>
 inline T axis0_at(const St& st, Index e0, Index base, const T* xl, Index i) {
   if (e0 == 1) return T(0);
-  const T left = i > 0 ? T(st.link(0, base + i - 1)) * xl[i - 1] : T(st.link(0, base + e0 - 1)) * xl[e0 - 1];
-  const T right = i + 1 < e0 ? T(st.link(0, base + i)) * xl[i + 1] : T(st.link(0, base + e0 - 1)) * xl[0];
+  const T left =
+      i > 0 ? T(st.link(0, base + i - 1)) * xl[i - 1] : T(wrap_link(st, base + e0 - 1)) * xl[e0 - 1];
+  const T right = i + 1 < e0 ? T(st.link(0, base + i)) * xl[i + 1] : T(wrap_link(st, base + e0 - 1)) * xl[0];
   return left + right;
 }
 
-/// One Gauss-Seidel half sweep of colour c (0 or 1) over the lines of colour 0 and 1: eq. (5) of
+/// One Gauss-Seidel half sweep of colour c (0 or 1) on the line L (of colour 0 or 1): eq. (5) of
 /// Connolly & Grupen 1993 with the row of A in place of the 1/4 average, cells of one parity at a
 /// time. With `zero_guess`, x is taken as zero on entry (and need not be): the first half sweep of
 /// a cycle then reads no neighbours.
 template <class St>
-void gs_colour(const LevelLines& lv, const St& st, int threads, const float* b, float* x, int c,
-               bool zero_guess) {
+void gs_line(const LevelLines& lv, const St& st, const float* b, float* x, Index L, int c, bool zero_guess) {
   const Index e0 = lv.e0;
-  for_range(lv.lines, threads, lv.cells >= kParallelCells, [&](Index L) {
-    const int colour = lv.line_colour[uz(L)];
-    const Index base = L * e0;
-    float* xl = x + base;
-    const float* bl = b + base;
-    const Index start = (c + colour) & 1;
-    if (zero_guess) {
-      if (colour == 2) {
-        std::fill(xl, xl + e0, 0.0f);
-        return;
-      }
-      for (Index i = 0; i < e0; ++i) xl[i] = ((i & 1) == start) ? st.inv(base + i) * bl[i] : 0.0f;
+  const int colour = lv.line_colour[uz(L)];
+  const Index base = L * e0;
+  float* xl = x + base;
+  const float* bl = b + base;
+  const Index start = (c + colour) & 1;
+  if (zero_guess) {
+    if (colour == 2) {
+      std::fill(xl, xl + e0, 0.0f);
       return;
     }
-    if (colour == 2) return;
-    float* tmp = scratch<float>(e0);
-    offaxis_sum<float>(lv, st, L, x, tmp);
-    Index i = start;
-    if (i == 0) {
-      xl[0] = st.inv(base) * (bl[0] + tmp[0] + axis0_at<float>(st, e0, base, xl, 0));
-      i = 2;
+    for (Index i = 0; i < e0; ++i) xl[i] = ((i & 1) == start) ? st.inv(base + i) * bl[i] : 0.0f;
+    return;
+  }
+  if (colour == 2) return;
+  // The new value of every cell of the line from the old values (this loop only reads x, so it
+  // vectorises), then the cells of this colour take theirs: a cell of one colour has no link to
+  // another of the same colour on its line, except the two ends of an odd periodic line, where
+  // the last cell is updated again from the new first one, as an ordered sweep would.
+  float* tmp = scratch<float>(e0);
+  offaxis_sum<float>(lv, st, L, x, tmp);
+  if (e0 == 1) {
+    if (start == 0) xl[0] = st.inv(base) * (bl[0] + tmp[0]);
+    return;
+  }
+  const Index last = e0 - 1;
+  const float t_last = tmp[last];
+  tmp[0] = st.inv(base) * (bl[0] + tmp[0] + axis0_at<float>(st, e0, base, xl, 0));
+  for (Index i = 1; i < last; ++i)
+    tmp[i] = st.inv(base + i) *
+             (bl[i] + tmp[i] + st.link(0, base + i) * xl[i + 1] + st.link(0, base + i - 1) * xl[i - 1]);
+  tmp[last] = st.inv(base + last) * (bl[last] + t_last + axis0_at<float>(st, e0, base, xl, last));
+  for (Index i = start; i < e0; i += 2) xl[i] = tmp[i];
+  if (start == 0 && (e0 & 1) == 1)
+    xl[last] = st.inv(base + last) * (bl[last] + t_last + axis0_at<float>(st, e0, base, xl, last));
+}
+
+/// The half sweep of colour c over every line of colour 0 and 1.
+template <class St>
+void gs_colour(const LevelLines& lv, const St& st, int threads, const float* b, float* x, int c,
+               bool zero_guess) {
+  for_range(lv.lines, threads, lv.cells >= kParallelCells,
+            [&](Index L) { gs_line(lv, st, b, x, L, c, zero_guess); });
+}
+
+/// first(L) for every line, and second(L) for every line once first() has run on every line
+/// within `lag` lines of L, in one pass over the lines: first(t), then second(t - lag). When
+/// second(M) reads only the values first() wrote on the lines within `lag` of M (and its own),
+/// and first(t) only values second() has not yet changed there, the result is that of two
+/// passes, with each line's data still in cache for the second. On several threads each takes a
+/// block of lines, and second() on the `lag` lines at either edge of a block waits for a barrier
+/// (its neighbours in the next block are another thread's).
+template <class First, class Second>
+void lagged_pair(Index lines, Index lag, int threads, bool parallel, First&& first, Second&& second) {
+  auto block = [&](Index a, Index b, bool defer_low, bool defer_high, Index& lo, Index& hi) {
+    lo = std::min(defer_low ? a + lag : a, b);
+    hi = std::max(defer_high ? b - lag : b, lo);
+    for (Index t = a; t < b + lag; ++t) {
+      if (t < b) first(t);
+      const Index m = t - lag;
+      if (m >= lo && m < hi) second(m);
     }
-    for (; i + 1 < e0; i += 2)
-      xl[i] = st.inv(base + i) *
-              (bl[i] + tmp[i] + st.link(0, base + i) * xl[i + 1] + st.link(0, base + i - 1) * xl[i - 1]);
-    if (i == e0 - 1 && i > 0)
-      xl[i] = st.inv(base + i) * (bl[i] + tmp[i] + axis0_at<float>(st, e0, base, xl, i));
-  });
+  };
+#ifdef _OPENMP
+  if (parallel && threads > 1) {
+#pragma omp parallel num_threads(threads)
+    {
+      const Index k = omp_get_thread_num(), nt = omp_get_num_threads();
+      const Index a = lines * k / nt, b = lines * (k + 1) / nt;
+      Index lo = a, hi = b;
+      block(a, b, k > 0, k + 1 < nt, lo, hi);
+#pragma omp barrier
+      for (Index m = a; m < lo; ++m) second(m);
+      for (Index m = hi; m < b; ++m) second(m);
+    }
+    return;
+  }
+#else
+  (void)threads;
+  (void)parallel;
+#endif
+  Index lo = 0, hi = lines;
+  block(0, lines, false, false, lo, hi);
 }
 
 /// Gauss-Seidel in order over the lines of colour 2 (seq_lines), cell by cell; backward reverses
@@ -244,6 +305,24 @@ void gs_sequential(const LevelLines& lv, const St& st, const float* b, float* x,
 template <class St>
 void gauss_seidel(const LevelLines& lv, const St& st, int threads, const float* b, float* x, bool forward,
                   bool zero_guess) {
+  // Both colours in one pass over the lines (lagged_pair) where every line of a cell's neighbours
+  // is within `lag` lines of its own: no line swept in order, no periodic axis >= 1 (its wrap
+  // joins the first and the last lines). The cells updated, and the values each update reads,
+  // are those of the two passes.
+  bool lagged = lv.seq_lines.empty();
+  Index lag = 0;
+  for (int a = 1; a < lv.n; ++a) {
+    lagged = lagged && !lv.per[uz(a)];
+    lag = std::max(lag, lv.s[uz(a)] / lv.e0);
+  }
+  if (lagged) {
+    const int c1 = forward ? 0 : 1;
+    lagged_pair(
+        lv.lines, lag, threads, lv.cells >= kParallelCells,
+        [&](Index L) { gs_line(lv, st, b, x, L, c1, zero_guess && forward); },
+        [&](Index L) { gs_line(lv, st, b, x, L, 1 - c1, false); });
+    return;
+  }
   if (forward) {
     gs_colour(lv, st, threads, b, x, 0, zero_guess);
     gs_colour(lv, st, threads, b, x, 1, false);
