@@ -40,7 +40,7 @@
 // smoother and its line kernels, the Galerkin aggregation of the links, the piecewise-constant
 // prolongation and the coarsest Cholesky solve. Not shared, and why:
 //  - the operator: the core solves one assembled Laplace matrix and rebuilds its hierarchy per
-//    solve (its fine level may be the two-byte unit form, its outer operator double precision);
+//    solve (its fine level may be the unit form, its outer operator double precision);
 //    here one hierarchy of G serves every alpha, so the links stay those of G and are scaled by
 //    alpha where the kernels read them (NewtonStencil), the diagonals are re-formed per setup
 //    with the per-node capacitance term m, and the fine level is read off the network's CSC

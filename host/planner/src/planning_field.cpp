@@ -172,10 +172,11 @@ namespace {
 /// is solved by the wide Cholesky factorisation instead: the four street maps need 2-4, a
 /// serpentine maze of 4-cell corridors over 100 (docs/planner.md).
 constexpr double kMaxLayeredWork2D = 8.0;
-/// 2-D grids with fewer cells are factored: at 256^2 the banded Cholesky pair takes 73 ms for a
-/// mixed street-map field on average, the layers 73-97 ms (hfgrid_bench_planner, BM_Field_Street);
-/// from 512^2 on the layers are as fast or faster (1024^2: 2.1 s against 2.7 s).
-constexpr Index kLayeredMinCells2D = Index{512} * 512;
+/// 2-D grids with fewer cells are factored. Over 40 scenario goals of each of the four 256^2
+/// street maps the layers take 27-59 ms for one component and 58-82 ms for a mixed pair, the
+/// banded Cholesky 82-97 ms for one component (`hfgrid plan --scen ... --sample 40`, one thread
+/// per component); on a 128^2 part of one map 22 ms against 31 ms (docs/performance.md, "Speed").
+constexpr Index kLayeredMinCells2D = Index{128} * 128;
 
 PlanningFieldStats factor_stats(const WideFactorStats& fs) {
   PlanningFieldStats st;

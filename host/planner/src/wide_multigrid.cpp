@@ -273,7 +273,7 @@ class LayeredSolve {
       extents[uz(a)] = hi[uz(a)] - lo[uz(a)] + 1;
       periodic[uz(a)] = shape_.periodic(a) && extents[uz(a)] == shape_.extent(a);
     }
-    LaplaceSystem sub;
+    LaplaceSystem& sub = sub_;  // its vectors keep their capacity from one solve to the next
     sub.shape = GridShape(extents, periodic);
     const auto n = static_cast<Index>(cells.size());
     sub.unknown_of_cell.assign(uz(sub.shape.size()), -1);
@@ -328,6 +328,7 @@ class LayeredSolve {
   WideMultigridStats& st_;
   std::unique_ptr<MultigridSolver> solver_;
   LaplaceSystem sys_;
+  LaplaceSystem sub_;  ///< the system of the last part solved (solve_cells)
   std::vector<Wide> u_;
   std::vector<Wide> warm_;  ///< a pending cell's value from the last solve (the next one's start)
   std::vector<char> accepted_;

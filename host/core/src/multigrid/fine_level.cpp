@@ -1,6 +1,6 @@
 // The fine level of the core's multigrid: the stencil read off the assembled matrix (single
-// precision, and double where single precision would round it), the clamp term, and the two-byte
-// form of a unit-weight Laplacian.
+// precision, and double where single precision would round it), the clamp term, and the unit form
+// of a grid Laplacian (UnitStencil, level.h).
 #include "hierarchy.h"
 
 #include <algorithm>

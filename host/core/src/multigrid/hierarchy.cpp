@@ -18,6 +18,10 @@ void Hierarchy::build(const LaplaceSystem& sys) {
   // Coarsen by 2^n boxes until the dense coarsest solve is cheap.
   const int n = levels_[0].n;
   double ratio = 1.0;
+  // The clamp terms of a level and the next, in two buffers used in turn: clamp_ always takes the
+  // fine level's, so its capacity serves the next solve of the same size without an allocation.
+  std::vector<double>* fclamp = &clamp_;
+  std::vector<double>* cclamp = &cclamp_;
   while (levels_[nlevels_ - 1].active > p_.coarsest_cells && nlevels_ < kMaxLevels) {
     Level& f = levels_[nlevels_ - 1];
     bool shrinks = false;
@@ -30,7 +34,7 @@ void Hierarchy::build(const LaplaceSystem& sys) {
     if (levels_.size() == nlevels_) levels_.emplace_back();
     Level& c = levels_[nlevels_];
     c.krylov = false;
-    coarsen(f, clamp_, c, cclamp_);
+    coarsen(f, *fclamp, c, *cclamp);
     ratio *= static_cast<double>(f.cells) / static_cast<double>(c.cells);
     // K-cycle where the accumulated coarsening ratio reaches 4, so the cost stays O(N) (Notay &
     // Vassilevski 2008, §4): every level in 2-D and 3-D, every other level in 1-D.
@@ -39,7 +43,7 @@ void Hierarchy::build(const LaplaceSystem& sys) {
       ratio = 1.0;
     }
     finish_level(c);
-    std::swap(clamp_, cclamp_);
+    std::swap(fclamp, cclamp);
     ++nlevels_;
   }
   build_coarsest(levels_[nlevels_ - 1]);

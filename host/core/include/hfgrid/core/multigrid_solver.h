@@ -27,8 +27,11 @@
 //    solution and the true residual are double. The recursive residual is replaced by the true one
 //    whenever it has fallen by 1e-3 and before convergence is declared, so the reported relative
 //    residual ||b - A u|| / ||b|| is that of the returned u, computed in double (1e-10 and below).
-//  - The fine level of an assembled system (unit link weights) is stored as two bytes a cell, a
-//    link bit mask and the integer diagonal: the solver is memory-bandwidth bound.
+//  - The fine level of an assembled grid Laplacian (unit link weights between every two
+//    neighbouring unknowns) reads no link weights: its kernels hold the other cells at zero, so a
+//    cell's neighbour sum is a plain sum. The line kernels are written so that the compiler
+//    vectorises them (a whole line's new values, then the colour's cells), both colours of a sweep
+//    run in one pass over the lines, and dot products keep four partial sums.
 //  - OpenMP over lines of the grid for the large levels.
 #pragma once
 
