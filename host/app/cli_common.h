@@ -6,17 +6,11 @@
 #include <string>
 #include <vector>
 
+#include "cli_entry.h"
 #include "hfgrid/core/grid.h"
 #include "hfgrid/core/map_io.h"
 
 namespace hfgrid::cli {
-
-/// Exit codes of every subcommand.
-enum ExitCode : int {
-  kOk = 0,        ///< success
-  kFailed = 1,    ///< the computation failed (e.g. did not converge)
-  kBadInput = 2,  ///< bad usage or bad input
-};
 
 /// The options that say how a map file becomes a grid.
 struct MapOptions {
@@ -34,15 +28,11 @@ Grid load_grid(const MapOptions& opts, MapMetadata* meta = nullptr);
 void note(const std::string& text);
 void print_json(const nlohmann::json& j);
 
-/// Registers the subcommands; each sets `run` to the function that executes it.
-/// run_main's answer, with `defer_parse_errors`, to a command line it cannot parse (nothing was
-/// printed or run).
-inline constexpr int kParseDeferred = -1;
-
 /// The whole command line (cli_main.cpp): parse argv, run the command, map errors to exit codes.
 /// With `defer_parse_errors` a parse error returns kParseDeferred instead of being reported.
 int run_main(int argc, char** argv, bool defer_parse_errors = false);
 
+/// Registers the subcommands; each sets `run` to the function that executes it.
 void add_solve_command(CLI::App& app, std::function<int()>& run);
 void add_map_command(CLI::App& app, std::function<int()>& run);
 void add_emulate_command(CLI::App& app, std::function<int()>& run);

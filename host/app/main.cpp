@@ -1,27 +1,36 @@
 // hfgrid: harmonic-function path planning on grids (Connolly & Grupen 1993) and its analog chip.
 //
-// The commands of the heavy components (the emulator and sweeps with SUNDIALS, the co-simulated
-// chip with SystemC, distributed solves with MPI and hypre) live in a module loaded only when
-// the command line asks for one of them: loading those libraries and running their static
-// initialisers costs about 30 ms, as much as a 512^2 multigrid solve, and the planner and the
-// digital solvers need none of it (docs/performance.md, "Whole process"). Every other command
-// line runs the same code compiled into this executable without them; what that code cannot
-// parse goes to the module, whose error message is the one to print.
+// This executable links no library of its own: the commands live in two modules it loads with
+// dlopen. The light module holds the commands of the core, the planner, the arm, react and the
+// chip driver; the module of every component adds the heavy ones (the emulator and sweeps with
+// SUNDIALS, the co-simulated chip with SystemC, distributed solves with MPI and hypre), whose
+// libraries and static initialisers cost about 30 ms to load, as much as a 512^2 multigrid solve.
+// A command line that names a heavy command or option, or asks for help, goes to that module;
+// every other one to the light module, which hands on what it cannot parse (the module's error
+// message is the one to print).
+//
+// Loading the commands after main has started lets main set up the process first: OpenBLAS
+// (which CHOLMOD calls) starts its thread pool when it is loaded, and by default its threads spin
+// on sched_yield for about 2^28 clock cycles (0.1 s) before they sleep, taking the cores from the
+// multigrid's own threads (a 1024^2 solve on two threads: 0.18 s against 0.13 s without the
+// spinning; docs/performance.md, "What OpenBLAS costs"). OPENBLAS_THREAD_TIMEOUT=4 makes them sleep
+// after 2^4 cycles (OpenBLAS's documented minimum; its BLAS calls still use every thread); main sets
+// it unless the environment already does.
 #include <dlfcn.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <string_view>
 
-#include "cli_common.h"
+#include "cli_entry.h"
 
 namespace {
 
-#ifdef HFGRID_CLI_MODULE
 /// True when some argument names a heavy command or option (or asks for help, which lists every
 /// command's options). Conservative: an argument "chip" anywhere (the value of --backend) loads
 /// the module; a mistaken load costs only its time.
-bool needs_module(int argc, char** argv) {
+bool needs_all(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
     for (std::string_view heavy :
@@ -32,42 +41,44 @@ bool needs_module(int argc, char** argv) {
   return false;
 }
 
-/// The module, found through this executable's RUNPATH (the build's lib/, or $ORIGIN/../lib
+/// A module, found through this executable's RUNPATH (the build's lib/, or $ORIGIN/../lib
 /// installed), else beside it by path: dlopen searches the RUNPATH of its caller, and where a
 /// sanitizer runtime intercepts dlopen the caller is that runtime.
-void* open_module() {
-  if (void* m = dlopen(HFGRID_CLI_MODULE, RTLD_NOW | RTLD_LOCAL)) return m;
+void* open_module(const char* name) {
+  if (void* m = dlopen(name, RTLD_NOW | RTLD_LOCAL)) return m;
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec) return nullptr;
   for (const char* dir : {"lib", HFGRID_CLI_MODULE_LIBDIR}) {
-    const auto path = exe.parent_path().parent_path() / dir / HFGRID_CLI_MODULE;
+    const auto path = exe.parent_path().parent_path() / dir / name;
     if (void* m = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL)) return m;
   }
   return nullptr;
 }
-#endif
+
+using Main = int (*)(int, char**);
+
+/// Runs the module `name`'s entry point; kFailed with a message when it cannot be loaded.
+int run_module(const char* name, int argc, char** argv) {
+  if (void* module = open_module(name)) {
+    if (auto run = reinterpret_cast<Main>(dlsym(module, "hfgrid_cli_main"))) return run(argc, argv);
+  }
+  const char* why = dlerror();
+  std::cerr << "hfgrid: error: cannot load the CLI module " << name << ": "
+            << (why != nullptr ? why : "no entry point") << "\n";
+  return hfgrid::cli::kFailed;
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
-#ifdef HFGRID_CLI_MODULE
-  // The module also takes every command line the light commands cannot parse: an option of the
-  // chip backend given without it, say, has its own error message there.
-  const int light =
-      needs_module(argc, argv) ? hfgrid::cli::kParseDeferred : hfgrid::cli::run_main(argc, argv, true);
-  if (light == hfgrid::cli::kParseDeferred) {
-    if (void* module = open_module()) {
-      using Main = int (*)(int, char**);
-      if (auto run = reinterpret_cast<Main>(dlsym(module, "hfgrid_cli_main"))) return run(argc, argv);
-    }
-    const char* why = dlerror();
-    std::cerr << "hfgrid: error: cannot load the CLI module " << HFGRID_CLI_MODULE << ": "
-              << (why != nullptr ? why : "no entry point") << "\n";
-    return hfgrid::cli::kFailed;
-  }
-  return light;
+  setenv("OPENBLAS_THREAD_TIMEOUT", "4", 0);  // before any module loads OpenBLAS (see above)
+#ifdef HFGRID_CLI_MODULE_ALL
+  if (needs_all(argc, argv)) return run_module(HFGRID_CLI_MODULE_ALL, argc, argv);
+  const int light = run_module(HFGRID_CLI_MODULE_LIGHT, argc, argv);
+  return light == hfgrid::cli::kParseDeferred ? run_module(HFGRID_CLI_MODULE_ALL, argc, argv) : light;
 #else
-  return hfgrid::cli::run_main(argc, argv);
+  (void)needs_all;  // no heavy component built: the light module takes every command line
+  return run_module(HFGRID_CLI_MODULE_LIGHT, argc, argv);
 #endif
 }
