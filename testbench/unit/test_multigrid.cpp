@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <random>
 
@@ -571,6 +572,82 @@ TEST(MultigridParts, SmootherPairIsSymmetric) {
       const double buv = dot(smoother(lv, t, u), v), ubv = dot(u, smoother(lv, t, v));
       EXPECT_NEAR(buv, ubv, 1e-5 * (std::fabs(buv) + std::fabs(ubv))) << lv.cells << " cells";
     }
+}
+
+// lagged_pair's contract: first() and second() once on every line, and first(t) before second(m)
+// whenever |t - m| <= lag, on one thread and on several (each thread a block of lines).
+TEST(MultigridParts, LaggedPairRunsFirstBeforeEverySecondWithinTheLag) {
+  for (const int threads : {1, 2, 3})
+    for (const Index lines : {Index{1}, Index{5}, Index{64}, Index{1000}})
+      for (const Index lag : {Index{0}, Index{1}, Index{7}}) {
+        std::atomic<long> clock{0};
+        std::vector<long> t_first(uz(lines), -1), t_second(uz(lines), -1);
+        std::atomic<int> repeats{0};
+        multigrid::lagged_pair(
+            lines, lag, threads, true,
+            [&](Index t) {
+              if (t_first[uz(t)] >= 0) ++repeats;
+              t_first[uz(t)] = clock++;
+            },
+            [&](Index m) {
+              if (t_second[uz(m)] >= 0) ++repeats;
+              t_second[uz(m)] = clock++;
+            });
+        EXPECT_EQ(repeats.load(), 0);
+        for (Index m = 0; m < lines; ++m) {
+          ASSERT_GE(t_second[uz(m)], 0) << "line " << m << " never got its second colour";
+          for (Index t = std::max<Index>(0, m - lag); t <= std::min(lines - 1, m + lag); ++t)
+            EXPECT_LT(t_first[uz(t)], t_second[uz(m)])
+                << "first(" << t << ") after second(" << m << "), lag " << lag << ", " << lines << " lines, "
+                << threads << " threads";
+        }
+      }
+}
+
+/// One red-black Gauss-Seidel sweep cell by cell from the matrix (an independent reference): the
+/// cells whose coordinate sum has the parity `first` from the current x, then the others.
+std::vector<float> rb_sweep_reference(const multigrid::LevelLines& lv, const Eigen::MatrixXd& m,
+                                      const std::vector<float>& b, std::vector<float> x, int first) {
+  for (const int colour : {first, 1 - first})
+    for (Index c = 0; c < lv.cells; ++c) {
+      Index parity = 0;
+      for (int a = 0; a < lv.n; ++a) parity += (c / lv.s[uz(a)]) % lv.e[uz(a)];
+      if ((parity & 1) != colour) continue;
+      double r = b[uz(c)];
+      for (Index k = 0; k < lv.cells; ++k)
+        if (k != c) r -= m(c, k) * x[uz(k)];
+      x[uz(c)] = static_cast<float>(r / m(c, c));
+    }
+  return x;
+}
+
+// The smoother's sweeps (both colours in one lagged pass over the lines wherever no axis >= 1 is
+// periodic) against the cell-by-cell red-black reference, forward and backward, on 2-D and 3-D
+// levels large enough for several threads.
+TEST(MultigridParts, SweepsMatchTheCellByCellRedBlackSweep) {
+  const PartsCase cases[] = {
+      {{9, 7}, {false, false}}, {{8, 6, 5}, {false, false, false}}, {{7, 6}, {true, false}}};
+  unsigned seed = 31;
+  for (const PartsCase& pc : cases) {
+    const multigrid::LevelLines lv = lines_of(pc, multigrid::SeamOrder::SeamLines);
+    ASSERT_TRUE(lv.seq_lines.empty());
+    const TestStencil t = random_stencil(lv, seed++);
+    const Eigen::MatrixXd m = dense_of(lv, t);
+    std::mt19937_64 rng(seed++);
+    std::uniform_real_distribution<float> val(-1.0f, 1.0f);
+    std::vector<float> b(uz(lv.cells)), x0(uz(lv.cells));
+    for (Index k = 0; k < lv.cells; ++k) b[uz(k)] = val(rng), x0[uz(k)] = val(rng);
+    for (const bool forward : {true, false}) {
+      std::vector<float> x = x0;
+      multigrid::gauss_seidel(lv, t.view(), 1, b.data(), x.data(), forward, false);
+      // an odd periodic x axis: its two line ends share a colour, the last one updated after
+      // the first (multigrid_parts.h, gs_line); the reference sweeps cells in order, the same
+      const std::vector<float> ref = rb_sweep_reference(lv, m, b, x0, forward ? 0 : 1);
+      for (Index k = 0; k < lv.cells; ++k)
+        EXPECT_NEAR(x[uz(k)], ref[uz(k)], 2e-6f * (1.0f + std::fabs(ref[uz(k)])))
+            << "cell " << k << " of " << lv.cells << (forward ? " forward" : " backward");
+    }
+  }
 }
 
 }  // namespace
