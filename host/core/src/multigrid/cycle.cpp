@@ -38,26 +38,6 @@ void residual_restrict(const Level& f, Level& c, int threads, const float* b, co
   });
 }
 
-/// x += P xc on the fine level f; on a unit level only on its active cells (UnitStencil).
-void prolong(const Level& f, int threads, const float* xc, float* x) {
-  if (!f.unit) {
-    prolong_add(f, threads, xc, x);
-    return;
-  }
-  const UnitStencil st = unit_of(f);
-  const Index pairs = f.e0 / 2;
-  for_range(f.lines, threads, f.cells >= kParallelCells, [&](Index L) {
-    const Index base = L * f.e0, pbase = f.parent_base[uz(L)];
-    float* xl = x + base;
-    for (Index j = 0; j < pairs; ++j) {
-      const float v = xc[pbase + j];
-      xl[2 * j] += keep(st, base + 2 * j, v);
-      xl[2 * j + 1] += keep(st, base + 2 * j + 1, v);
-    }
-    if (f.e0 & 1) xl[f.e0 - 1] += keep(st, base + f.e0 - 1, xc[pbase + pairs]);
-  });
-}
-
 }  // namespace
 
 void Hierarchy::cycle(int l, const float* b, float* x) {
@@ -75,8 +55,8 @@ void Hierarchy::cycle(int l, const float* b, float* x) {
   else
     cycle(l + 1, c.b.data(), c.x.data());
   // Inactive cells of a weighted level may pick up values here; every link and diagonal entry of
-  // theirs is zero. A unit level keeps them at zero.
-  prolong(f, threads_, c.x.data(), x);
+  // theirs is zero. A unit level keeps them at zero (UnitStencil).
+  prolong_add(f, threads_, c.x.data(), x, f.unit ? f.on.data() : nullptr);
   for (int s = 0; s < p_.post_smooth; ++s) smooth(f, threads_, b, x, false, false);
 }
 

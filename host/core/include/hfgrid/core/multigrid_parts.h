@@ -338,17 +338,22 @@ void gauss_seidel(const LevelLines& lv, const St& st, int threads, const float* 
 /// prolongation); with `keep`, cell i adds keep[i] times it.
 inline void prolong_add(const LevelLines& f, int threads, const float* xc, float* x,
                         const float* keep = nullptr) {
+  // By pairs of cells of one box (a loop over i / 2 does not vectorise).
+  const Index pairs = f.e0 / 2;
+  auto line = [&](Index L, auto weight) {
+    const Index base = L * f.e0, pbase = f.parent_base[uz(L)];
+    for (Index j = 0; j < pairs; ++j) {
+      const float v = xc[pbase + j];
+      x[base + 2 * j] += weight(base + 2 * j) * v;
+      x[base + 2 * j + 1] += weight(base + 2 * j + 1) * v;
+    }
+    if (f.e0 & 1) x[base + f.e0 - 1] += weight(base + f.e0 - 1) * xc[pbase + pairs];
+  };
   const bool par = f.cells >= kParallelCells;
   if (keep == nullptr) {
-    for_range(f.lines, threads, par, [&](Index L) {
-      const Index base = L * f.e0, pbase = f.parent_base[uz(L)];
-      for (Index i = 0; i < f.e0; ++i) x[base + i] += xc[pbase + i / 2];
-    });
+    for_range(f.lines, threads, par, [&](Index L) { line(L, [](Index) { return 1.0f; }); });
   } else {
-    for_range(f.lines, threads, par, [&](Index L) {
-      const Index base = L * f.e0, pbase = f.parent_base[uz(L)];
-      for (Index i = 0; i < f.e0; ++i) x[base + i] += keep[base + i] * xc[pbase + i / 2];
-    });
+    for_range(f.lines, threads, par, [&](Index L) { line(L, [keep](Index i) { return keep[i]; }); });
   }
 }
 
