@@ -1,39 +1,80 @@
-// The CLI's global allocation functions: blocks of 4 MiB or more are aligned to 2 MiB and marked
-// for transparent huge pages (madvise(2), MADV_HUGEPAGE; the kernel's "madvise" THP mode, the
-// Debian default). A 1024^2 solve touches about 120 MB of fresh std::vector memory (the grid,
-// its copies, the system's index maps, the field); with 4 KiB pages that is some 18 000
-// first-touch page faults, which on a virtual machine cost a third of the whole process
-// (docs/performance.md, "Whole process"). The multigrid's own work arrays do the same through
-// their allocator (host/core/src/multigrid/buffer.h). Every block is released with free(), as
-// the default functions of libstdc++ do, so memory from either side may be freed by the other.
+// The CLI's large allocations on transparent huge pages: blocks of 1 MiB or more, whether they
+// come from operator new (std::vector) or from malloc (Eigen's vectors, CHOLMOD, libpng), are
+// aligned to 2 MiB and marked MADV_HUGEPAGE (madvise(2); the kernel's "madvise" THP mode, the
+// Debian default). A 1024^2 solve touches about 120 MB of fresh memory (the grid, its copies,
+// the system's index maps, the multigrid's levels, the field). With 4 KiB pages that is some
+// 9 000 first-touch page faults, at about 9.5 us each on this virtual machine against 0.2 us per
+// 4 KiB of a huge page (docs/performance.md, "Whole process"); the multigrid's own work arrays do
+// the same through their allocator (host/core/src/multigrid/buffer.h).
+//
+// malloc is replaced by a function of this executable (the symbol interposes for every library
+// the process loads; glibc manual, "Replacing malloc"). It does not replace the allocator: every
+// block still comes from glibc's own malloc or memalign (__libc_malloc, __libc_memalign, exported
+// by glibc for this use), so glibc's free, realloc, calloc and malloc_usable_size, which are not
+// replaced, apply to it unchanged. This is what glibc's tunable glibc.malloc.hugetlb=1 does for
+// mmap'd chunks, which a process cannot set for itself once started. A block's size is rounded up
+// to whole huge pages; for the rare blocks of 1-2 MiB that at most doubles their memory. calloc
+// stays glibc's: it leaves a fresh block to the kernel's zero pages, so a block that is never
+// written costs no memory (zeroing every large calloc block here grew the peak memory of
+// `hfgrid solve --method rbsor` at 1024^2 from 128 to 217 MiB: the temporaries of Eigen's sparse
+// products come through calloc, as GCC turns a malloc followed by a zero fill into one).
+//
+// Large blocks also stay in the process once freed: glibc's mmap threshold is raised to 1 GiB and
+// its trim threshold to 2 GiB (mallopt(3) takes an int), so a freed block goes back to malloc's
+// free lists, for the next allocation to reuse, instead of back to the kernel. Each munmap of a
+// block that another thread has touched costs a TLB shootdown between the cores, and the end of a
+// 1024^2 multigrid solve, which frees its system and hierarchy, took 3 ms that way
+// (docs/performance.md, "Whole process"). A CLI process is short, and its memory is returned when
+// it exits.
 //
 // Sanitizer builds keep the runtime's own allocation functions (their checks live there).
+#include <malloc.h>
 #include <sys/mman.h>
 
 #include <cstdlib>
+#include <limits>
 #include <new>
 
 #if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
 
+extern "C" {
+void* __libc_malloc(std::size_t bytes);                           // NOLINT: glibc's own malloc
+void* __libc_memalign(std::size_t alignment, std::size_t bytes);  // NOLINT: glibc's own memalign
+}
+
 namespace {
 
 constexpr std::size_t kHugePage = std::size_t{2} << 20;  // x86-64 PMD page, bytes
-constexpr std::size_t kLarge = 2 * kHugePage;            // smaller blocks: plain malloc
+constexpr std::size_t kLarge = std::size_t{1} << 20;     // smaller blocks: glibc's malloc as is
+
+/// A block of `bytes` from glibc's allocator, on huge pages when it is large; nullptr when the
+/// memory is not there (errno ENOMEM, as glibc sets it).
+void* allocate_block(std::size_t bytes) noexcept {
+  if (bytes < kLarge) return __libc_malloc(bytes);
+  if (bytes > ~std::size_t{0} - kHugePage) return nullptr;  // rounding would overflow
+  const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+  void* p = __libc_memalign(kHugePage, rounded);
+  if (p != nullptr) madvise(p, rounded, MADV_HUGEPAGE);  // a hint: without it the block still works
+  return p;
+}
 
 void* allocate(std::size_t bytes) {
-  if (bytes >= kLarge) {
-    const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
-    void* p = nullptr;
-    if (posix_memalign(&p, kHugePage, rounded) != 0) throw std::bad_alloc();
-    madvise(p, rounded, MADV_HUGEPAGE);  // a hint: without it the block still works
-    return p;
-  }
-  void* p = std::malloc(bytes > 0 ? bytes : 1);
+  void* p = allocate_block(bytes > 0 ? bytes : 1);
   if (p == nullptr) throw std::bad_alloc();
   return p;
 }
 
+/// Sets glibc's thresholds once, before main.
+const struct KeepFreedBlocks {
+  KeepFreedBlocks() {
+    mallopt(M_MMAP_THRESHOLD, 1 << 30);  // bytes; larger blocks are still mapped on their own
+    mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+  }
+} keep_freed_blocks;
+
 }  // namespace
+
+extern "C" void* malloc(std::size_t bytes) { return allocate_block(bytes); }
 
 void* operator new(std::size_t bytes) { return allocate(bytes); }
 void* operator new[](std::size_t bytes) { return allocate(bytes); }

@@ -10,12 +10,15 @@
 // message is the one to print).
 //
 // Loading the commands after main has started lets main set up the process first: OpenBLAS
-// (which CHOLMOD calls) starts its thread pool when it is loaded, and by default its threads spin
-// on sched_yield for about 2^28 clock cycles (0.1 s) before they sleep, taking the cores from the
-// multigrid's own threads (a 1024^2 solve on two threads: 0.18 s against 0.13 s without the
-// spinning; docs/performance.md, "What OpenBLAS costs"). OPENBLAS_THREAD_TIMEOUT=4 makes them sleep
-// after 2^4 cycles (OpenBLAS's documented minimum; its BLAS calls still use every thread); main sets
-// it unless the environment already does.
+// (which CHOLMOD calls; hfgrid loads both only when a command first factors a matrix,
+// hfgrid/core/suitesparse_library.h) starts its thread pool when it is loaded, and by default its
+// threads spin on sched_yield for about 2^28 clock cycles (0.1 s) before they sleep, taking the
+// cores from the multigrid's own threads (a 1024^2 solve on two threads: 0.18 s against 0.13 s
+// without the spinning; docs/performance.md, "What OpenBLAS costs"). OPENBLAS_THREAD_TIMEOUT=4
+// makes them sleep after 2^4 cycles (OpenBLAS's documented minimum; its BLAS calls still use every
+// thread); main sets it unless the environment already does. The modules are opened with lazy
+// binding: a function's symbol is looked up at its first call, not for every function of every
+// library at load (about 1.5 ms of the start).
 #include <dlfcn.h>
 
 #include <cstdlib>
@@ -45,13 +48,13 @@ bool needs_all(int argc, char** argv) {
 /// installed), else beside it by path: dlopen searches the RUNPATH of its caller, and where a
 /// sanitizer runtime intercepts dlopen the caller is that runtime.
 void* open_module(const char* name) {
-  if (void* m = dlopen(name, RTLD_NOW | RTLD_LOCAL)) return m;
+  if (void* m = dlopen(name, RTLD_LAZY | RTLD_LOCAL)) return m;
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec) return nullptr;
   for (const char* dir : {"lib", HFGRID_CLI_MODULE_LIBDIR}) {
     const auto path = exe.parent_path().parent_path() / dir / name;
-    if (void* m = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL)) return m;
+    if (void* m = dlopen(path.c_str(), RTLD_LAZY | RTLD_LOCAL)) return m;
   }
   return nullptr;
 }

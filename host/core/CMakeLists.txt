@@ -19,6 +19,7 @@ hfgrid_add_library(core
     # digital solvers
     src/solver.cpp
     src/cholmod_solver.cpp
+    src/suitesparse_library.cpp
     src/relaxation_solver.cpp
     # multigrid (the outer solve; the hierarchy and the cycle in src/multigrid/, the parts shared
     # with the emulator's W-cycle in multigrid_parts.h)
@@ -46,4 +47,7 @@ hfgrid_add_library(core
     src/picture.cpp
     src/map_generator.cpp
   PUBLIC hfgrid::cell_codes Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE SuiteSparse::CHOLMOD hfgrid::openmp PNG::PNG yaml-cpp)
+  PRIVATE SuiteSparse::headers ${CMAKE_DL_LIBS} hfgrid::openmp PNG::PNG yaml-cpp)
+# CHOLMOD, CAMD and OpenBLAS are loaded on first use, by these names (hfgrid/core/suitesparse_library.h)
+target_compile_definitions(hfgrid_core PRIVATE HFGRID_CHOLMOD_SONAME="${SuiteSparse_CHOLMOD_SONAME}"
+  HFGRID_CAMD_SONAME="${SuiteSparse_CAMD_SONAME}" HFGRID_OPENBLAS_SONAME="${SuiteSparse_OpenBLAS_SONAME}")

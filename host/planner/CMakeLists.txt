@@ -13,4 +13,4 @@ hfgrid_add_library(planner
     src/plan_request.cpp
     src/plan_picture.cpp
   PUBLIC hfgrid::core
-  PRIVATE SuiteSparse::CHOLMOD SuiteSparse::CAMD)
+  PRIVATE SuiteSparse::headers)  # CHOLMOD and CAMD are loaded on first use (hfgrid/core/suitesparse_library.h)

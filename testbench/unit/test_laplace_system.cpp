@@ -215,8 +215,11 @@ void expect_assembly_matches_brute_force(const Grid& g) {
     const auto sys = assemble_laplace(g, form);
     ASSERT_EQ(sys.unknowns(), m) << s.to_string();
     EXPECT_EQ(sys.floating_cells, floating);
-    for (Index c = 0; c < g.size(); ++c)
-      ASSERT_EQ(sys.unknown_of_cell[static_cast<std::size_t>(c)], id[static_cast<std::size_t>(c)]);
+    for (Index c = 0; c < g.size(); ++c) {
+      const Index i = id[static_cast<std::size_t>(c)];
+      ASSERT_EQ(sys.unknown_of_cell[static_cast<std::size_t>(c)], i);
+      if (i >= 0) ASSERT_EQ(sys.cell_of_unknown[static_cast<std::size_t>(i)], c);
+    }
     EXPECT_EQ((sys.b - b).norm(), 0.0);
     EXPECT_EQ(sys.has_matrix(), form == LaplaceForm::Matrix || m == 0);
     const SparseMatrix a = form == LaplaceForm::Matrix ? sys.a : stencil_matrix(sys);
@@ -248,6 +251,17 @@ TEST(LaplaceSystem, AssemblyMatchesABruteForceAssembly) {
     for (Index c = 0; c < g.size(); c += 7)
       if (g[c] == CellKind::NeumannObstacle) g[c] = CellKind::DirichletObstacle;
     expect_assembly_matches_brute_force(g);
+  }
+  // axis 0 periodic with extents 1 and 2 (a line's two ends are then one cell, or each other)
+  for (Index e0 : {1, 2})
+    for (CellKind kind : {CellKind::DirichletObstacle, CellKind::NeumannObstacle})
+      expect_assembly_matches_brute_force(test::random_grid({e0, 9, 8}, {true, false, true}, 0.2, 5, kind));
+  // grids large enough to be assembled on every thread, with lines longer than the assembly's
+  // chunk of unknowns: 2-D with axis 0 periodic, 3-D, and one long 1-D line
+  for (CellKind kind : {CellKind::DirichletObstacle, CellKind::NeumannObstacle}) {
+    expect_assembly_matches_brute_force(test::random_grid({700, 110}, {true, false}, 0.2, 11, kind));
+    expect_assembly_matches_brute_force(test::random_grid({43, 41, 40}, {false, true, false}, 0.2, 12, kind));
+    expect_assembly_matches_brute_force(test::random_grid({70000}, {false}, 0.05, 13, kind));
   }
   // every axis periodic, no clamp: nothing flows, no unknown
   Grid torus{GridShape({6, 5}, {true, true})};

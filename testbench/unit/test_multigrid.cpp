@@ -285,6 +285,15 @@ TEST(Multigrid, WarmStartFromTheSolutionTakesAtMostOneIteration) {
   const SolveReport from_zero = mg.solve(sys, cold);
   EXPECT_TRUE(warm);
   EXPECT_LT(warm.iterations, from_zero.iterations);
+
+  // A u of another size is a cold start, whatever it holds: the same iterations, the same answer.
+  Eigen::VectorXd other = Eigen::VectorXd::Constant(sys.unknowns() + 3, std::nan(""));
+  const SolveReport from_other = mg.solve(sys, other);
+  EXPECT_TRUE(from_other) << from_other.reason;
+  EXPECT_EQ(from_other.iterations, from_zero.iterations);
+  ASSERT_EQ(other.size(), sys.unknowns());
+  EXPECT_EQ((other - cold).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_LT(max_rel_diff(other, cholmod_reference(sys)), 1e-8);
 }
 
 TEST(Multigrid, OneSolverObjectServesDifferentGrids) {

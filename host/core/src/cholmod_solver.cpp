@@ -1,49 +1,79 @@
 #include "hfgrid/core/cholmod_solver.h"
 
-#include <Eigen/CholmodSupport>
 #include <chrono>
+#include <cmath>
+
+#include "hfgrid/core/suitesparse_library.h"
 
 namespace hfgrid {
+
+namespace {
+
+// CHOLMOD's long-index interface (cholmod_l_*): the factor of a 3-D grid outgrows 32-bit indices
+// long before the matrix does (128^3 fails with "problem too large" in cholmod_*).
+using LongMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, SuiteSparse_long>;
+
+// CHOLMOD's workspace and the factor, released together (cholmod_l_finish after the factor).
+struct Factorisation {
+  const suitesparse::Library& lib;
+  cholmod_common common{};
+  cholmod_factor* factor = nullptr;
+  explicit Factorisation(const suitesparse::Library& l) : lib(l) {
+    lib.l_start(&common);
+    // a supernodal LL^T, left as CHOLMOD computes it (what Eigen's CholmodSupernodalLLT asks for)
+    common.supernodal = CHOLMOD_SUPERNODAL;
+    common.final_asis = 1;
+  }
+  ~Factorisation() {
+    if (factor != nullptr) lib.l_free_factor(&factor, &common);
+    lib.l_finish(&common);
+  }
+  Factorisation(const Factorisation&) = delete;
+  Factorisation& operator=(const Factorisation&) = delete;
+};
+
+}  // namespace
 
 SolveReport CholmodSolver::solve(const LaplaceSystem& system, Eigen::VectorXd& u) {
   const auto t0 = std::chrono::steady_clock::now();
   SolveReport r;
   r.method = "cholmod";
+  auto finish = [&](SolveStatus status, const char* reason) {
+    r.status = status;
+    r.reason = reason;
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+  };
   if (system.unknowns() == 0) {
     u.resize(0);
-    r.status = SolveStatus::Converged;
-    r.reason = "no unknowns";
-    return r;
+    return finish(SolveStatus::Converged, "no unknowns");
   }
-  // CHOLMOD's long-index interface (cholmod_l_*): the factor of a 3-D grid outgrows 32-bit
-  // indices long before the matrix does (128^3 fails with "problem too large" in cholmod_*).
-  using LongMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, SuiteSparse_long>;
-  const LongMatrix a(system.has_matrix() ? system.a : stencil_matrix(system));
-  Eigen::CholmodSupernodalLLT<LongMatrix, Eigen::Lower> llt;
-  llt.analyzePattern(a);
-  if (llt.info() != Eigen::Success) {
-    r.status = SolveStatus::NumericalFailure;
-    r.reason = "CHOLMOD analysis failed (out of memory or problem too large)";
-  } else {
-    llt.factorize(a);
-  }
-  if (r.reason.empty() && llt.info() != Eigen::Success) {
-    r.status = SolveStatus::NumericalFailure;
-    r.reason = "CHOLMOD factorisation failed (matrix not positive definite, or out of memory)";
-  } else if (r.reason.empty()) {
-    u = llt.solve(system.b);
-    r.iterations = 1;
-    r.residual = relative_residual(system, u);
-    if (llt.info() != Eigen::Success || !std::isfinite(r.residual)) {
-      r.status = SolveStatus::NumericalFailure;
-      r.reason = "CHOLMOD solve failed";
-    } else {
-      r.status = SolveStatus::Converged;
-      r.reason = "direct solve";
-    }
-  }
-  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return r;
+  LongMatrix a(system.has_matrix() ? system.a : stencil_matrix(system));
+  a.makeCompressed();
+  Factorisation chol(suitesparse::library());
+  cholmod_sparse av = suitesparse::symmetric_view(a);
+  chol.factor = chol.lib.l_analyze(&av, &chol.common);
+  if (chol.factor == nullptr || chol.common.status < CHOLMOD_OK)
+    return finish(SolveStatus::NumericalFailure,
+                  "CHOLMOD analysis failed (out of memory or problem too large)");
+  chol.lib.l_factorize(&av, chol.factor, &chol.common);
+  if (chol.common.status < CHOLMOD_OK || chol.factor->minor != chol.factor->n)
+    return finish(SolveStatus::NumericalFailure,
+                  "CHOLMOD factorisation failed (matrix not positive definite, or out of memory)");
+  cholmod_dense bv{};
+  bv.nrow = bv.nzmax = bv.d = static_cast<std::size_t>(system.unknowns());
+  bv.ncol = 1;
+  bv.x = const_cast<double*>(system.b.data());  // read only (cholmod_l_solve's B is an input)
+  bv.xtype = CHOLMOD_REAL;
+  bv.dtype = CHOLMOD_DOUBLE;
+  cholmod_dense* x = chol.lib.l_solve(CHOLMOD_A, chol.factor, &bv, &chol.common);
+  if (x == nullptr) return finish(SolveStatus::NumericalFailure, "CHOLMOD solve failed");
+  u = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(x->x), system.unknowns());
+  chol.lib.l_free_dense(&x, &chol.common);
+  r.iterations = 1;
+  r.residual = relative_residual(system, u);
+  if (!std::isfinite(r.residual)) return finish(SolveStatus::NumericalFailure, "CHOLMOD solve failed");
+  return finish(SolveStatus::Converged, "direct solve");
 }
 
 }  // namespace hfgrid

@@ -91,8 +91,9 @@ Index Grid::count(CellKind kind) const {
 }
 
 void Grid::set_obstacle_kind(CellKind obstacle) {
+  // a select, not a branch: the loop vectorises, and obstacles need not be predictable
   for (auto& c : cells_)
-    if (c == CellKind::DirichletObstacle || c == CellKind::NeumannObstacle) c = obstacle;
+    c = (c == CellKind::DirichletObstacle || c == CellKind::NeumannObstacle) ? obstacle : c;
 }
 
 namespace {

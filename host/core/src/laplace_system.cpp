@@ -4,9 +4,12 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <limits>
+#include <type_traits>
 
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/parallel_for.h"
 
 namespace hfgrid {
 
@@ -20,26 +23,38 @@ u32 root_of(std::vector<u32>& parent, u32 k) {
   return k;
 }
 
-// Marks the free cells whose component (through non-Neumann links) touches a clamped cell or
-// the ghost ring. Other free cells carry no flow (paper §3.2).
+// Which free cells carry flow: their component (through non-Neumann links) touches a clamped
+// cell or the ghost ring. Other free cells carry no flow (paper §3.2).
 //
 // Without Neumann obstacles every face of a free component leads to a free cell of the same
 // component, a clamped cell or the ring, so a component touches neither only if it has no such
-// face at all: then it is the whole grid, every axis periodic and no cell clamped. Otherwise one
-// pass over the cells in index order joins each free cell to its free -1 neighbours (union-find,
-// the root the lowest cell) and marks the components of the cells next to a clamp or the ring.
-std::vector<char> flowing_free_cells(const Grid& grid) {
+// face at all: then it is the whole grid, every axis periodic and no cell clamped. So there every
+// free cell flows or none does, and no mark is stored. Otherwise one pass over the cells in index
+// order joins each free cell to its free -1 neighbours (union-find, the root the lowest cell) and
+// marks the components of the cells next to a clamp or the ring.
+struct Flow {
+  enum class Mode { EveryFree, None, Marked } mode = Mode::EveryFree;
+  std::vector<char> marks;  ///< Marked: 1 on the free cells that flow
+  bool operator()(const CellKind* kinds, Index c) const {
+    switch (mode) {
+      case Mode::EveryFree: return kinds[c] == CellKind::Free;
+      case Mode::None: return false;
+      case Mode::Marked: return marks[static_cast<std::size_t>(c)] != 0;
+    }
+    return false;
+  }
+};
+
+Flow flowing_free_cells(const Grid& grid) {
   const auto& shape = grid.shape();
   const Index n = grid.size();
   const auto& kinds = grid.cells();
+  Flow flow;
   if (std::find(kinds.begin(), kinds.end(), CellKind::NeumannObstacle) == kinds.end()) {
     bool bounded = std::any_of(kinds.begin(), kinds.end(), [](CellKind k) { return is_clamped(k); });
     for (int a = 0; a < shape.dims(); ++a) bounded = bounded || !shape.periodic(a);
-    std::vector<char> flowing(static_cast<std::size_t>(n), 0);
-    if (bounded)
-      for (Index c = 0; c < n; ++c)
-        flowing[static_cast<std::size_t>(c)] = kinds[static_cast<std::size_t>(c)] == CellKind::Free;
-    return flowing;
+    flow.mode = bounded ? Flow::Mode::EveryFree : Flow::Mode::None;
+    return flow;
   }
   if (n > Index{std::numeric_limits<u32>::max()})
     throw InputError("grid " + shape.to_string() + ": too many cells for one process");
@@ -70,62 +85,198 @@ std::vector<char> flowing_free_cells(const Grid& grid) {
   // a component flows when one of its cells touches: gather the marks on the roots, then spread
   for (Index c = 0; c < n; ++c)
     if (seed[static_cast<std::size_t>(c)]) seed[root_of(parent, static_cast<u32>(c))] = 1;
-  std::vector<char> flowing(static_cast<std::size_t>(n), 0);
+  flow.mode = Flow::Mode::Marked;
+  flow.marks.assign(static_cast<std::size_t>(n), 0);
   for (Index c = 0; c < n; ++c)
     if (kinds[static_cast<std::size_t>(c)] == CellKind::Free)
-      flowing[static_cast<std::size_t>(c)] = seed[root_of(parent, static_cast<u32>(c))];
-  return flowing;
+      flow.marks[static_cast<std::size_t>(c)] = seed[root_of(parent, static_cast<u32>(c))];
+  return flow;
 }
+
+/// The faces of the cells of one line of axis 0 that lead off the line (along the axes a >= 1):
+/// the steps to the neighbouring lines' cells, and the number of faces that are the ghost ring.
+/// A periodic axis of extent 1 has no such face (its link leads to the cell itself and carries
+/// nothing); one of extent 2 has two faces to the same cell.
+struct LineFaces {
+  std::array<Index, 2 * kMaxDims> step{};
+  int steps = 0;
+  int ghosts = 0;
+};
+
+LineFaces line_faces(const GridShape& shape, Index line) {
+  LineFaces f;
+  Index rest = line;
+  for (int a = 1; a < shape.dims(); ++a) {
+    const Index e = shape.extent(a);
+    const Index x = rest % e;
+    rest /= e;
+    for (int d = -1; d <= 1; d += 2) {
+      const Index nx = x + d;
+      if (nx >= 0 && nx < e)
+        f.step[static_cast<std::size_t>(f.steps++)] = d * shape.stride(a);
+      else if (!shape.periodic(a))
+        ++f.ghosts;
+      else if (e > 1)
+        f.step[static_cast<std::size_t>(f.steps++)] = (d > 0 ? -(e - 1) : e - 1) * shape.stride(a);
+    }
+  }
+  return f;
+}
+
+/// Where assemble_laplace writes: the two maps, a_ii and b.
+struct LineOut {
+  Index* unknown_of_cell;
+  Index* cell_of_unknown;
+  std::uint8_t* diagonal;
+  double* b;
+};
+
+/// The unknowns of one line of axis 0 (cells base .. base + e0 - 1), numbered from `m`, with their
+/// stencil. No branch depends on the cells' kinds (a map's obstacles are not predictable): each
+/// face adds 1 to a_ii unless it is Neumann and 1 to b_i when it is a goal, the ring adds 1, and
+/// the values of every cell go into a chunk on the stack, kept (the chunk's end advanced) when the
+/// cell flows. The inner cells of a line with one or two faces off it (2-D grids) run with that
+/// count fixed at compile time.
+template <class Flows>
+void assemble_line(const CellKind* kinds, Index base, Index e0, bool periodic0, bool wrap0,
+                   const LineFaces& off, Index m, const LineOut& out, Flows flows) {
+  constexpr Index kChunk = 256;
+  std::array<Index, kChunk> chunk_cell;
+  std::array<std::uint8_t, kChunk> chunk_diag, chunk_rhs;
+  Index j = 0;
+  auto flush = [&] {
+    std::copy_n(chunk_cell.begin(), j, out.cell_of_unknown + m);
+    std::copy_n(chunk_diag.begin(), j, out.diagonal + m);
+    for (Index q = 0; q < j; ++q) out.b[m + q] = chunk_rhs[static_cast<std::size_t>(q)];
+    m += j;
+    j = 0;
+  };
+  auto face = [](CellKind k, int& diag, int& rhs) {
+    diag += k != CellKind::NeumannObstacle;
+    rhs += k == CellKind::Goal;
+  };
+  // cell x, given its faces along axis 0; `fixed` >= 0: the number of faces off the line
+  auto cell = [&](Index x, int diag, int rhs, auto fixed) {
+    constexpr int kFixed = decltype(fixed)::value;
+    const Index c = base + x;
+    const int steps = kFixed >= 0 ? kFixed : off.steps;
+    for (int k = 0; k < steps; ++k) face(kinds[c + off.step[static_cast<std::size_t>(k)]], diag, rhs);
+    const bool f = flows(c);
+    out.unknown_of_cell[c] = f ? m + j : -1;
+    chunk_cell[static_cast<std::size_t>(j)] = c;
+    chunk_diag[static_cast<std::size_t>(j)] = static_cast<std::uint8_t>(diag + off.ghosts);
+    chunk_rhs[static_cast<std::size_t>(j)] = static_cast<std::uint8_t>(rhs);
+    j += f ? 1 : 0;
+    if (j == kChunk) flush();
+  };
+  using Any = std::integral_constant<int, -1>;
+  // the ends of the line: neighbours on the line, the far end of a periodic line, or the ring
+  auto end_cell = [&](Index x) {
+    int diag = 0, rhs = 0;
+    for (int d = -1; d <= 1; d += 2) {
+      const Index nx = x + d;
+      if (nx >= 0 && nx < e0)
+        face(kinds[base + nx], diag, rhs);
+      else if (wrap0)
+        face(kinds[base + (d > 0 ? 0 : e0 - 1)], diag, rhs);
+      else if (!periodic0)
+        ++diag;
+    }
+    cell(x, diag, rhs, Any{});
+  };
+  auto inner = [&](auto fixed) {
+    for (Index x = 1; x + 1 < e0; ++x) {
+      int diag = 0, rhs = 0;
+      face(kinds[base + x - 1], diag, rhs);
+      face(kinds[base + x + 1], diag, rhs);
+      cell(x, diag, rhs, fixed);
+    }
+  };
+  end_cell(0);
+  if (off.steps == 1)
+    inner(std::integral_constant<int, 1>{});
+  else if (off.steps == 2)
+    inner(std::integral_constant<int, 2>{});
+  else
+    inner(Any{});
+  if (e0 > 1) end_cell(e0 - 1);
+  flush();
+}
+
+/// Grids of at least this many cells are assembled on every thread (below it the threads' start
+/// costs more than they save).
+constexpr Index kParallelAssemblyCells = Index{1} << 16;
 
 }  // namespace
 
+// Unknowns in cell order, with their stencil: a_ii counts the faces that are not Neumann, b_i the
+// goal faces (u = 1 there); the ghost ring, clamped cells and sources hold u = 0. The cells are
+// taken a line of axis 0 at a time (the faces along axis 0 are the neighbouring cells of the line,
+// the others a fixed step per line): one pass counts the unknowns of each line, a prefix sum
+// numbers them, and a second pass writes the maps and the stencil, both over the lines in
+// parallel.
 LaplaceSystem assemble_laplace(const Grid& grid, LaplaceForm form) {
   const auto& shape = grid.shape();
   const Index n = grid.size();
   LaplaceSystem sys;
   sys.shape = shape;
-  const auto flowing = flowing_free_cells(grid);
-  Index unknowns = 0;
-  for (Index c = 0; c < n; ++c) unknowns += flowing[static_cast<std::size_t>(c)];
+  const Flow flow = flowing_free_cells(grid);
+  const CellKind* kinds = grid.cells().data();
+  const Index e0 = shape.extent(0);
+  const Index lines = n / e0;
+  const bool par = n >= kParallelAssemblyCells;
+  const int threads = max_threads();
+
+  std::vector<Index> first(static_cast<std::size_t>(lines) + 1, 0);  // the first unknown of each line
+  for_range(lines, threads, par, [&](Index L) {
+    Index count = 0;
+    for (Index c = L * e0; c < (L + 1) * e0; ++c) count += flow(kinds, c) ? 1 : 0;
+    first[static_cast<std::size_t>(L) + 1] = count;
+  });
+  for (Index L = 0; L < lines; ++L)
+    first[static_cast<std::size_t>(L) + 1] += first[static_cast<std::size_t>(L)];
+  const Index unknowns = first[static_cast<std::size_t>(lines)];
   sys.floating_cells = grid.count(CellKind::Free) - unknowns;
   if (unknowns > std::numeric_limits<int>::max() / (2 * kMaxDims + 1))
     throw InputError("grid " + shape.to_string() + ": " + std::to_string(unknowns) +
                      " unknowns exceed the single-process sparse matrix limit");
-  sys.unknown_of_cell.resize(static_cast<std::size_t>(n));
-  sys.cell_of_unknown.resize(static_cast<std::size_t>(unknowns));
-  sys.diagonal.resize(static_cast<std::size_t>(unknowns));
-  sys.b.resize(unknowns);
-
-  // Unknowns in cell order, with their stencil: a_ii counts the faces that are not Neumann, b_i
-  // the goal faces (u = 1 there); the ghost ring, clamped cells and sources hold u = 0.
-  const int dims = shape.dims();
-  Index m = 0;
-  for (CellCursor cur(shape); cur.valid(); cur.next()) {
-    const Index c = cur.cell();
-    if (!flowing[static_cast<std::size_t>(c)]) {
-      sys.unknown_of_cell[static_cast<std::size_t>(c)] = -1;
-      continue;
-    }
-    const Index i = m++;
-    sys.unknown_of_cell[static_cast<std::size_t>(c)] = i;
-    sys.cell_of_unknown[static_cast<std::size_t>(i)] = c;
-    int diag = 0, rhs = 0;
-    for (int a = 0; a < dims; ++a)
-      for (int d = -1; d <= 1; d += 2) {
-        const Index nb = cur.neighbor(a, d);
-        if (nb == c) continue;  // a periodic axis of extent 1: a link to itself carries nothing
-        if (nb < 0) {
-          ++diag;
-          continue;
-        }
-        const CellKind k = grid[nb];
-        if (k == CellKind::NeumannObstacle) continue;  // no flux across this face
-        ++diag;
-        if (k == CellKind::Goal) ++rhs;
+  // The two maps are value-initialised by std::vector (a serial fill of 15 MB at 1024^2, the
+  // first touch of their pages): each on its own thread.
+  std::exception_ptr failed;
+  auto allocate = [&](int part) {
+    try {
+      if (part == 0) {
+        sys.unknown_of_cell.resize(static_cast<std::size_t>(n));
+      } else {
+        sys.cell_of_unknown.resize(static_cast<std::size_t>(unknowns));
+        sys.diagonal.resize(static_cast<std::size_t>(unknowns));
+        sys.b.resize(unknowns);
       }
-    sys.diagonal[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(diag);
-    sys.b[i] = rhs;
-  }
+    } catch (...) {
+#pragma omp critical(hfgrid_assemble_failure)
+      failed = std::current_exception();
+    }
+  };
+  for_range(2, std::min(threads, 2), par, allocate);
+  if (failed) std::rethrow_exception(failed);
+
+  const bool wrap0 = shape.periodic(0) && e0 > 1;  // extent 1: the link to itself carries nothing
+  const LineOut out{sys.unknown_of_cell.data(), sys.cell_of_unknown.data(), sys.diagonal.data(),
+                    sys.b.data()};
+  if (unknowns == 0)
+    std::fill(sys.unknown_of_cell.begin(), sys.unknown_of_cell.end(), Index{-1});
+  else if (flow.mode == Flow::Mode::EveryFree)
+    for_range(lines, threads, par, [&](Index L) {
+      assemble_line(kinds, L * e0, e0, shape.periodic(0), wrap0, line_faces(shape, L),
+                    first[static_cast<std::size_t>(L)], out,
+                    [kinds](Index c) { return kinds[c] == CellKind::Free; });
+    });
+  else
+    for_range(lines, threads, par, [&](Index L) {
+      const char* marks = flow.marks.data();
+      assemble_line(kinds, L * e0, e0, shape.periodic(0), wrap0, line_faces(shape, L),
+                    first[static_cast<std::size_t>(L)], out, [marks](Index c) { return marks[c] != 0; });
+    });
   if (form == LaplaceForm::Matrix) sys.a = stencil_matrix(sys);
   return sys;
 }
@@ -181,12 +332,22 @@ SparseMatrix stencil_matrix(const LaplaceSystem& sys) {
 }
 
 std::vector<double> scatter_field(const Grid& grid, const LaplaceSystem& system, const Eigen::VectorXd& u) {
-  std::vector<double> out(static_cast<std::size_t>(grid.size()), 0.0);
-  for (Index c = 0; c < grid.size(); ++c) {
-    if (grid[c] == CellKind::Goal) out[static_cast<std::size_t>(c)] = 1.0;
-    const Index i = system.unknown_of_cell[static_cast<std::size_t>(c)];
-    if (i >= 0) out[static_cast<std::size_t>(c)] = u[i];
-  }
+  const Index n = grid.size();
+  if (static_cast<Index>(system.unknown_of_cell.size()) != n || u.size() != system.unknowns())
+    throw Error("scatter_field: the system or the solution does not match the grid " +
+                grid.shape().to_string());
+  std::vector<double> out(static_cast<std::size_t>(n));
+  const CellKind* kinds = grid.cells().data();
+  const Index* uoc = system.unknown_of_cell.data();
+  const double* uu = u.data();
+  constexpr Index kBlock = 4096;
+  for_range((n + kBlock - 1) / kBlock, max_threads(), n >= kParallelAssemblyCells, [&](Index blk) {
+    const Index end = std::min(n, (blk + 1) * kBlock);
+    for (Index c = blk * kBlock; c < end; ++c) {
+      const Index i = uoc[c];
+      out[static_cast<std::size_t>(c)] = i >= 0 ? uu[i] : (kinds[c] == CellKind::Goal ? 1.0 : 0.0);
+    }
+  });
   return out;
 }
 

@@ -79,11 +79,19 @@ class OuterFcg {
     zf_ = f_.x.data();
   }
 
-  /// x and b from the unknowns onto the grid's cells (0 on the other cells).
-  void load(const LaplaceSystem& system, const Eigen::VectorXd& u) {
+  /// x and b from the unknowns onto the grid's cells (0 on the other cells); x = 0 without `u`.
+  void load(const LaplaceSystem& system, const Eigen::VectorXd* u) {
     const Index* uoc = system.unknown_of_cell.data();
-    const double* uu = u.data();
     const double* sb = system.b.data();
+    if (u == nullptr) {
+      for_range(f_.cells, threads_, pf_, [&](Index c) {
+        const Index j = uoc[c];
+        xp_[c] = 0.0;
+        bp_[c] = j >= 0 ? sb[j] : 0.0;
+      });
+      return;
+    }
+    const double* uu = u->data();
     for_range(f_.cells, threads_, pf_, [&](Index c) {
       const Index j = uoc[c];
       xp_[c] = j >= 0 ? uu[j] : 0.0;
@@ -248,7 +256,11 @@ SolveReport MultigridSolver::solve(const LaplaceSystem& system, Eigen::VectorXd&
   rep.method = "mg";
   check_sizes(system);
   const Index m = system.unknowns();
-  if (u.size() != m) u = Eigen::VectorXd::Zero(m);
+  // A u of another size is a cold start from 0: u is only sized here (its pages are first
+  // touched when the solution is stored, and so land on the caller's huge pages where it has
+  // them) and the iterate starts at 0 without reading u.
+  const bool cold = u.size() != m;
+  if (cold) u.resize(m);
   last_levels_ = 0;
   last_setup_s_ = 0.0;
   const double bnorm = system.b.norm();
@@ -272,12 +284,14 @@ SolveReport MultigridSolver::solve(const LaplaceSystem& system, Eigen::VectorXd&
   // declared (the "reliable update" of van der Vorst & Ye, SIAM J. Sci. Comput. 22 (2000) 1635).
   constexpr double kReplace = 1e-3;
   OuterFcg fcg(*work_, threads);
-  fcg.load(system, u);
+  fcg.load(system, cold ? nullptr : &u);
   double rel = std::sqrt(fcg.true_residual()) / bnorm;
   rep.residual = rel;
   if (!std::isfinite(rel)) return out.finish(SolveStatus::NumericalFailure, "the warm start is not finite");
-  if (rel <= params_.tol)
+  if (rel <= params_.tol) {
+    fcg.store(system, u);
     return out.finish(SolveStatus::Converged, "the warm start already meets the tolerance");
+  }
   // stop: u = the iterate, reported with its relative residual `rel`.
   auto stop = [&](SolveStatus status, std::string reason) {
     fcg.store(system, u);

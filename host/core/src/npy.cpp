@@ -229,7 +229,16 @@ Grid read_npy_grid(const std::string& path, const std::vector<int>& periodic, co
                                "(save a.astype(np.uint8))"));
   Grid grid(check_layout(h, bytes.size(), 1, path, limits));
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data() + h.data_offset);
-  for (Index i = 0; i < grid.size(); ++i) {
+  // every code valid (a reduction, which vectorises): then the codes are the cells' kinds as stored
+  static_assert(sizeof(CellKind) == 1 && cell_kind_code(CellKind::Source) == kCellKindCount - 1);
+  unsigned char largest = 0;
+  for (Index i = 0; i < grid.size(); ++i) largest = std::max(largest, data[i]);
+  if (cell_kind_from_code(largest)) {
+    std::memcpy(grid.cells().data(), data, static_cast<std::size_t>(grid.size()));
+    apply_periodic(grid, periodic, path);
+    return grid;
+  }
+  for (Index i = 0; i < grid.size(); ++i) {  // find the first bad code, for the message
     const auto kind = cell_kind_from_code(data[i]);
     if (!kind)
       throw InputError(where(path, 0,

@@ -1,13 +1,11 @@
 #include "hfgrid/planner/wide_cholesky.h"
 
-#include <camd.h>
-#include <cholmod.h>
-
 #include <algorithm>
 #include <chrono>
 #include <string>
 
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/suitesparse_library.h"
 
 namespace hfgrid {
 
@@ -23,20 +21,22 @@ constexpr double kSupernodalSwitch = 400.0;
 }  // namespace
 
 // CHOLMOD's workspace and the factor, released together (cholmod_finish after cholmod_free_factor).
+// CHOLMOD is loaded at the first factorisation (hfgrid/core/suitesparse_library.h).
 struct WideCholesky::Impl {
+  const suitesparse::Library& lib = suitesparse::library();
   cholmod_common common{};
   cholmod_factor* factor = nullptr;
   bool started = false;
 
   Impl() {
-    cholmod_start(&common);
+    lib.start(&common);
     started = true;
     common.print = 0;
     common.error_handler = nullptr;
   }
   ~Impl() {
-    if (factor != nullptr) cholmod_free_factor(&factor, &common);
-    if (started) cholmod_finish(&common);
+    if (factor != nullptr) lib.free_factor(&factor, &common);
+    if (started) lib.finish(&common);
   }
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
@@ -52,35 +52,13 @@ void WideCholesky::factor(const SparseMatrix& a, std::span<const int> band) {
   factorize(a);
 }
 
-namespace {
-
-// A non-owning CHOLMOD view of a compressed Eigen matrix; CHOLMOD reads its lower triangle.
-cholmod_sparse cholmod_view(SparseMatrix& a) {
-  cholmod_sparse view{};
-  view.nrow = static_cast<std::size_t>(a.rows());
-  view.ncol = static_cast<std::size_t>(a.cols());
-  view.nzmax = static_cast<std::size_t>(a.nonZeros());
-  view.p = a.outerIndexPtr();
-  view.i = a.innerIndexPtr();
-  view.x = a.valuePtr();
-  view.stype = -1;  // lower triangle used; A is symmetric
-  view.itype = CHOLMOD_INT;
-  view.xtype = CHOLMOD_REAL;
-  view.dtype = CHOLMOD_DOUBLE;
-  view.sorted = 1;
-  view.packed = 1;
-  return view;
-}
-
-}  // namespace
-
 void WideCholesky::analyze(const SparseMatrix& a_in, std::span<const int> band) {
   const int n = static_cast<int>(a_in.rows());
   if (a_in.cols() != n || static_cast<int>(band.size()) != n)
     throw Error("WideCholesky::analyze: matrix and band sizes disagree");
   stats_ = {};
   stats_.unknowns = n;
-  if (impl_->factor != nullptr) cholmod_free_factor(&impl_->factor, &impl_->common);
+  if (impl_->factor != nullptr) impl_->lib.free_factor(&impl_->factor, &impl_->common);
   if (n == 0) return;
   SparseMatrix a = a_in;
   a.makeCompressed();
@@ -95,15 +73,15 @@ void WideCholesky::analyze(const SparseMatrix& a_in, std::span<const int> band) 
   std::vector<int> perm(static_cast<std::size_t>(n));
   double control[CAMD_CONTROL];
   double info[CAMD_INFO];
-  camd_defaults(control);
-  const int st =
-      camd_order(n, a.outerIndexPtr(), a.innerIndexPtr(), perm.data(), control, info, cmember.data());
+  impl_->lib.camd_defaults(control);
+  const int st = impl_->lib.camd_order(n, a.outerIndexPtr(), a.innerIndexPtr(), perm.data(), control, info,
+                                       cmember.data());
   if (st != CAMD_OK && st != CAMD_OK_BUT_JUMBLED)
     throw Error("camd_order failed with status " + std::to_string(st));
   stats_.order_s = seconds_since(t0);
 
   t0 = std::chrono::steady_clock::now();
-  cholmod_sparse view = cholmod_view(a);
+  cholmod_sparse view = suitesparse::symmetric_view(a);
   cholmod_common& c = impl_->common;
   c.nmethods = 1;
   c.method[0].ordering = CHOLMOD_GIVEN;
@@ -120,7 +98,7 @@ void WideCholesky::analyze(const SparseMatrix& a_in, std::span<const int> band) 
   c.supernodal_switch = kSupernodalSwitch;
   c.final_ll = 1;
   c.final_super = 1;
-  impl_->factor = cholmod_analyze_p(&view, perm.data(), nullptr, 0, &c);
+  impl_->factor = impl_->lib.analyze_p(&view, perm.data(), nullptr, 0, &c);
   if (impl_->factor == nullptr || c.status < CHOLMOD_OK)
     throw Error("cholmod_analyze_p failed (status " + std::to_string(c.status) + ")");
   stats_.nnz_l = c.lnz;
@@ -136,9 +114,9 @@ void WideCholesky::factorize(const SparseMatrix& a_in) {
   const auto t0 = std::chrono::steady_clock::now();
   SparseMatrix a = a_in;
   a.makeCompressed();
-  cholmod_sparse view = cholmod_view(a);
+  cholmod_sparse view = suitesparse::symmetric_view(a);
   cholmod_common& c = impl_->common;
-  cholmod_factorize(&view, impl_->factor, &c);
+  impl_->lib.factorize(&view, impl_->factor, &c);
   if (c.status != CHOLMOD_OK || impl_->factor->minor < impl_->factor->n)
     throw Error("cholmod_factorize failed: the Laplace matrix is not positive definite (status " +
                 std::to_string(c.status) + ")");
@@ -161,7 +139,7 @@ WideCholesky WideCholesky::copy_symbolic() const {
   out.impl_->common.supernodal_switch = impl_->common.supernodal_switch;
   out.impl_->common.final_ll = impl_->common.final_ll;
   out.impl_->common.final_super = impl_->common.final_super;
-  out.impl_->factor = cholmod_copy_factor(impl_->factor, &out.impl_->common);
+  out.impl_->factor = impl_->lib.copy_factor(impl_->factor, &out.impl_->common);
   if (out.impl_->factor == nullptr) throw Error("cholmod_copy_factor failed (out of memory?)");
   return out;
 }
