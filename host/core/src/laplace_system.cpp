@@ -35,15 +35,21 @@ u32 root_of(std::vector<u32>& parent, u32 k) {
 struct Flow {
   enum class Mode { EveryFree, None, Marked } mode = Mode::EveryFree;
   std::vector<char> marks;  ///< Marked: 1 on the free cells that flow
-  bool operator()(const CellKind* kinds, Index c) const {
-    switch (mode) {
-      case Mode::EveryFree: return kinds[c] == CellKind::Free;
-      case Mode::None: return false;
-      case Mode::Marked: return marks[static_cast<std::size_t>(c)] != 0;
-    }
-    return false;
-  }
 };
+
+/// visit(flows) with flows(c) true for the cells of `kinds` that flow (Mode::None: no cell).
+template <class Visit>
+void with_flow(const Flow& flow, const CellKind* kinds, Visit&& visit) {
+  switch (flow.mode) {
+    case Flow::Mode::EveryFree: visit([kinds](Index c) { return kinds[c] == CellKind::Free; }); return;
+    case Flow::Mode::None: visit([](Index) { return false; }); return;
+    case Flow::Mode::Marked: {
+      const char* marks = flow.marks.data();
+      visit([marks](Index c) { return marks[c] != 0; });
+      return;
+    }
+  }
+}
 
 Flow flowing_free_cells(const Grid& grid) {
   const auto& shape = grid.shape();
@@ -228,10 +234,12 @@ LaplaceSystem assemble_laplace(const Grid& grid, LaplaceForm form) {
   const int threads = max_threads();
 
   std::vector<Index> first(static_cast<std::size_t>(lines) + 1, 0);  // the first unknown of each line
-  for_range(lines, threads, par, [&](Index L) {
-    Index count = 0;
-    for (Index c = L * e0; c < (L + 1) * e0; ++c) count += flow(kinds, c) ? 1 : 0;
-    first[static_cast<std::size_t>(L) + 1] = count;
+  with_flow(flow, kinds, [&](auto flows) {
+    for_range(lines, threads, par, [&](Index L) {
+      Index count = 0;
+      for (Index c = L * e0; c < (L + 1) * e0; ++c) count += flows(c) ? 1 : 0;
+      first[static_cast<std::size_t>(L) + 1] = count;
+    });
   });
   for (Index L = 0; L < lines; ++L)
     first[static_cast<std::size_t>(L) + 1] += first[static_cast<std::size_t>(L)];
@@ -265,17 +273,12 @@ LaplaceSystem assemble_laplace(const Grid& grid, LaplaceForm form) {
                     sys.b.data()};
   if (unknowns == 0)
     std::fill(sys.unknown_of_cell.begin(), sys.unknown_of_cell.end(), Index{-1});
-  else if (flow.mode == Flow::Mode::EveryFree)
-    for_range(lines, threads, par, [&](Index L) {
-      assemble_line(kinds, L * e0, e0, shape.periodic(0), wrap0, line_faces(shape, L),
-                    first[static_cast<std::size_t>(L)], out,
-                    [kinds](Index c) { return kinds[c] == CellKind::Free; });
-    });
   else
-    for_range(lines, threads, par, [&](Index L) {
-      const char* marks = flow.marks.data();
-      assemble_line(kinds, L * e0, e0, shape.periodic(0), wrap0, line_faces(shape, L),
-                    first[static_cast<std::size_t>(L)], out, [marks](Index c) { return marks[c] != 0; });
+    with_flow(flow, kinds, [&](auto flows) {
+      for_range(lines, threads, par, [&](Index L) {
+        assemble_line(kinds, L * e0, e0, shape.periodic(0), wrap0, line_faces(shape, L),
+                      first[static_cast<std::size_t>(L)], out, flows);
+      });
     });
   if (form == LaplaceForm::Matrix) sys.a = stencil_matrix(sys);
   return sys;

@@ -82,19 +82,11 @@ class OuterFcg {
   /// x and b from the unknowns onto the grid's cells (0 on the other cells); x = 0 without `u`.
   void load(const LaplaceSystem& system, const Eigen::VectorXd* u) {
     const Index* uoc = system.unknown_of_cell.data();
+    const double* uu = u != nullptr ? u->data() : nullptr;
     const double* sb = system.b.data();
-    if (u == nullptr) {
-      for_range(f_.cells, threads_, pf_, [&](Index c) {
-        const Index j = uoc[c];
-        xp_[c] = 0.0;
-        bp_[c] = j >= 0 ? sb[j] : 0.0;
-      });
-      return;
-    }
-    const double* uu = u->data();
     for_range(f_.cells, threads_, pf_, [&](Index c) {
       const Index j = uoc[c];
-      xp_[c] = j >= 0 ? uu[j] : 0.0;
+      xp_[c] = j >= 0 && uu != nullptr ? uu[j] : 0.0;
       bp_[c] = j >= 0 ? sb[j] : 0.0;
     });
   }
