@@ -134,7 +134,7 @@ int run_scen(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix, const P
   const std::vector<Scenario> chosen =
       select_scenarios(read_scenarios_for(o.scen, o.map.path), sample(o, cmd), o.seed);
   auto runs = run_scenarios(grid, chosen, o.scen, mix, o.ks, {}, !o.png.empty() || o.verify,
-                            scen_progress("plan --scen"));
+                            scen_progress("plan --scen"), o.jobs);
   nlohmann::json out = nlohmann::json::array();
   bool failed = false;
   for (auto& run : runs) {
@@ -202,6 +202,9 @@ int run_plan(PlanOptions o, const CLI::App& cmd) {
   const int modes = !o.start.empty() + !o.start_world.empty() + !o.starts.empty() + !o.scen.empty();
   if (modes != 1) throw InputError("plan: give exactly one of --start, --start-world, --starts, --scen");
   if (cmd.count("--sample") && o.scen.empty()) throw InputError("--sample: goes with --scen");
+  if (cmd.count("--jobs") && o.scen.empty()) throw InputError("--jobs: goes with --scen");
+  if (o.jobs < 0)
+    throw InputError("--jobs: must be >= 1 (0: one per processor), got " + std::to_string(o.jobs));
   if (cmd.count("--csv") && o.scen.empty()) throw InputError("--csv: goes with --scen (one row per query)");
   if (o.scale < 1) throw InputError("--scale: must be at least 1, got " + std::to_string(o.scale));
   if (o.backend != "digital" && o.backend != "chip")
@@ -266,6 +269,10 @@ void add_plan_command(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--scen", o->scen, "MovingAI .scen file: each scenario is a query with its own goal");
   cmd->add_option("--sample", o->sample, "With --scen: plan a seeded sample of N scenarios");
   cmd->add_option("--seed", o->seed, "Seed of --sample")->capture_default_str();
+  cmd->add_option("--jobs", o->jobs,
+                  "With --scen: field components solved at once, one thread each (default 0: one per "
+                  "processor)")
+      ->capture_default_str();
   cmd->add_option("--goal", o->goals, "Goal cell X,Y[,Z...] (repeatable; goals in obstacles are dropped)");
   cmd->add_option("--start-world", o->start_world,
                   "Start point X,Y in metres on a metric map (ROS YAML, or --resolution/--origin): its cell "

@@ -62,6 +62,8 @@ nlohmann::json chip_run_json(const ChipScenarioRun& run, const ChipScenarioRepor
 
 int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix, const PlanMap& map) {
   if (!o.field.empty()) throw InputError("--field: not with --backend chip (the chip computes the field)");
+  if (cmd.count("--jobs"))
+    throw InputError("--jobs: not with --backend chip (one emulated chip settles one field at a time)");
   if (cmd.count("--settle-cycles") && o.chip.settle_cycles == 0)
     throw InputError("--settle-cycles: must be at least 1 (0 would never settle)");
   const ChipPathMode mode = parse_chip_path_mode(o.chip_path);

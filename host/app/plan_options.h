@@ -30,6 +30,7 @@ struct PlanOptions {
   std::vector<double> ks{0.5};
   std::size_t sample = 0;
   std::uint64_t seed = 1;
+  int jobs = 0;  ///< --jobs: --scen component solves at once (0: one per processor)
   bool json = false;
   bool validity = false;
   bool verify = false;

@@ -13,4 +13,6 @@ hfgrid_add_library(planner
     src/plan_request.cpp
     src/plan_picture.cpp
   PUBLIC hfgrid::core
-  PRIVATE SuiteSparse::headers)  # CHOLMOD and CAMD are loaded on first use (hfgrid/core/suitesparse_library.h)
+  # CHOLMOD and CAMD are loaded on first use (hfgrid/core/suitesparse_library.h); OpenMP for the
+  # per-thread team sizes of hfgrid/core/parallel_for.h (ThreadLimit)
+  PRIVATE SuiteSparse::headers hfgrid::openmp)

@@ -303,7 +303,7 @@ void bind_planner(py::module_& m) {
   m.def(
       "run_scenarios",
       [](const PyMap& map, const std::string& scen_path, const std::string& bc, const std::vector<double>& ks,
-         std::optional<std::size_t> sample, std::uint64_t seed, bool keep_paths) {
+         std::optional<std::size_t> sample, std::uint64_t seed, bool keep_paths, int jobs) {
         const BoundaryMix mix = parse_boundary_mix(bc, "bc");
         for (double k : ks)
           if (!(k >= 0.0 && k <= 1.0)) throw InputError("ks: must lie in [0, 1], got " + std::to_string(k));
@@ -311,15 +311,15 @@ void bind_planner(py::module_& m) {
           const auto all = map.meta.path.empty() ? read_scenarios(scen_path)
                                                  : read_scenarios_for(scen_path, map.meta.path);
           return run_scenarios(map.grid, select_scenarios(all, sample, seed), scen_path, mix, ks, {},
-                               keep_paths);
+                               keep_paths, {}, jobs);
         });
       },
       py::arg("map"), py::arg("scen_path"), py::arg("bc") = "dirichlet",
       py::arg("ks") = std::vector<double>{0.5}, py::arg("sample") = py::none(), py::arg("seed") = 1,
-      py::arg("keep_paths") = false,
+      py::arg("keep_paths") = false, py::arg("jobs") = 0,
       "Plans every scenario of a MovingAI .scen file (or a seeded sample of them) on the map: one "
-      "ScenarioRun per "
-      "weight in ks (bc mixed), or one.");
+      "ScenarioRun per weight in ks (bc mixed), or one. jobs field components are solved at once, one "
+      "thread each (0: one per processor).");
   m.def(
       "check_crossings",
       [](const PyMap& map, ScenarioRun& run) {

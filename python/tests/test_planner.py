@@ -77,3 +77,8 @@ def test_scenarios(tmp_path):
         assert run.results[0].path.shape[1] == 2
     csv = hfgrid.scenario_csv("Berlin_1_256.map", runs, True).splitlines()
     assert csv[0].startswith("map,line") and len(csv) == 5
+    # one worker: the same scenarios, every path still reaches its goal
+    one = hfgrid.run_scenarios(m, str(scen), bc="mixed", ks=[0.0, 1.0], jobs=1)
+    assert [(r.reached, r.failures) for r in one] == [(2, 0), (2, 0)]
+    with pytest.raises(ValueError, match="jobs"):
+        hfgrid.run_scenarios(m, str(scen), bc="mixed", jobs=-1)

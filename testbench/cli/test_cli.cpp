@@ -375,6 +375,25 @@ TEST(Cli, PlanScenCsvHasOneRowPerQueryAgreeingWithTheJsonAndTheScenFile) {
   EXPECT_EQ(test::slurp(copy), before);
 }
 
+// --jobs: the scenario runner's worker count (one per processor by default), with --scen only.
+TEST(Cli, PlanScenJobs) {
+  const auto one = run_cli("plan --map " + kBerlin + " --scen " + kBerlin +
+                           ".scen --sample 4 --bc mixed --k 0 --k 1 --jobs 1 --json");
+  ASSERT_EQ(one.code, 0) << one.err;
+  const auto runs = nlohmann::json::parse(one.out);
+  ASSERT_EQ(runs.size(), 2u);
+  for (const auto& run : runs) {
+    EXPECT_EQ(run["reached"], 4) << run.dump();
+    EXPECT_EQ(run["failures"], 0) << run.dump();
+  }
+  const auto bad = run_cli("plan --map " + kBerlin + " --scen " + kBerlin + ".scen --sample 4 --jobs -1");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--jobs: must be >= 1"), std::string::npos) << bad.err;
+  const auto alone = run_cli("plan --map " + kBerlin + " --goal 10,10 --start 20,20 --jobs 2");
+  EXPECT_EQ(alone.code, 2);
+  EXPECT_NE(alone.err.find("--jobs: goes with --scen"), std::string::npos) << alone.err;
+}
+
 // On a terminal, a long --scen run draws one progress line, redrawn in place and ended; off a
 // terminal (every other test here) it writes none.
 TEST(Cli, PlanScenShowsProgressOnATerminal) {

@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <random>
 
+#include "hfgrid/core/error.h"
 #include "hfgrid/core/map_generator.h"
 #include "hfgrid/core/map_io.h"
 #include "hfgrid/planner/planner.h"
@@ -59,6 +61,81 @@ TEST_P(StreetMapSample, EveryQueryReachesItsGoalWithoutCrossingABlockedCell) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Planner, StreetMapSample, ::testing::ValuesIn(kStreetMaps));
+
+// run_scenarios schedules the scenarios' components on worker threads. Whatever the worker count,
+// every query must get what a Planner of its own gives (the field of that scenario's goal, the
+// same path), in file order, including unreachable starts. 160^2 takes the layered multigrid, and
+// its levels are below the multigrid's parallel threshold, so every solve is one thread's.
+TEST(RunScenarios, WorkersGiveEachScenarioThePlannersOwnResult) {
+  Grid map = generate_random({160, 160}, 0.25, 7);
+  // a pocket walled off: the start of the last scenario, which no goal reaches
+  for (Index y = 79; y <= 81; ++y)
+    for (Index x = 79; x <= 81; ++x)
+      map.set(Coord{x, y}, x == 80 && y == 80 ? CellKind::Free : CellKind::DirichletObstacle);
+  std::vector<Scenario> scen;
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<Index> pick(0, 159);
+  auto free_cell = [&] {
+    for (;;) {
+      Coord c{pick(rng), pick(rng)};
+      if (map.at(c) == CellKind::Free) return c;
+    }
+  };
+  while (scen.size() < 8) {
+    Scenario s;
+    s.width = s.height = 160;
+    s.line = static_cast<long>(scen.size()) + 2;
+    s.start = free_cell();
+    s.goal = free_cell();
+    scen.push_back(s);
+  }
+  scen.back().start = {80, 80};
+  const std::vector<double> ks{0.0, 0.5, 1.0};
+  int unreachable = 0;
+  for (BoundaryMix mix : {BoundaryMix::Mixed, BoundaryMix::Dirichlet, BoundaryMix::Neumann}) {
+    // the reference: one Planner per scenario, its field by PlanningField::compute
+    std::vector<std::vector<PlanResult>> ref;
+    for (const auto& s : scen) {
+      Planner pl;
+      pl.set_grid(map);
+      pl.set_goals({s.goal});
+      pl.set_boundary(mix, 0.0);
+      pl.compute_field();
+      const PlanningField base = pl.field();
+      ref.emplace_back();
+      for (double k : mix == BoundaryMix::Mixed ? ks : std::vector<double>{0.0}) {
+        if (mix == BoundaryMix::Mixed) pl.set_field(base.with_k(k));
+        ref.back().push_back(pl.plan(s.start));
+      }
+    }
+    for (int jobs : {1, 2, 3}) {
+      const auto runs = run_scenarios(map, scen, "synthetic.scen", mix, ks, {}, true, {}, jobs);
+      ASSERT_EQ(runs.size(), mix == BoundaryMix::Mixed ? 3u : 1u);
+      for (std::size_t w = 0; w < runs.size(); ++w) {
+        ASSERT_EQ(runs[w].results.size(), scen.size());
+        for (std::size_t i = 0; i < scen.size(); ++i) {
+          const ScenarioResult& got = runs[w].results[i];
+          const PlanResult& want = ref[i][w];
+          const std::string at = std::string(to_string(mix)) + " jobs " + std::to_string(jobs) + " weight " +
+                                 std::to_string(w) + " scenario " + std::to_string(i);
+          EXPECT_EQ(got.scenario.line, scen[i].line) << at;
+          EXPECT_EQ(got.reachable, want.reachable) << at;
+          EXPECT_EQ(got.reached, want.reached) << at;
+          EXPECT_EQ(got.escapes, want.escapes) << at;
+          EXPECT_EQ(got.length_cells, want.path.length_cells) << at;
+          EXPECT_EQ(got.path.points, want.path.points) << at;
+          if (got.reachable) {
+            EXPECT_GT(got.field_s, 0.0) << at;
+          }
+          unreachable += !want.reachable;
+        }
+      }
+    }
+  }
+  EXPECT_GT(unreachable, 0) << "the sample should hold a start in a region without its goal";
+  EXPECT_THROW((void)run_scenarios(map, scen, "synthetic.scen", BoundaryMix::Mixed, ks, {}, false, {}, -1),
+               InputError);
+}
 
 struct MazeCase {
   Index size, width;

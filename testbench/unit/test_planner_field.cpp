@@ -341,6 +341,35 @@ TEST(WideMultigrid, GivesUpPastItsWorkLimitAndRejectsBadParameters) {
     EXPECT_THROW((void)solve_wide_multigrid(g, nullptr, bad), InputError);
 }
 
+TEST(WideMultigrid, FinishesAFieldNearlyDonePastItsWorkLimit) {
+  // A street map's Dirichlet field: its total work W without a limit. With the limit just below
+  // W the work passes it only in the last layers, when nearly every reachable cell is accepted:
+  // the field is finished, the same as without a limit. With the limit below W / 2 the work
+  // passes twice the limit, and the solve gives up whatever its progress.
+  Grid g = read_movingai_map(std::string(HFGRID_MOVINGAI_DIR) + "/Berlin_1_256.map");
+  std::vector<Index> at{231, 224};
+  while (g.at(at) != CellKind::Free) at[0] = (at[0] + 1) % 256;
+  g.set(at, CellKind::Goal);
+  WideMultigridStats whole;
+  const WideField ref = solve_wide_multigrid(g, &whole);
+  const double work =
+      (static_cast<double>(whole.cells_solved) + kSolveCost * static_cast<double>(whole.solves)) /
+      static_cast<double>(whole.unknowns);
+  ASSERT_GT(whole.layers, 3);
+  WideMultigridParams near;
+  near.max_work = 0.95 * work;
+  WideMultigridStats st;
+  const WideField f = solve_wide_multigrid(g, &st, near);
+  EXPECT_FALSE(st.abandoned) << "work " << work;
+  ASSERT_EQ(f.u.size(), ref.u.size());
+  for (std::size_t c = 0; c < f.u.size(); ++c) ASSERT_TRUE(f.u[c] == ref.u[c]) << "cell " << c;
+  WideMultigridParams far;
+  far.max_work = 0.45 * work;
+  WideMultigridStats gave_up;
+  EXPECT_TRUE(solve_wide_multigrid(g, &gave_up, far).u.empty());
+  EXPECT_TRUE(gave_up.abandoned);
+}
+
 TEST(PlanningField, MixedDirectionFollowsDirichletWhereNeumannIsFlat) {
   // A corridor along x with a 1-wide dead end hanging down at x = 20: in the dead end phi_N is
   // exactly constant (no flow), so only phi_D's gradient says where to go.

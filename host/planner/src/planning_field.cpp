@@ -6,8 +6,11 @@
 #include <cmath>
 #include <exception>
 #include <future>
+#include <optional>
+#include <string>
 
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/parallel_for.h"
 #include "hfgrid/planner/wide_multigrid.h"
 
 namespace hfgrid {
@@ -188,6 +191,50 @@ PlanningFieldStats factor_stats(const WideFactorStats& fs) {
 }
 }  // namespace
 
+WideField PlanningField::compute_component(const Grid& grid, CellKind obstacle, int threads,
+                                           PlanningFieldStats* stats, WideSolver solver) {
+  if (obstacle != CellKind::DirichletObstacle && obstacle != CellKind::NeumannObstacle)
+    throw InputError("field component: the obstacle kind must be dirichlet or neumann, got " +
+                     std::string(to_string(obstacle)));
+  if (threads < 0) throw InputError("field component: threads must be >= 0, got " + std::to_string(threads));
+  // The assembly's and the solver's teams both `threads` wide (a component solved beside
+  // others on one core each starts no team of its own).
+  std::optional<ThreadLimit> team;
+  if (threads > 0) team.emplace(threads);
+  PlanningFieldStats out;
+  out.solver = solver;
+  const auto t0 = std::chrono::steady_clock::now();
+  Grid g = grid;
+  g.set_obstacle_kind(obstacle);
+  WideField f;
+  bool done = false;
+  // 2-D grids below kLayeredMinCells2D: the factorisation is as fast (docs/planner.md)
+  if (solver == WideSolver::Multigrid && !(g.dims() == 2 && g.size() < kLayeredMinCells2D)) {
+    WideMultigridStats ms;
+    WideMultigridParams params;
+    params.threads = threads;
+    // In 2-D the wide Cholesky factor stays small (fill n log n): where a field needs many
+    // layers (a maze's corridors) the factorisation is the faster of the two.
+    params.max_work = g.dims() == 2 ? kMaxLayeredWork2D : 0.0;
+    f = solve_wide_multigrid(g, &ms, params);
+    if (!ms.abandoned) {
+      out.unknowns = ms.unknowns;
+      out.layers = ms.layers;
+      out.solves = ms.solves;
+      out.iterations = ms.iterations;
+      done = true;
+    }
+  }
+  if (!done) {
+    WideFactorStats fs;
+    f = solve_wide(g, &fs);
+    out = factor_stats(fs);
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (stats != nullptr) *stats = out;
+  return f;
+}
+
 PlanningField PlanningField::compute(const Grid& grid, BoundaryMix mix, double k, PlanningFieldStats* stats,
                                      WideSolver solver) {
   if (!(k >= 0.0 && k <= 1.0)) throw InputError("--k: must lie in [0, 1], got " + std::to_string(k));
@@ -198,31 +245,8 @@ PlanningField PlanningField::compute(const Grid& grid, BoundaryMix mix, double k
   pf.k_ = mix == BoundaryMix::Mixed ? k : (mix == BoundaryMix::Dirichlet ? 1.0 : 0.0);
   PlanningFieldStats st;
   st.solver = solver;
-  // One component; `threads` for its multigrid solves.
   auto solve = [&grid, solver](CellKind obstacle, int threads, PlanningFieldStats& out) {
-    Grid g = grid;
-    g.set_obstacle_kind(obstacle);
-    // 2-D grids below kLayeredMinCells2D: the factorisation is as fast (docs/planner.md)
-    if (solver == WideSolver::Multigrid && !(g.dims() == 2 && g.size() < kLayeredMinCells2D)) {
-      WideMultigridStats ms;
-      WideMultigridParams params;
-      params.threads = threads;
-      // In 2-D the wide Cholesky factor stays small (fill n log n): where a field needs many
-      // layers (a maze's corridors) the factorisation is the faster of the two.
-      params.max_work = g.dims() == 2 ? kMaxLayeredWork2D : 0.0;
-      WideField layered = solve_wide_multigrid(g, &ms, params);
-      if (!ms.abandoned) {
-        out.unknowns = ms.unknowns;
-        out.layers = ms.layers;
-        out.solves = ms.solves;
-        out.iterations = ms.iterations;
-        return std::make_shared<const WideField>(std::move(layered));
-      }
-    }
-    WideFactorStats fs;
-    auto f = std::make_shared<const WideField>(solve_wide(g, &fs));
-    out = factor_stats(fs);
-    return f;
+    return std::make_shared<const WideField>(compute_component(grid, obstacle, threads, &out, solver));
   };
   auto merge = [&st](const PlanningFieldStats& c) {
     if (c.solver == WideSolver::Cholesky) st.solver = WideSolver::Cholesky;

@@ -1,11 +1,18 @@
 #include "hfgrid/planner/scenario_runner.h"
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <chrono>
+#include <exception>
 #include <limits>
+#include <mutex>
 #include <random>
+#include <thread>
 
 #include "hfgrid/core/csv.h"
+#include "hfgrid/core/error.h"
+#include "hfgrid/core/parallel_for.h"
 #include "hfgrid/planner/path_check.h"
 
 namespace hfgrid {
@@ -29,11 +36,33 @@ std::vector<std::size_t> sample_scenarios(std::size_t total, std::size_t n, std:
   return idx;
 }
 
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// One scenario in flight: its goal's grid, set up by the first of its component tasks to start,
+/// and the components, planned on by the task that finishes last.
+struct Slot {
+  std::once_flag prepared;
+  Grid grid;                       ///< the map with the scenario's goal (Planner::set_goals)
+  std::atomic<int> pending{0};     ///< component tasks not yet done
+  std::array<WideField, 2> comp;   ///< Dirichlet, Neumann
+  std::array<double, 2> comp_s{};  ///< their solve times, seconds
+  double field_s = 0.0;
+  std::vector<PlanResult> results;  ///< per weight
+};
+
+}  // namespace
+
 std::vector<ScenarioRun> run_scenarios(const Grid& map, const std::vector<Scenario>& scenarios,
                                        const std::string& scen_path, BoundaryMix mix,
                                        const std::vector<double>& ks, const StreamlineParams& params,
                                        bool keep_paths,
-                                       const std::function<void(std::size_t, std::size_t)>& progress) {
+                                       const std::function<void(std::size_t, std::size_t)>& progress,
+                                       int jobs) {
+  if (jobs < 0) throw InputError("jobs: must be >= 1 (0: one per processor), got " + std::to_string(jobs));
   for (const auto& s : scenarios) check_scenario(s, map, scen_path);
   std::vector<double> weights =
       mix == BoundaryMix::Mixed ? ks : std::vector<double>{mix == BoundaryMix::Dirichlet ? 1.0 : 0.0};
@@ -43,25 +72,96 @@ std::vector<ScenarioRun> run_scenarios(const Grid& map, const std::vector<Scenar
     runs[w].mix = mix;
     runs[w].k = weights[w];
   }
-  Planner pl;
-  pl.set_grid(map);
-  pl.set_streamline_params(params);
-  pl.set_boundary(mix, mix == BoundaryMix::Mixed ? weights[0] : 0.5);
+  // The tasks: each scenario's components (two with Mixed), in scenario order. Every worker takes
+  // the next task; the one that completes a scenario's last component makes its field and plans
+  // its queries. With two workers a scenario's two components mostly run side by side, and the
+  // worker whose component ends first goes on with the next scenario instead of waiting: no core
+  // idles while the slower component (usually the Dirichlet one) finishes.
+  const std::size_t per = mix == BoundaryMix::Mixed ? 2 : 1;
+  const std::size_t tasks = per * scenarios.size();
+  const int procs = num_procs();
+  const int workers = static_cast<int>(std::max<std::size_t>(
+      1, std::min<std::size_t>(tasks, static_cast<std::size_t>(jobs > 0 ? jobs : procs))));
+  const int team = std::max(1, procs / workers);  // threads of each worker's solves
+  std::vector<Slot> slots(scenarios.size());
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
+  std::mutex mu;  // guards failure, done and the progress callback
+  std::exception_ptr failure;
+  std::size_t done = 0;
+  auto worker = [&] {
+    Planner pl;
+    pl.set_grid(map);
+    pl.set_streamline_params(params);
+    pl.set_boundary(mix, mix == BoundaryMix::Mixed ? weights[0] : 0.5);
+    std::size_t pl_scenario = scenarios.size();  // the scenario whose goal pl holds
+    auto use = [&](std::size_t si) {
+      if (pl_scenario == si) return;
+      pl.set_goals({scenarios[si].goal});
+      pl_scenario = si;
+    };
+    const ThreadLimit limit(team);
+    try {
+      for (std::size_t t; !stop.load() && (t = next.fetch_add(1)) < tasks;) {
+        const std::size_t si = t / per;
+        const int c = per == 2 ? static_cast<int>(t % 2) : (mix == BoundaryMix::Neumann ? 1 : 0);
+        Slot& slot = slots[si];
+        std::call_once(slot.prepared, [&] {
+          use(si);
+          slot.grid = pl.grid();
+          slot.pending.store(static_cast<int>(per));
+        });
+        const auto t0 = std::chrono::steady_clock::now();
+        slot.comp[static_cast<std::size_t>(c)] = PlanningField::compute_component(
+            slot.grid, c == 0 ? CellKind::DirichletObstacle : CellKind::NeumannObstacle, team);
+        slot.comp_s[static_cast<std::size_t>(c)] = seconds_since(t0);
+        if (slot.pending.fetch_sub(1) != 1) continue;  // the other component is still being solved
+        const auto t1 = std::chrono::steady_clock::now();
+        const PlanningField base =
+            per == 2 ? PlanningField::from_components(slot.grid, std::move(slot.comp[0].u),
+                                                      std::move(slot.comp[1].u), weights[0])
+                     : PlanningField::from_values(
+                           slot.grid, std::move(slot.comp[static_cast<std::size_t>(c)].u), c == 1);
+        // the components side by side when there are workers for both, one after the other otherwise
+        const double solves_s =
+            workers >= 2 ? std::max(slot.comp_s[0], slot.comp_s[1]) : slot.comp_s[0] + slot.comp_s[1];
+        slot.field_s = solves_s + seconds_since(t1);
+        slot.grid = Grid();
+        use(si);
+        for (double k : weights) {
+          pl.set_field(mix == BoundaryMix::Mixed ? base.with_k(k) : base);
+          slot.results.push_back(pl.plan(scenarios[si].start));
+        }
+        const std::lock_guard lock(mu);
+        ++done;
+        if (progress) progress(done, scenarios.size());
+      }
+    } catch (...) {
+      const std::lock_guard lock(mu);
+      if (!failure) failure = std::current_exception();
+      stop.store(true);
+    }
+  };
+  if (workers == 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (int i = 0; i < workers; ++i) pool.emplace_back(worker);
+    for (auto& th : pool) th.join();
+  }
+  if (failure) std::rethrow_exception(failure);
+
   std::vector<std::vector<double>> angles(weights.size());
   std::vector<double> turn_sum(weights.size(), 0.0), len_sum(weights.size(), 0.0);
   std::vector<double> ratio_sum(weights.size(), 0.0);
   std::vector<Index> ratio_n(weights.size(), 0);
-  for (const auto& s : scenarios) {
-    pl.set_goals({s.goal});
-    const auto t0 = std::chrono::steady_clock::now();
-    pl.compute_field();
-    const double field_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const PlanningField base = pl.field();
+  for (std::size_t si = 0; si < scenarios.size(); ++si) {
+    const Scenario& s = scenarios[si];
+    Slot& slot = slots[si];
     for (std::size_t w = 0; w < weights.size(); ++w) {
-      if (mix == BoundaryMix::Mixed) pl.set_field(base.with_k(weights[w]));
-      const PlanResult r = pl.plan(s.start);
+      PlanResult& r = slot.results[w];
       ScenarioRun& run = runs[w];
-      run.field_s += field_s / static_cast<double>(weights.size());
+      run.field_s += slot.field_s / static_cast<double>(weights.size());
       run.query_s += r.query_s;
       ScenarioResult res;
       res.scenario = s;
@@ -70,9 +170,8 @@ std::vector<ScenarioRun> run_scenarios(const Grid& map, const std::vector<Scenar
       res.reason = r.reason;
       res.escapes = r.escapes;
       res.length_cells = r.path.length_cells;
-      res.field_s = field_s;
+      res.field_s = slot.field_s;
       res.query_s = r.query_s;
-      if (keep_paths) res.path = r.path;
       if (r.reached) ++run.reached;
       if (r.reachable && !r.reached) ++run.failures;
       run.escapes += r.escapes;
@@ -87,9 +186,10 @@ std::vector<ScenarioRun> run_scenarios(const Grid& map, const std::vector<Scenar
         ratio_sum[w] += r.path.length_cells / s.optimal_length;
         ++ratio_n[w];
       }
+      if (keep_paths) res.path = std::move(r.path);
       run.results.push_back(std::move(res));
     }
-    if (progress) progress(static_cast<std::size_t>(&s - scenarios.data()) + 1, scenarios.size());
+    slot.results = {};
   }
   for (std::size_t w = 0; w < weights.size(); ++w) {
     ScenarioRun& run = runs[w];

@@ -64,7 +64,7 @@ class LayeredSolve {
     while (!frontier.empty()) {
       if (p_.max_layers > 0 && st_.layers >= p_.max_layers)
         throw Error("wide field: cells still unresolved after " + std::to_string(p_.max_layers) + " layers");
-      if (p_.max_work > 0.0 && work_ > p_.max_work * static_cast<double>(m)) {
+      if (p_.max_work > 0.0 && gives_up(m)) {
         st_.abandoned = true;
         return {};
       }
@@ -72,9 +72,11 @@ class LayeredSolve {
       std::vector<Index> accepted_now;
       Index deepest = 0;
       const Window w = search(frontier, window);
+      if (window == kWhole) reachable_ = static_cast<double>(w.cells.size());
       for (const auto& comp : components(w.cells))
         deepest = std::max(deepest, solve_part(comp, window, w, accepted_now));
       window = 3 * deepest + 16;
+      accepted_count_ += static_cast<double>(accepted_now.size());
       // the next frontier: this one's cells still pending, and the pending neighbours of the
       // cells accepted now
       const std::uint32_t in = next_stamp();
@@ -322,6 +324,17 @@ class LayeredSolve {
 
   std::uint32_t next_stamp() { return ++stamp_count_; }
 
+  /// WideMultigridParams::max_work: past the limit, the layers go on only while the work per
+  /// accepted cell so far, over every cell a goal reaches, stays within twice the limit (a field
+  /// that is nearly done is finished; a maze's layers, whose rate is several times the limit,
+  /// stop at once).
+  bool gives_up(Index unknowns) const {
+    const double limit = p_.max_work * static_cast<double>(unknowns);
+    if (!(work_ > limit)) return false;
+    if (work_ > 2.0 * limit) return true;
+    return work_ * reachable_ > 2.0 * limit * std::max(accepted_count_, 1.0);
+  }
+
   const Grid& grid_;
   const GridShape& shape_;
   WideMultigridParams p_;
@@ -337,9 +350,11 @@ class LayeredSolve {
   std::vector<Index> depth_;
   std::vector<Index> part_;  ///< per unknown: its part in the last components() call
   int dims_ = 0;
-  std::vector<Index> nbr_;  ///< per unknown: 2n neighbour cells, -1 for none
-  std::vector<Index> xyz_;  ///< per unknown: its coordinates
-  double work_ = 0.0;       ///< bounding-box cells solved so far
+  std::vector<Index> nbr_;       ///< per unknown: 2n neighbour cells, -1 for none
+  std::vector<Index> xyz_;       ///< per unknown: its coordinates
+  double work_ = 0.0;            ///< bounding-box cells solved so far
+  double reachable_ = 0.0;       ///< unknowns a goal reaches (the first layer's window)
+  double accepted_count_ = 0.0;  ///< unknowns accepted so far
 };
 
 }  // namespace

@@ -30,6 +30,32 @@ inline int num_procs() {
 #endif
 }
 
+/// Sets the calling thread's OpenMP team size for a scope and restores it after. nthreads-var is
+/// an ICV of the thread's data environment (OpenMP 5.2 §2.4), so omp_set_num_threads in one
+/// thread leaves the others' teams alone: worker threads that each solve on one core set 1, so
+/// that the parallel kernels they call do not start a team per worker beyond the cores.
+class ThreadLimit {
+ public:
+  explicit ThreadLimit(int threads) {
+#ifdef _OPENMP
+    before_ = omp_get_max_threads();
+    omp_set_num_threads(std::max(1, threads));
+#else
+    (void)threads;
+#endif
+  }
+  ~ThreadLimit() {
+#ifdef _OPENMP
+    omp_set_num_threads(before_);
+#endif
+  }
+  ThreadLimit(const ThreadLimit&) = delete;
+  ThreadLimit& operator=(const ThreadLimit&) = delete;
+
+ private:
+  [[maybe_unused]] int before_ = 1;
+};
+
 /// f(k) for k in [0, count): an OpenMP loop when `parallel` and threads > 1, a plain loop
 /// otherwise (a parallel region with an if(false) clause still costs a libgomp call).
 template <class F>

@@ -37,7 +37,7 @@ struct PotentialKey {
 /// How the wide-range components are computed: layered multigrid (wide_multigrid.h), the
 /// default, with a cost about linear in the cells; or the banded wide Cholesky factorisation
 /// (wide_field.h), the reference it is tested against, whose 3-D fill grows like n^(4/3).
-/// Multigrid factors all the same where that is as fast: 2-D grids below 512^2 cells, and 2-D
+/// Multigrid factors all the same where that is as fast: 2-D grids below 128^2 cells, and 2-D
 /// fields whose layers pass 8 times the cells' work (mazes); PlanningFieldStats::solver says which
 /// ran.
 enum class WideSolver { Multigrid, Cholesky };
@@ -62,6 +62,15 @@ class PlanningField {
   static PlanningField compute(const Grid& grid, BoundaryMix mix, double k,
                                PlanningFieldStats* stats = nullptr,
                                WideSolver solver = WideSolver::Multigrid);
+  /// One component of compute(): the wide field u = 1 - phi of `grid` (goals placed) with every
+  /// obstacle made `obstacle` (CellKind::DirichletObstacle or CellKind::NeumannObstacle), by the
+  /// solver compute() would choose, its multigrid solves on `threads` threads (0: the solver's
+  /// default). For callers that schedule components themselves (run_scenarios solves the
+  /// components of several scenarios at once); from_values() and from_components() make the field.
+  /// InputError for another obstacle kind.
+  static WideField compute_component(const Grid& grid, CellKind obstacle, int threads,
+                                     PlanningFieldStats* stats = nullptr,
+                                     WideSolver solver = WideSolver::Multigrid);
   /// A field given per cell (u = 1 - phi), e.g. read from a file: one component. With
   /// `neumann_walls` obstacles mirror their free neighbours in the interpolation (no flux);
   /// otherwise they are held at u = 0 (phi = 1).

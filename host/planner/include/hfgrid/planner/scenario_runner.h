@@ -39,7 +39,8 @@ struct ScenarioRun {
   /// the total turning per cell of path length.
   double turning_p50_rad = 0.0, turning_p95_rad = 0.0, turning_p99_rad = 0.0, turning_max_rad = 0.0;
   double turning_per_cell_rad = 0.0;
-  double field_s = 0.0;  ///< seconds, summed over scenarios
+  double field_s =
+      0.0;  ///< seconds, summed over the scenarios, each field shared among the weights planned on it
   double query_s = 0.0;  ///< seconds, summed over queries
 };
 
@@ -54,12 +55,24 @@ std::vector<Scenario> select_scenarios(const std::vector<Scenario>& all, std::op
 /// Runs every scenario on `map`. With BoundaryMix::Mixed the two components are solved once per
 /// scenario and every weight in `ks` is planned on them; otherwise `ks` is ignored. Scenarios are
 /// checked against the map first (check_scenario, errors name `scen_path` and the line).
-/// `progress(done, total)` is called after each scenario (all its weights planned).
+/// `progress(done, total)` is called after each scenario (all its weights planned), from one
+/// thread at a time; `done` counts up, the scenarios finish about in file order.
+///
+/// `jobs` component solves run at once, each on its own thread (0: one per processor; each solve
+/// then gets processors / jobs threads). The tasks are the scenarios' components in file order:
+/// a scenario's field is made by whichever worker solves its last component, so two workers keep
+/// both cores busy although a mixed field's Dirichlet component takes longer than its Neumann one.
+/// The results do not depend on which worker takes which task (every component is solved by
+/// processors / jobs threads whatever runs beside it, and the sums are taken in scenario order).
+/// ScenarioResult::field_s is the field's own time, as PlanningField::compute() would take it: its
+/// components' solve times (the longer of the two when two workers run, their sum with one) plus
+/// the making of the field from them.
 std::vector<ScenarioRun> run_scenarios(const Grid& map, const std::vector<Scenario>& scenarios,
                                        const std::string& scen_path, BoundaryMix mix,
                                        const std::vector<double>& ks, const StreamlineParams& params = {},
                                        bool keep_paths = false,
-                                       const std::function<void(std::size_t, std::size_t)>& progress = {});
+                                       const std::function<void(std::size_t, std::size_t)>& progress = {},
+                                       int jobs = 0);
 
 /// The columns of scenario_csv, in order.
 const std::vector<std::string>& scenario_csv_columns();

@@ -34,7 +34,10 @@ struct WideMultigridParams {
   int threads = 0;  ///< multigrid threads (0: its default)
   /// Give up (WideMultigridStats::abandoned, an empty field) once the work, the bounding-box
   /// cells solved plus kSolveCost per solve, exceeds this many times the unknowns before the field
-  /// is complete; 0: never. Long corridors (a maze) take a layer per few dozen cells of corridor.
+  /// is complete, unless the work per accepted cell so far says the field will be done within
+  /// twice this (a field nearly done is finished); past twice this, always. 0: never. Long
+  /// corridors (a maze) take a layer per few dozen cells of corridor: their rate is far above the
+  /// limit, and they stop at it.
   double max_work = 0.0;
 };
 
