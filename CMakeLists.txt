@@ -46,6 +46,17 @@ if(HFGRID_TSAN)
   add_link_options(-fsanitize=thread)
 endif()
 
+# hfgrid::core a second time for x86-64-v3 CPUs, which the loader picks by itself
+# (host/core/CMakeLists.txt): on by default on x86-64 Linux builds of shared libraries without a
+# sanitizer (an instrumented variant would only double the build).
+set(_hwcaps_v3_default OFF)
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$" AND HFGRID_SHARED_LIBS
+   AND NOT HFGRID_SANITIZE AND NOT HFGRID_TSAN AND NOT HFGRID_FUZZ)
+  set(_hwcaps_v3_default ON)
+endif()
+option(HFGRID_HWCAPS_V3 "Also build hfgrid::core for x86-64-v3 CPUs (AVX2, FMA), loaded by glibc-hwcaps"
+  ${_hwcaps_v3_default})
+
 # ---- dependencies (all Debian packages, see scripts/debian-packages.txt) ----
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SuiteSparse REQUIRED COMPONENTS CHOLMOD KLU)

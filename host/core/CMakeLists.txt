@@ -8,8 +8,7 @@ hfgrid_install_component(cell_codes hfgrid_cell_codes)
 
 # hfgrid::core — grid model and grid algorithms, maps, field I/O, pictures, digital solvers.
 # Depends on nothing else of ours.
-hfgrid_add_library(core
-  SOURCES
+set(_core_sources
     # grid model, grid algorithms and the Laplace system
     src/error.cpp
     src/grid.cpp
@@ -45,9 +44,33 @@ hfgrid_add_library(core
     src/png_image.cpp
     src/colormap.cpp
     src/picture.cpp
-    src/map_generator.cpp
-  PUBLIC hfgrid::cell_codes Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE SuiteSparse::headers ${CMAKE_DL_LIBS} hfgrid::openmp PNG::PNG yaml-cpp)
+    src/map_generator.cpp)
+set(_core_public hfgrid::cell_codes Eigen3::Eigen nlohmann_json::nlohmann_json)
+set(_core_private SuiteSparse::headers ${CMAKE_DL_LIBS} hfgrid::openmp PNG::PNG yaml-cpp)
 # CHOLMOD, CAMD and OpenBLAS are loaded on first use, by these names (hfgrid/core/suitesparse_library.h)
-target_compile_definitions(hfgrid_core PRIVATE HFGRID_CHOLMOD_SONAME="${SuiteSparse_CHOLMOD_SONAME}"
-  HFGRID_CAMD_SONAME="${SuiteSparse_CAMD_SONAME}" HFGRID_OPENBLAS_SONAME="${SuiteSparse_OpenBLAS_SONAME}")
+set(_core_defs HFGRID_CHOLMOD_SONAME="${SuiteSparse_CHOLMOD_SONAME}" HFGRID_CAMD_SONAME="${SuiteSparse_CAMD_SONAME}"
+  HFGRID_OPENBLAS_SONAME="${SuiteSparse_OpenBLAS_SONAME}")
+hfgrid_add_library(core SOURCES ${_core_sources} PUBLIC ${_core_public} PRIVATE ${_core_private})
+target_compile_definitions(hfgrid_core PRIVATE ${_core_defs})
+
+# The same library built for x86-64-v3 CPUs (AVX2, FMA, BMI2: level 3 of the x86-64 psABI), in
+# lib/glibc-hwcaps/x86-64-v3/ beside the baseline one. The dynamic loader loads it instead of
+# lib/libhfgrid_core.so on a CPU that supports the level (glibc 2.33 and later, ld.so(8),
+# "glibc-hwcaps"), so every program and library linked to hfgrid::core gets the wider kernels
+# without a dispatch of its own; GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2 makes it load the baseline.
+# Eigen stays baseline code in it, for the ABI: src/isa_v3_prelude.h, included first.
+if(HFGRID_HWCAPS_V3)
+  add_library(hfgrid_core_v3 SHARED ${_core_sources})
+  set_target_properties(hfgrid_core_v3 PROPERTIES OUTPUT_NAME hfgrid_core
+    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+    LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/glibc-hwcaps/x86-64-v3)
+  hfgrid_target_warnings(hfgrid_core_v3)
+  target_compile_options(hfgrid_core_v3 PRIVATE -fno-semantic-interposition
+    -include ${CMAKE_CURRENT_SOURCE_DIR}/src/isa_v3_prelude.h)
+  target_compile_definitions(hfgrid_core_v3 PRIVATE ${_core_defs})
+  target_include_directories(hfgrid_core_v3 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(hfgrid_core_v3 PUBLIC ${_core_public} PRIVATE ${_core_private})
+  # whatever builds the baseline library builds its variant, so the loader never finds a stale one
+  add_dependencies(hfgrid_core hfgrid_core_v3)
+  install(TARGETS hfgrid_core_v3 LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/glibc-hwcaps/x86-64-v3 NAMELINK_SKIP)
+endif()

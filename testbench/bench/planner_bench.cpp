@@ -1,6 +1,7 @@
 // Planner benchmarks (docs/planner.md): the full field of a 256^2 street map next to log-space
 // Gauss-Seidel (the peer), 1024^2 fields (a street map scaled 4x, and a maze), and a typical
-// path query on an existing field. Run: hfgrid_bench_planner --benchmark_counters_tabular=true
+// path query on an existing field, and a scenario set one field at a time against run_scenarios.
+// Run: hfgrid_bench_planner --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -12,6 +13,7 @@
 #include "hfgrid/core/map_generator.h"
 #include "hfgrid/core/map_io.h"
 #include "hfgrid/planner/planner.h"
+#include "hfgrid/planner/scenario_runner.h"
 #include "hfgrid/planner/wide_field.h"
 
 namespace hfgrid {
@@ -212,6 +214,50 @@ BENCHMARK(BM_Query_Street256)
     ->Arg(2)
     ->Unit(benchmark::kMicrosecond)
     ->ArgName("bc(0=D,1=N,2=mixed)");
+
+// A scenario set as `make accept` runs it: 40 seeded scenarios of Berlin_1_256 (its Dirichlet
+// fields are the slowest of the four maps), mixed, k = 0, 0.5, 1 planned on each field pair.
+// variant 0, the peer: one scenario at a time, its two components side by side on two threads
+// (PlanningField::compute) and its queries after them. variant 1: run_scenarios, whose workers
+// (one per processor) take the components of all scenarios as tasks.
+void BM_ScenarioSet_Berlin40(benchmark::State& state) {
+  static const std::string path = std::string(HFGRID_MOVINGAI_DIR) + "/Berlin_1_256.map";
+  static const Grid map = read_movingai_map(path);
+  static const std::vector<Scenario> scen = select_scenarios(read_scenarios(path + ".scen"), 40, 1);
+  const std::vector<double> ks{0.0, 0.5, 1.0};
+  Index reached = 0;
+  for (auto _ : state) {
+    reached = 0;
+    if (state.range(0) == 0) {
+      Planner pl;
+      pl.set_grid(map);
+      pl.set_boundary(BoundaryMix::Mixed, 0.0);
+      for (const auto& s : scen) {
+        pl.set_goals({s.goal});
+        pl.compute_field();
+        const PlanningField base = pl.field();
+        for (double k : ks) {
+          pl.set_field(base.with_k(k));
+          reached += pl.plan(s.start).reached;
+        }
+      }
+    } else {
+      for (const auto& run : run_scenarios(map, scen, path + ".scen", BoundaryMix::Mixed, ks))
+        reached += run.reached;
+    }
+  }
+  if (reached != static_cast<Index>(3 * scen.size())) state.SkipWithError("a scenario was not reached");
+  state.counters["s_per_scenario"] =
+      benchmark::Counter(static_cast<double>(scen.size()),
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_ScenarioSet_Berlin40)
+    ->ArgNames({"variant(0=one_at_a_time,1=run_scenarios)"})
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(2);
 
 }  // namespace
 }  // namespace hfgrid

@@ -16,7 +16,8 @@ add_test(NAME package.install_and_consume
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package-check -DMAP=${PROJECT_SOURCE_DIR}/data/maps/Berlin_1_256.map
           -DSCEN=${PROJECT_SOURCE_DIR}/data/maps/Berlin_1_256.map.scen -DCXX=${CMAKE_CXX_COMPILER}
-          "-DCXX_FLAGS=${_sanitize_flags}" "-DPYTHON=${_python}" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_package.cmake)
+          "-DCXX_FLAGS=${_sanitize_flags}" "-DPYTHON=${_python}" -DHWCAPS_V3=${HFGRID_HWCAPS_V3}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_package.cmake)
 set_tests_properties(package.install_and_consume PROPERTIES LABELS package TIMEOUT 300)
 
 # The planner-only configuration (every optional component off, their packages unfindable) in

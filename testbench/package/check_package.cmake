@@ -6,6 +6,7 @@
 #   -DCXX=         the C++ compiler; -DCXX_FLAGS= flags the hfgrid build used that a consumer
 #                  must share (the sanitizer runtimes)
 #   -DPYTHON=      the interpreter the Python module was built for (empty: no module to check)
+#   -DHWCAPS_V3=   ON when the build has the core's x86-64-v3 variant (host/core/CMakeLists.txt)
 # Every step is an argument list (no shell); the first that fails stops the test with its output.
 cmake_minimum_required(VERSION 3.25)
 include(${CMAKE_CURRENT_LIST_DIR}/package_steps.cmake)
@@ -22,6 +23,10 @@ foreach(f lib/cmake/hfgrid/hfgridConfig.cmake lib/cmake/hfgrid/hfgridConfigVersi
     message(FATAL_ERROR "the install has no ${f}")
   endif()
 endforeach()
+# the core's x86-64-v3 build where the loader looks for it, under the baseline's file name
+if(HWCAPS_V3 AND NOT EXISTS ${prefix}/lib/glibc-hwcaps/x86-64-v3/libhfgrid_core.so.0.1)
+  message(FATAL_ERROR "the install has no lib/glibc-hwcaps/x86-64-v3/libhfgrid_core.so.0.1")
+endif()
 
 # The planner component must need only the planner's public dependencies: the packages of the
 # other components and the planner's own private ones are made unfindable for the consumer.

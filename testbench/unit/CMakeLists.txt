@@ -4,8 +4,9 @@
 # core: grid model, grid algorithms, Laplace assembly, solvers
 hfgrid_add_test(hfgrid_core_tests
   SOURCES test_grid.cpp test_grid_algorithms.cpp test_laplace_system.cpp test_solvers.cpp test_field.cpp
-    test_process.cpp test_csv_progress.cpp
-  LIBS hfgrid::core SuiteSparse::CHOLMOD LABELS tsan)
+    test_process.cpp test_csv_progress.cpp test_core_variant.cpp
+  LIBS hfgrid::core SuiteSparse::CHOLMOD LABELS tsan
+  DEFINES HFGRID_HWCAPS_V3=$<BOOL:${HFGRID_HWCAPS_V3}>)
 # core: map formats, field I/O, pictures and the map generator (the tests write PNG variants with
 # libpng directly)
 hfgrid_add_test(hfgrid_io_tests
@@ -18,6 +19,16 @@ hfgrid_add_test(hfgrid_multigrid_tests SOURCES test_multigrid.cpp LIBS hfgrid::c
 hfgrid_add_test(hfgrid_planner_tests
   SOURCES test_planner_field.cpp test_planner_paths.cpp test_planner_accept.cpp
   LIBS hfgrid::planner SuiteSparse::CHOLMOD)
+# The core's baseline build as well as its x86-64-v3 variant (host/core/CMakeLists.txt), which
+# is what a CPU of that level loads: the core's, the multigrid's and the planner's tests once more
+# with AVX2 masked from the dynamic loader.
+if(HFGRID_HWCAPS_V3)
+  foreach(t hfgrid_core_tests hfgrid_multigrid_tests hfgrid_planner_tests)
+    add_test(NAME ${t}.baseline_core COMMAND ${t})
+    set_tests_properties(${t}.baseline_core PROPERTIES ENVIRONMENT "GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2"
+      LABELS baseline_core TIMEOUT 600)
+  endforeach()
+endif()
 # arm: C-spaces and arm planning
 hfgrid_add_test(hfgrid_arm_tests SOURCES test_arm_model.cpp test_arm_cspace.cpp test_arm_plan.cpp LIBS hfgrid::arm)
 # react: admittance control, contact, field updates while moving

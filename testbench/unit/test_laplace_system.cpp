@@ -218,7 +218,9 @@ void expect_assembly_matches_brute_force(const Grid& g) {
     for (Index c = 0; c < g.size(); ++c) {
       const Index i = id[static_cast<std::size_t>(c)];
       ASSERT_EQ(sys.unknown_of_cell[static_cast<std::size_t>(c)], i);
-      if (i >= 0) ASSERT_EQ(sys.cell_of_unknown[static_cast<std::size_t>(i)], c);
+      if (i >= 0) {
+        ASSERT_EQ(sys.cell_of_unknown[static_cast<std::size_t>(i)], c);
+      }
     }
     EXPECT_EQ((sys.b - b).norm(), 0.0);
     EXPECT_EQ(sys.has_matrix(), form == LaplaceForm::Matrix || m == 0);
