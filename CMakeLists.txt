@@ -47,15 +47,20 @@ if(HFGRID_TSAN)
 endif()
 
 # hfgrid::core a second time for x86-64-v3 CPUs, which the loader picks by itself
-# (host/core/CMakeLists.txt): on by default on x86-64 Linux builds of shared libraries without a
-# sanitizer (an instrumented variant would only double the build).
+# (host/core/CMakeLists.txt): on by default for GCC builds of shared libraries on x86-64 Linux
+# without a sanitizer (an instrumented variant would only double the build). GCC only: the variant
+# is made by `#pragma GCC target`, which Clang does not implement.
 set(_hwcaps_v3_default OFF)
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$" AND HFGRID_SHARED_LIBS
-   AND NOT HFGRID_SANITIZE AND NOT HFGRID_TSAN AND NOT HFGRID_FUZZ)
+   AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT HFGRID_SANITIZE AND NOT HFGRID_TSAN AND NOT HFGRID_FUZZ)
   set(_hwcaps_v3_default ON)
 endif()
 option(HFGRID_HWCAPS_V3 "Also build hfgrid::core for x86-64-v3 CPUs (AVX2, FMA), loaded by glibc-hwcaps"
   ${_hwcaps_v3_default})
+if(HFGRID_HWCAPS_V3 AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  message(FATAL_ERROR "HFGRID_HWCAPS_V3: needs GCC (the variant is made by #pragma GCC target); "
+                      "this is ${CMAKE_CXX_COMPILER_ID}")
+endif()
 
 # ---- dependencies (all Debian packages, see scripts/debian-packages.txt) ----
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
