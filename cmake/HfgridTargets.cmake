@@ -28,6 +28,31 @@ function(hfgrid_add_library name)
   hfgrid_install_component(${name} ${t})
 endfunction()
 
+# hfgrid_add_library_variant(<name> <variant> FOLDER <dir> OPTIONS <flag>...)
+#   hfgrid_<name>_<variant>: the library hfgrid_<name> as it stands when this is called (its
+#   sources, compile options and definitions, include folders, links, file name and version)
+#   compiled once more with OPTIONS added, into lib/<dir>/ of the build tree and of the install
+#   tree (no export set and no namelink: only the dynamic loader looks for it there). Call it after
+#   the library's last target_* call. The library depends on its variant, so whatever builds the
+#   one builds the other and the loader never finds a stale variant beside a new library.
+function(hfgrid_add_library_variant name variant)
+  cmake_parse_arguments(A "" "FOLDER" "OPTIONS" ${ARGN})
+  set(base hfgrid_${name})
+  set(t ${base}_${variant})
+  get_target_property(sources ${base} SOURCES)
+  add_library(${t} SHARED ${sources})
+  foreach(p COMPILE_OPTIONS COMPILE_DEFINITIONS INCLUDE_DIRECTORIES LINK_LIBRARIES OUTPUT_NAME VERSION SOVERSION)
+    get_target_property(v ${base} ${p})
+    if(v)
+      set_property(TARGET ${t} PROPERTY ${p} "${v}")
+    endif()
+  endforeach()
+  set_target_properties(${t} PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/${A_FOLDER})
+  target_compile_options(${t} PRIVATE ${A_OPTIONS})
+  add_dependencies(${base} ${t})
+  install(TARGETS ${t} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/${A_FOLDER} NAMELINK_SKIP)
+endfunction()
+
 # hfgrid_install_component(<name> <target>): installs <target> (and the headers of the current
 # folder's include/) in the export set hfgrid-<name>-targets and records the component, so that
 # hfgrid_package.cmake writes its targets file and its dependencies into hfgridConfig.cmake.

@@ -32,9 +32,7 @@ struct NewtonStencil {
 };
 }  // namespace
 
-bool GridPreconditioner::parallel(const Level& l) const {
-  return threads_ > 1 && l.cells >= multigrid::kParallelCells;
-}
+bool GridPreconditioner::parallel(const Level& l) const { return threads_ > 1 && l.cells >= kParallelCells; }
 
 void GridPreconditioner::clear_stencil(Level& l) {
   l.w.assign(uz(l.n), std::vector<float>(uz(l.cells), 0.0f));

@@ -11,6 +11,7 @@
 #include "hfgrid/chip/cosim_run.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/npy.h"
+#include "hfgrid/core/stopwatch.h"
 
 namespace hfgrid::cli {
 
@@ -108,7 +109,7 @@ int run_cosim_cmd(const CosimOptions& o, const CLI::App& cmd) {
                                 : GridShape({mw, mh, static_cast<Index>(rep.settles.size())});
     write_npy_field(o.codes_out, shape, planes);
   }
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall_s = seconds_since(t0);
   nlohmann::json out = {{"cycles", rep.cycles},
                         {"sim_time_s", rep.sim_time_s},
                         {"settle_cycles", rep.settle_cycles},
@@ -165,7 +166,7 @@ int run_cosim_cmd(const CosimOptions& o, const CLI::App& cmd) {
       planes.insert(planes.end(), cr.next_cell.begin(), cr.next_cell.end());
       write_npy_field(o.complete_out, GridShape({mw, mh, 2}), planes);
     }
-    out["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    out["wall_s"] = seconds_since(t0);
   }
   note("cosim: " + std::to_string(rep.cycles) + " cycles, " + std::to_string(rep.sim_time_s * 1e6) +
        " us simulated, max error " + std::to_string(rep.max_lsb_error) + " LSB vs the digital reference, " +

@@ -14,6 +14,7 @@
 #include "hfgrid/core/field.h"
 #include "hfgrid/core/npy.h"
 #include "hfgrid/core/progress.h"
+#include "hfgrid/core/stopwatch.h"
 #include "hfgrid/emulator/emulator.h"
 #include "hfgrid/emulator/spice_export.h"
 
@@ -127,7 +128,7 @@ int run_emulate(const EmulateOptions& o, const CLI::App& cmd) {
   if (line) line->update_fraction(1.0, true, r.settled ? "settled" : "not settled");
   if (has_t_end && emu.time_s() < o.t_end) emu.advance_to(o.t_end);
   const EmulatorStats st = emu.stats();
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double wall_s = seconds_since(wall0);
 
   note(std::string("emulate: ") + to_string(p.model) + " model, process " + p.process.name + ", " +
        std::to_string(emu.network().states()) + " state nodes, " + emu.linear_solver_name() + ", " +

@@ -11,6 +11,7 @@
 #include "hfgrid/core/csv.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/map_io.h"
+#include "hfgrid/core/stopwatch.h"
 #include "hfgrid/planner/plan_picture.h"
 #include "hfgrid/planner/plan_request.h"
 #include "hfgrid/planner/scenario_runner.h"
@@ -115,7 +116,7 @@ int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix, co
       out.back()["adc_bits"] = s.driver().info().adc_bits;
       out.back()["model"] = o.chip.model;
       out.back()["cycles"] = s.chip_cycles();
-      out.back()["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      out.back()["wall_s"] = seconds_since(t0);
     }
     if (o.json) print_json(out.size() == 1 ? out[0] : out);
     return failed ? kFailed : kOk;

@@ -60,17 +60,6 @@ target_compile_definitions(hfgrid_core PRIVATE ${_core_defs})
 # without a dispatch of its own; GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2 makes it load the baseline.
 # Eigen stays baseline code in it, for the ABI: src/isa_v3_prelude.h, included first.
 if(HFGRID_HWCAPS_V3)
-  add_library(hfgrid_core_v3 SHARED ${_core_sources})
-  set_target_properties(hfgrid_core_v3 PROPERTIES OUTPUT_NAME hfgrid_core
-    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
-    LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/glibc-hwcaps/x86-64-v3)
-  hfgrid_target_warnings(hfgrid_core_v3)
-  target_compile_options(hfgrid_core_v3 PRIVATE -fno-semantic-interposition
-    -include ${CMAKE_CURRENT_SOURCE_DIR}/src/isa_v3_prelude.h)
-  target_compile_definitions(hfgrid_core_v3 PRIVATE ${_core_defs})
-  target_include_directories(hfgrid_core_v3 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(hfgrid_core_v3 PUBLIC ${_core_public} PRIVATE ${_core_private})
-  # whatever builds the baseline library builds its variant, so the loader never finds a stale one
-  add_dependencies(hfgrid_core hfgrid_core_v3)
-  install(TARGETS hfgrid_core_v3 LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/glibc-hwcaps/x86-64-v3 NAMELINK_SKIP)
+  hfgrid_add_library_variant(core v3 FOLDER glibc-hwcaps/x86-64-v3
+    OPTIONS -include ${CMAKE_CURRENT_SOURCE_DIR}/src/isa_v3_prelude.h)
 endif()

@@ -6,13 +6,15 @@
 // cases run in increasing size, so it is this case's). Each child is started by posix_spawn
 // without a shell (hfgrid/core/process.h). docs/performance.md, "Whole process".
 #include <benchmark/benchmark.h>
-#include <nlohmann/json.hpp>
 #include <sys/resource.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+#include <initializer_list>
 #include <map>
 #include <string>
 
@@ -59,7 +61,8 @@ void BM_WholeProcessSolve(benchmark::State& state, std::string method) {
   const Index n = state.range(0);
   const std::string path = map_path(n);
   const std::string goal = std::to_string(n / 2) + "," + std::to_string(n / 2);
-  const std::vector<std::string> argv{HFGRID_CLI, "solve", "--map", path, "--goal", goal, "--method", method, "--json"};
+  const std::vector<std::string> argv{HFGRID_CLI, "solve",    "--map", path,    "--goal",
+                                      goal,       "--method", method,  "--json"};
   ProcessOptions opts;
   opts.capture_output = true;
   double solve_s = 0.0, wall_s = 0.0;
@@ -88,26 +91,23 @@ void BM_WholeProcessSolve(benchmark::State& state, std::string method) {
   state.SetLabel(method + " random " + std::to_string(n) + "^2");
 }
 
-BENCHMARK_CAPTURE(BM_WholeProcessSolve, mg, std::string("mg"))
-    ->Arg(256)
-    ->Arg(512)
-    ->Arg(1024)
-    ->Arg(2048)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->MinTime(2.0);
-BENCHMARK_CAPTURE(BM_WholeProcessSolve, cholmod, std::string("cholmod"))
-    ->Arg(256)
-    ->Arg(512)
-    ->Arg(1024)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->MinTime(2.0);
-BENCHMARK_CAPTURE(BM_WholeProcessSolve, rbsor, std::string("rbsor"))
-    ->Arg(256)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->MinTime(2.0);
+/// A method's ladder of sizes N (N^2 cells), in milliseconds of real time (the child process's
+/// wall time), each size run for at least 2 s.
+void ladder(benchmark::internal::Benchmark* b, std::initializer_list<std::int64_t> sizes) {
+  for (const std::int64_t n : sizes) b->Arg(n);
+  b->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+}
+
+using Bench = benchmark::internal::Benchmark;
+BENCHMARK_CAPTURE(BM_WholeProcessSolve, mg, std::string("mg"))->Apply([](Bench* b) {
+  ladder(b, {256, 512, 1024, 2048});
+});
+BENCHMARK_CAPTURE(BM_WholeProcessSolve, cholmod, std::string("cholmod"))->Apply([](Bench* b) {
+  ladder(b, {256, 512, 1024});
+});
+BENCHMARK_CAPTURE(BM_WholeProcessSolve, rbsor, std::string("rbsor"))->Apply([](Bench* b) {
+  ladder(b, {256});
+});
 
 }  // namespace
 

@@ -8,16 +8,13 @@
 
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/input_limits.h"
+#include "hfgrid/core/stopwatch.h"
 
 namespace hfgrid {
 
 namespace {
 
 using V3 = std::array<double, 3>;
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // Sphere tracing of one link (arm/cspace.h): the link's axis runs from p0 along the unit `dir`
 // for `len` metres; every point at arc s must have clearance > rad + sweep0 + slope s.

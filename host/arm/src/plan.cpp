@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/stopwatch.h"
 
 namespace hfgrid {
 
@@ -56,7 +57,7 @@ ArmPlanResult plan_arm(const ArmCSpace& cs, const std::vector<double>& start_rad
     PlanResult pr = planner.plan(sc);  // the planner's reason (no field needed when unreachable)
     r.reachable = false;
     r.reason = pr.reason;
-    r.plan_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.plan_s = seconds_since(t0);
     return r;
   }
   planner.compute_field();
@@ -81,7 +82,7 @@ ArmPlanResult plan_arm(const ArmCSpace& cs, const std::vector<double>& start_rad
     if (g == nullptr) throw Error("plan_arm: the streamline ended outside a goal cell");
     r.joint_path.push_back(g->q_rad);
   }
-  r.plan_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.plan_s = seconds_since(t0);
   return r;
 }
 

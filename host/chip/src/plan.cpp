@@ -5,6 +5,7 @@
 
 #include "hfgrid/chip/array_map.h"
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/stopwatch.h"
 
 namespace hfgrid {
 
@@ -64,7 +65,7 @@ ChipPlanResponse plan_on_chip(ChipFieldSource& src, ChipPlanSetup& s) {
     Grid g = pl.grid();
     g.set_obstacle_kind(CellKind::DirichletObstacle);
     out.complete = complete_field(src.driver(), g, cp);
-    out.field_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
+    out.field_s = seconds_since(tf);
     const CompleteResult& cr = *out.complete;
     const GridShape& shape = g.shape();
     std::vector<Index> starts;
@@ -101,7 +102,7 @@ ChipPlanResponse plan_on_chip(ChipFieldSource& src, ChipPlanSetup& s) {
       r.reason = p.reason;
       r.path = p.as_streamline(shape);
       q.chip_steps = p.steps;
-      r.query_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - q0).count();
+      r.query_s = seconds_since(q0);
       out.queries.push_back(std::move(q));
     }
     for (auto& q : out.queries) q.field_guided = q.result.reached;
@@ -110,7 +111,7 @@ ChipPlanResponse plan_on_chip(ChipFieldSource& src, ChipPlanSetup& s) {
   }
   if (req.mode == ChipPathMode::Streamline) {
     pl.set_field(src.field(pl.grid(), req.mix, req.k));
-    out.field_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
+    out.field_s = seconds_since(tf);
     const auto& rd = src.readouts();
     for (const auto& st : s.scaled_starts) {
       ChipPlanQuery q;
@@ -124,7 +125,7 @@ ChipPlanResponse plan_on_chip(ChipFieldSource& src, ChipPlanSetup& s) {
   } else {
     const ChipReadout rd = src.settle_and_read(
         pl.grid(), req.mix == BoundaryMix::Neumann ? CellKind::NeumannObstacle : CellKind::DirichletObstacle);
-    out.field_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count();
+    out.field_s = seconds_since(tf);
     for (const auto& st : s.scaled_starts) {
       const auto q0 = std::chrono::steady_clock::now();
       const ChipDescentPath p = src.follow_descent(pl.grid(), rd, st);
@@ -135,7 +136,7 @@ ChipPlanResponse plan_on_chip(ChipFieldSource& src, ChipPlanSetup& s) {
       r.reason = p.reason;
       r.escapes = p.escapes;
       r.path = p.as_streamline(pl.grid().shape());
-      r.query_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - q0).count();
+      r.query_s = seconds_since(q0);
       q.saturated = p.saturated;
       out.queries.push_back(std::move(q));
     }

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "hfgrid/core/stopwatch.h"
 #include "hfgrid/core/suitesparse_library.h"
 
 namespace hfgrid {
@@ -13,23 +14,13 @@ namespace {
 // long before the matrix does (128^3 fails with "problem too large" in cholmod_*).
 using LongMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, SuiteSparse_long>;
 
-// CHOLMOD's workspace and the factor, released together (cholmod_l_finish after the factor).
-struct Factorisation {
-  const suitesparse::Library& lib;
-  cholmod_common common{};
-  cholmod_factor* factor = nullptr;
-  explicit Factorisation(const suitesparse::Library& l) : lib(l) {
-    lib.l_start(&common);
-    // a supernodal LL^T, left as CHOLMOD computes it (what Eigen's CholmodSupernodalLLT asks for)
+// CHOLMOD's workspace and the factor (long interface): a supernodal LL^T, left as CHOLMOD computes it (what
+// Eigen's CholmodSupernodalLLT asks for)
+struct Factorisation : suitesparse::Session<SuiteSparse_long> {
+  Factorisation() {
     common.supernodal = CHOLMOD_SUPERNODAL;
     common.final_asis = 1;
   }
-  ~Factorisation() {
-    if (factor != nullptr) lib.l_free_factor(&factor, &common);
-    lib.l_finish(&common);
-  }
-  Factorisation(const Factorisation&) = delete;
-  Factorisation& operator=(const Factorisation&) = delete;
 };
 
 }  // namespace
@@ -41,7 +32,7 @@ SolveReport CholmodSolver::solve(const LaplaceSystem& system, Eigen::VectorXd& u
   auto finish = [&](SolveStatus status, const char* reason) {
     r.status = status;
     r.reason = reason;
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.seconds = seconds_since(t0);
     return r;
   };
   if (system.unknowns() == 0) {
@@ -50,7 +41,7 @@ SolveReport CholmodSolver::solve(const LaplaceSystem& system, Eigen::VectorXd& u
   }
   LongMatrix a(system.has_matrix() ? system.a : stencil_matrix(system));
   a.makeCompressed();
-  Factorisation chol(suitesparse::library());
+  Factorisation chol;
   cholmod_sparse av = suitesparse::symmetric_view(a);
   chol.factor = chol.lib.l_analyze(&av, &chol.common);
   if (chol.factor == nullptr || chol.common.status < CHOLMOD_OK)

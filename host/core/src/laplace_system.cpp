@@ -209,10 +209,6 @@ void assemble_line(const CellKind* kinds, Index base, Index e0, bool periodic0, 
   flush();
 }
 
-/// Grids of at least this many cells are assembled on every thread (below it the threads' start
-/// costs more than they save).
-constexpr Index kParallelAssemblyCells = Index{1} << 16;
-
 }  // namespace
 
 // Unknowns in cell order, with their stencil: a_ii counts the faces that are not Neumann, b_i the
@@ -230,7 +226,7 @@ LaplaceSystem assemble_laplace(const Grid& grid, LaplaceForm form) {
   const CellKind* kinds = grid.cells().data();
   const Index e0 = shape.extent(0);
   const Index lines = n / e0;
-  const bool par = n >= kParallelAssemblyCells;
+  const bool par = n >= kParallelCells;
   const int threads = max_threads();
 
   std::vector<Index> first(static_cast<std::size_t>(lines) + 1, 0);  // the first unknown of each line
@@ -344,7 +340,7 @@ std::vector<double> scatter_field(const Grid& grid, const LaplaceSystem& system,
   const Index* uoc = system.unknown_of_cell.data();
   const double* uu = u.data();
   constexpr Index kBlock = 4096;
-  for_range((n + kBlock - 1) / kBlock, max_threads(), n >= kParallelAssemblyCells, [&](Index blk) {
+  for_range((n + kBlock - 1) / kBlock, max_threads(), n >= kParallelCells, [&](Index blk) {
     const Index end = std::min(n, (blk + 1) * kBlock);
     for (Index c = blk * kBlock; c < end; ++c) {
       const Index i = uoc[c];

@@ -11,6 +11,7 @@
 
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/parallel_for.h"
+#include "hfgrid/core/stopwatch.h"
 #include "multigrid/hierarchy.h"
 
 namespace hfgrid {
@@ -61,7 +62,7 @@ void check_sizes(const LaplaceSystem& system) {
 class OuterFcg {
  public:
   OuterFcg(MultigridWorkspace& work, int threads)
-      : h_(work.hierarchy), f_(h_.fine()), threads_(threads), pf_(f_.cells >= multigrid::kParallelCells) {
+      : h_(work.hierarchy), f_(h_.fine()), threads_(threads), pf_(f_.cells >= kParallelCells) {
     if (!h_.fine_weights_exact()) {
       exact_op_.d = h_.fine_double().d.data();
       for (int a = 0; a < f_.n; ++a) exact_op_.w[uz(a)] = h_.fine_double().w[uz(a)].data();
@@ -222,7 +223,7 @@ struct Report {
   SolveReport finish(SolveStatus status, std::string reason) {
     rep.status = status;
     rep.reason = std::move(reason);
-    rep.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    rep.seconds = seconds_since(t0);
     return rep;
   }
 };
@@ -269,7 +270,7 @@ SolveReport MultigridSolver::solve(const LaplaceSystem& system, Eigen::VectorXd&
   h.set_threads(threads);
   h.build(system);
   last_levels_ = h.levels();
-  last_setup_s_ = std::chrono::duration<double>(Clock::now() - out.t0).count();
+  last_setup_s_ = seconds_since(out.t0);
 
   // The outer FCG from the warm start u. The recursive residual is replaced by the true one
   // whenever it has fallen by kReplace since the last replacement, and before convergence is

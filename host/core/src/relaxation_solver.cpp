@@ -6,6 +6,7 @@
 
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/parallel_for.h"
+#include "hfgrid/core/stopwatch.h"
 
 namespace hfgrid {
 
@@ -101,7 +102,7 @@ SolveReport RelaxationSolver::solve(const LaplaceSystem& system, Eigen::VectorXd
   auto finish = [&](SolveStatus status, std::string reason) {
     r.status = status;
     r.reason = std::move(reason);
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.seconds = seconds_since(t0);
     return r;
   };
   // Records a residual check; returns true when the solve should stop.

@@ -5,16 +5,9 @@
 
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/npy.h"
+#include "hfgrid/core/stopwatch.h"
 
 namespace hfgrid {
-
-namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-}  // namespace
 
 void Planner::set_grid(Grid grid) {
   base_ = std::move(grid);

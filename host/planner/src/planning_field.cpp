@@ -11,6 +11,7 @@
 
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/parallel_for.h"
+#include "hfgrid/core/stopwatch.h"
 #include "hfgrid/planner/wide_multigrid.h"
 
 namespace hfgrid {
@@ -230,7 +231,7 @@ WideField PlanningField::compute_component(const Grid& grid, CellKind obstacle, 
     f = solve_wide(g, &fs);
     out = factor_stats(fs);
   }
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.seconds = seconds_since(t0);
   if (stats != nullptr) *stats = out;
   return f;
 }
@@ -291,7 +292,7 @@ PlanningField PlanningField::compute(const Grid& grid, BoundaryMix mix, double k
     merge(one);
   }
   if (mix == BoundaryMix::Mixed) pf.tie_comp_ = 0;
-  st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  st.seconds = seconds_since(t0);
   if (stats != nullptr) *stats = st;
   return pf;
 }

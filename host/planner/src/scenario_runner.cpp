@@ -13,6 +13,7 @@
 #include "hfgrid/core/csv.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/parallel_for.h"
+#include "hfgrid/core/stopwatch.h"
 #include "hfgrid/planner/path_check.h"
 
 namespace hfgrid {
@@ -37,10 +38,6 @@ std::vector<std::size_t> sample_scenarios(std::size_t total, std::size_t n, std:
 }
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 /// One scenario in flight: its goal's grid, set up by the first of its component tasks to start,
 /// and the components, planned on by the task that finishes last.

@@ -5,41 +5,25 @@
 #include <string>
 
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/stopwatch.h"
 #include "hfgrid/core/suitesparse_library.h"
 
 namespace hfgrid {
 
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 /// Flops per entry of L above which CHOLMOD factors supernodally (see analyze()).
 constexpr double kSupernodalSwitch = 400.0;
 
 }  // namespace
 
-// CHOLMOD's workspace and the factor, released together (cholmod_finish after cholmod_free_factor).
-// CHOLMOD is loaded at the first factorisation (hfgrid/core/suitesparse_library.h).
-struct WideCholesky::Impl {
-  const suitesparse::Library& lib = suitesparse::library();
-  cholmod_common common{};
-  cholmod_factor* factor = nullptr;
-  bool started = false;
-
+// CHOLMOD's workspace and the factor (int interface), quiet: a failure is reported by the status
+// the callers check. CHOLMOD is loaded at the first factorisation (hfgrid/core/suitesparse_library.h).
+struct WideCholesky::Impl : suitesparse::Session<int> {
   Impl() {
-    lib.start(&common);
-    started = true;
     common.print = 0;
     common.error_handler = nullptr;
   }
-  ~Impl() {
-    if (factor != nullptr) lib.free_factor(&factor, &common);
-    if (started) lib.finish(&common);
-  }
-  Impl(const Impl&) = delete;
-  Impl& operator=(const Impl&) = delete;
 };
 
 WideCholesky::WideCholesky() : impl_(std::make_unique<Impl>()) {}
@@ -58,7 +42,7 @@ void WideCholesky::analyze(const SparseMatrix& a_in, std::span<const int> band) 
     throw Error("WideCholesky::analyze: matrix and band sizes disagree");
   stats_ = {};
   stats_.unknowns = n;
-  if (impl_->factor != nullptr) impl_->lib.free_factor(&impl_->factor, &impl_->common);
+  impl_->release_factor();
   if (n == 0) return;
   SparseMatrix a = a_in;
   a.makeCompressed();

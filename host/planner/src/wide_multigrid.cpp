@@ -11,6 +11,7 @@
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/laplace_system.h"
 #include "hfgrid/core/multigrid_solver.h"
+#include "hfgrid/core/stopwatch.h"
 
 namespace hfgrid {
 
@@ -368,7 +369,7 @@ WideField solve_wide_multigrid(const Grid& grid, WideMultigridStats* stats,
   WideMultigridStats st;
   LayeredSolve solve(grid, params, st);
   WideField f = solve.run();
-  st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  st.seconds = seconds_since(t0);
   if (stats != nullptr) *stats = st;
   return f;
 }

@@ -9,6 +9,7 @@
 #include "hfgrid/core/grid_algorithms.h"
 #include "hfgrid/core/laplace_system.h"
 #include "hfgrid/core/solver.h"
+#include "hfgrid/core/stopwatch.h"
 #include "hfgrid/planner/planning_field.h"
 #include "hfgrid/react/admittance.h"
 
@@ -506,7 +507,7 @@ ReactResult simulate_react(const Grid& truth, const Grid& known, const Coord& st
                    ")";
       break;
   }
-  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.wall_s = seconds_since(t0);
   return res;
 }
 

@@ -18,6 +18,7 @@
 
 #include "hfgrid/core/csv.h"
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/stopwatch.h"
 #include "hfgrid/sweep/sweep_csv.h"
 #include "hfgrid/sweep/sweep_run.h"
 
@@ -95,7 +96,7 @@ DriverSummary run_sweep(const SweepConfig& cfg, const DriverOptions& opt) {
     cost_done += group_cost;
     if (res.status == "not_settled") ++sum.not_settled;
     if (res.status.rfind("error", 0) == 0) ++sum.errors;
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double el = seconds_since(t0);
     const double eta = cost_done > 0 ? el * std::max(0.0, cost_total - cost_done) / cost_done : NAN;
     const double frac = static_cast<double>(done) / static_cast<double>(todo_runs);
     if (opt.tty) {
@@ -164,7 +165,7 @@ DriverSummary run_sweep(const SweepConfig& cfg, const DriverOptions& opt) {
   if (failure) std::rethrow_exception(failure);
   sink.sync();
   sum.ran = done;
-  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  sum.wall_s = seconds_since(t0);
   return sum;
 }
 

@@ -11,6 +11,7 @@
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/grid_algorithms.h"
 #include "hfgrid/core/hash.h"
+#include "hfgrid/core/stopwatch.h"
 #include "hfgrid/emulator/emulator.h"
 
 namespace hfgrid::sweep {
@@ -232,7 +233,7 @@ RunResult execute_run(const RunSpec& run, const SweepSettings& settings) {
 std::vector<RunResult> execute_runs(const std::vector<RunSpec>& runs, const SweepSettings& settings) {
   using namespace emulator;
   const auto wall0 = std::chrono::steady_clock::now();
-  auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(); };
+  auto wall = [&] { return seconds_since(wall0); };
   std::vector<RunResult> res(runs.size());
   if (runs.empty()) return res;
   // Loosest tolerance (fewest bits) first.

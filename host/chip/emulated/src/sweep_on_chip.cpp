@@ -20,6 +20,7 @@
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/input_limits.h"
 #include "hfgrid/core/process.h"
+#include "hfgrid/core/stopwatch.h"
 #include "hfgrid/cosim/emulated_chip.h"
 #include "hfgrid/emulator/emulator.h"
 
@@ -107,7 +108,7 @@ RunResult run_on_chip(const RunSpec& run, const SweepSettings& settings) {
     r.rounds = static_cast<long>(cr.rounds.size());
     r.chip_time_s = cr.chip_time_s;
   }
-  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.wall_s = seconds_since(t0);
   return r;
 }
 
@@ -182,7 +183,7 @@ RunResult run_cosim_child(const CosimChild& child, const RunSpec& run, const Swe
   fail.settled = false;
   auto failed = [&](const std::string& why) {
     fail.status = "error: " + what + " " + why;
-    fail.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    fail.wall_s = seconds_since(t0);
     return fail;
   };
   if (child.executable.empty()) return failed("not started: no executable given");

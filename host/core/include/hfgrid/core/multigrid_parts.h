@@ -37,8 +37,6 @@
 
 namespace hfgrid::multigrid {
 
-/// Kernels on levels with fewer cells than this run on one thread (OpenMP start-up would dominate).
-inline constexpr Index kParallelCells = 65536;
 /// "No neighbour line": the face of a non-periodic axis (the ghost ring is in the clamp term).
 inline constexpr Index kNone = -1;
 /// Sentinel that equals no cell-index difference.

@@ -1,4 +1,4 @@
-// One OpenMP loop helper for the grid kernels of the core's multigrid and the emulator.
+// One OpenMP loop helper for the grid kernels of the core (multigrid, assembly) and the emulator.
 #pragma once
 
 #ifdef _OPENMP
@@ -11,6 +11,10 @@
 #include "hfgrid/core/grid.h"
 
 namespace hfgrid {
+
+/// Passes over fewer cells than this (the multigrid kernels on a level, the assembly of a grid's
+/// Laplace system) run on one thread: a team's start and its barriers cost more than they save.
+inline constexpr Index kParallelCells = 65536;
 
 /// omp_get_max_threads(), or 1 in a build without OpenMP (HFGRID_OPENMP=OFF: the loops run serially).
 inline int max_threads() {

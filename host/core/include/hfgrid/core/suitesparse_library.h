@@ -46,6 +46,44 @@ struct Library {
 /// or lacks an entry point.
 const Library& library();
 
+/// CHOLMOD's workspace and one factor, released together (cholmod_free_factor, then
+/// cholmod_finish: the factor's memory is counted in the workspace), for the int (cholmod_*) or
+/// the long (cholmod_l_*) interface. Constructing one loads the libraries (library()).
+template <class Index>
+struct Session {
+  static_assert(std::is_same_v<Index, int> || std::is_same_v<Index, SuiteSparse_long>);
+  static constexpr bool kLong = std::is_same_v<Index, SuiteSparse_long>;
+
+  const Library& lib = library();
+  cholmod_common common{};
+  cholmod_factor* factor = nullptr;
+
+  Session() {
+    if constexpr (kLong)
+      lib.l_start(&common);
+    else
+      lib.start(&common);
+  }
+  ~Session() {
+    release_factor();
+    if constexpr (kLong)
+      lib.l_finish(&common);
+    else
+      lib.finish(&common);
+  }
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  /// Frees the factor, if there is one; the workspace stays.
+  void release_factor() {
+    if (factor == nullptr) return;
+    if constexpr (kLong)
+      lib.l_free_factor(&factor, &common);
+    else
+      lib.free_factor(&factor, &common);
+  }
+};
+
 /// A non-owning CHOLMOD view of a compressed symmetric matrix whose both triangles are stored
 /// (CHOLMOD reads the lower one), for the int (cholmod_*) or long (cholmod_l_*) interface.
 template <class Index>

@@ -1,15 +1,20 @@
 // The harmonic field u = 1 - phi of one boundary condition over any range of values, by
 // multigrid solves in double on level sets of u ("layers"), each rescaled by the exponent of its
-// boundary values. Cost: about one multigrid solve of the grid, plus solves of the regions where
-// u falls below the double range of the one before; no factorisation (compare wide_cholesky.h,
-// whose 3-D fill grows like n^(4/3)).
+// boundary values; no factorisation (compare wide_cholesky.h, whose 3-D fill grows like n^(4/3)).
+// Cost: a multigrid solve per layer over the pending cells near the layer's frontier, and a layer
+// covers about log10(1 / accept) decades of u, so a field spanning D decades takes about D / 6
+// layers. Open regions decay slowly and need few (street maps at 256^2: work of 3.4 to 12.4
+// solves of the whole grid); a corridor loses decades per cell and needs a layer every few dozen
+// cells (a maze: see max_work).
 //
 // Layer 0 solves A u = b (laplace_system.h) on every unknown; a cell whose value is at least
 // `accept` (relative to the largest boundary value of its solve, 1 at a goal) keeps it: there the
 // solve's absolute error, about tol times the data, is a small relative one. The other cells form
-// the next layer: each connected part of it is solved alone in its bounding box, with the values
-// of its accepted neighbours as Dirichlet data, scaled by 2^-E for E the largest exponent among
-// them (wide.h), and so on until every cell is accepted. The restriction is exact: a part of a
+// the next layer: its cells within a window of the frontier (breadth-first, 16 steps more than
+// three times the depth the last layer accepted; deeper where the cut is not negligible), each
+// connected part of them solved alone in its bounding box, with the values of its accepted
+// neighbours as Dirichlet data, scaled by 2^-E for E the largest exponent among them (wide.h),
+// and so on until every cell is accepted. The restriction is exact: a part of a
 // layer meets the rest of the grid only through faces to accepted cells, whose values u_j enter
 // its equations as b_i += u_j. A cell next to the largest datum d of its part holds at least
 // d / 2n (a harmonic value is the mean of its 2n neighbours), so every layer accepts cells and the
