@@ -9,8 +9,10 @@
 #include <atomic>
 #include <cmath>
 #include <random>
+#include <string>
 
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/map_io.h"
 #include "hfgrid/core/multigrid_parts.h"
 #include "test_util.h"
 
@@ -102,12 +104,14 @@ struct Solved {
   LaplaceSystem system;
   Eigen::VectorXd u;
   SolveReport report;
+  int level_count = 0;  ///< MultigridSolver::levels() of the solve
 };
 
 Solved solve_mg(const Grid& g, MultigridParams p = {}) {
   Solved s{assemble_laplace(g), {}, {}};
   MultigridSolver mg(p);
   s.report = mg.solve(s.system, s.u);
+  s.level_count = mg.levels();
   return s;
 }
 
@@ -256,6 +260,60 @@ TEST(Multigrid, MazeIterationsAreBounded) {
       // Two-grid on chains of 1-D corridors: slower than the K-cycle on open space, still bounded.
       EXPECT_LE(d.report.iterations, 40) << n << "^2 random maze, corridor width " << width;
     }
+}
+
+/// Berlin_1_256 of the shared street maps with `wall` obstacles and the goal at the free cell
+/// nearest the map's centre along its middle row.
+Grid berlin(CellKind wall) {
+  Grid g = read_movingai_map(std::string(HFGRID_MOVINGAI_DIR) + "/Berlin_1_256.map");
+  g.set_obstacle_kind(wall);
+  const Index w = g.shape().extent(0), mid = g.shape().extent(1) / 2;
+  for (Index dx = 0; dx < w / 2; ++dx)
+    for (const Index x : {w / 2 + dx, w / 2 - dx - 1})
+      if (g[mid * w + x] == CellKind::Free) {
+        g[mid * w + x] = CellKind::Goal;
+        return g;
+      }
+  ADD_FAILURE() << "no free cell on the middle row";
+  return g;
+}
+
+TEST(Multigrid, NeumannWallsStopTheCoarseningBeforeSplitBoxesSlowIt) {
+  // With Neumann walls about 7 % of the boxes of this street map's third level join cells that
+  // a wall parts; the cycle over the deeper hierarchy took 35-40 iterations to 1e-13, stopped at
+  // that level about 20 (MultigridParams::max_split_boxes_noflux).
+  MultigridParams p;
+  p.tol = 1e-13;
+  const Grid neumann = berlin(CellKind::NeumannObstacle);
+  const LaplaceSystem matrix = assemble_laplace(neumann);
+  const Eigen::VectorXd ref = cholmod_reference(matrix);
+  for (const LaplaceForm form : {LaplaceForm::Matrix, LaplaceForm::Stencil}) {
+    const LaplaceSystem sys = assemble_laplace(neumann, form);
+    MultigridSolver mg(p);
+    Eigen::VectorXd u;
+    const SolveReport r = mg.solve(sys, u);
+    ASSERT_TRUE(r) << r.reason;
+    EXPECT_LE(r.iterations, 26) << (form == LaplaceForm::Matrix ? "matrix" : "stencil");
+    EXPECT_EQ(mg.levels(), 3);
+    EXPECT_LT(max_rel_diff(u, ref), 1e-8);
+  }
+  // The bound of the Dirichlet case instead: the deeper hierarchy and its slower cycle.
+  MultigridParams loose = p;
+  loose.max_split_boxes_noflux = loose.max_split_boxes;
+  const Solved deep = solve_mg(neumann, loose);
+  ASSERT_TRUE(deep.report) << deep.report.reason;
+  EXPECT_GT(deep.level_count, 3);
+  EXPECT_GE(deep.report.iterations, 32);
+  EXPECT_LT(max_rel_diff(deep.u, ref), 1e-8);
+
+  // Dirichlet walls clamp the cells on both sides of a wall: the stricter bound does not apply.
+  const Grid dirichlet = berlin(CellKind::DirichletObstacle);
+  const Solved d = solve_mg(dirichlet, p);
+  const Solved d_loose = solve_mg(dirichlet, loose);
+  ASSERT_TRUE(d.report) << d.report.reason;
+  EXPECT_EQ(d.level_count, d_loose.level_count);
+  EXPECT_EQ(d.report.iterations, d_loose.report.iterations);
+  EXPECT_LT(max_rel_diff(d.u, cholmod_reference(d.system)), 1e-8);
 }
 
 TEST(Multigrid, ReportedResidualIsTheTrueResidual) {

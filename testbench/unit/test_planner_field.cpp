@@ -4,6 +4,8 @@
 
 #include <Eigen/CholmodSupport>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -39,6 +41,29 @@ TEST(Wide, SumsAndOrderAgreeWithLogArithmetic) {
   EXPECT_EQ(Wide::from_double(0.75).to_double(), 0.75);
   EXPECT_EQ(Wide::from_double(4.9e-324).to_double(), 4.9e-324);  // subnormal
   EXPECT_TRUE(std::isinf(Wide{}.log()));
+}
+
+TEST(Wide, FromDoubleSplitsEveryDoubleAsFrexpDoes) {
+  // m in [1, 2) and e with x = m 2^e, against std::frexp (x = f 2^k, f in [0.5, 1)): normal
+  // values from the bits, subnormal ones by frexp; both exact.
+  auto expect_split = [](double x) {
+    int k = 0;
+    const double f = std::frexp(x, &k);
+    const Wide w = Wide::from_double(x);
+    EXPECT_EQ(w.m, 2.0 * f) << x;
+    EXPECT_EQ(w.e, std::int64_t{k} - 1) << x;
+  };
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> lg(-1074.0, 1023.0);
+  for (int i = 0; i < 4000; ++i) expect_split(std::exp2(lg(rng)) * (1.0 + 1e-3 * (i % 7)));
+  for (const double x :
+       {std::numeric_limits<double>::min(), std::nextafter(std::numeric_limits<double>::min(), 0.0),
+        std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::max(), 1.0,
+        std::nextafter(2.0, 0.0), 0.5, 3.0})
+    expect_split(x);
+  EXPECT_TRUE(Wide::from_double(0.0).is_zero());
+  EXPECT_TRUE(Wide::from_double(-1.0).is_zero());
+  EXPECT_TRUE(Wide::from_double(std::nan("")).is_zero());
 }
 
 // Random obstacle maps where the field stays in double range: the wide solve against CHOLMOD in

@@ -240,6 +240,9 @@ MultigridSolver::MultigridSolver(const MultigridParams& params) : params_(params
   if (params_.pre_smooth < 0 || params_.post_smooth < 0 || params_.pre_smooth + params_.post_smooth == 0)
     throw InputError("multigrid: needs at least one smoothing sweep");
   if (params_.coarsest_cells < 1) throw InputError("multigrid: coarsest_cells must be >= 1");
+  if (!(params_.max_split_boxes >= 0.0) || !(params_.max_split_boxes_noflux >= 0.0))
+    throw InputError("multigrid: max_split_boxes and max_split_boxes_noflux must be >= 0");
+  if (params_.noflux_direct_cells < 0) throw InputError("multigrid: noflux_direct_cells must be >= 0");
   if (params_.stagnation_window < 1) throw InputError("multigrid: stagnation_window must be >= 1");
 }
 

@@ -79,7 +79,9 @@ std::vector<ScenarioRun> run_scenarios(const Grid& map, const std::vector<Scenar
   const int procs = num_procs();
   const int workers = static_cast<int>(std::max<std::size_t>(
       1, std::min<std::size_t>(tasks, static_cast<std::size_t>(jobs > 0 ? jobs : procs))));
-  const int team = std::max(1, procs / workers);  // threads of each worker's solves
+  // threads of each worker's solves: its share of the processors, within OpenMP's thread count
+  // (OMP_NUM_THREADS=1 keeps every solve on one thread, also with one worker)
+  const int team = std::max(1, std::min(max_threads(), procs / workers));
   std::vector<Slot> slots(scenarios.size());
   std::atomic<std::size_t> next{0};
   std::atomic<bool> stop{false};

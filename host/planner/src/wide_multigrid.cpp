@@ -54,13 +54,17 @@ class LayeredSolve {
     u_.assign(uz(m), Wide{});
     warm_.assign(uz(m), Wide{});
     accepted_.assign(uz(m), 0);
+    has_data_.assign(uz(m), 0);
     stamp_.assign(uz(m), 0);
     depth_.assign(uz(m), 0);
     part_.assign(uz(m), 0);
     // The frontier: pending unknowns with a datum (a goal face or an accepted neighbour).
     std::vector<Index> frontier;
     for (Index i = 0; i < m; ++i)
-      if (has_datum(i)) frontier.push_back(i);
+      if (has_datum(i)) {
+        frontier.push_back(i);
+        has_data_[uz(i)] = 1;
+      }
     Index window = kWhole;  // the first layer solves every unknown that a goal reaches at once
     while (!frontier.empty()) {
       if (p_.max_layers > 0 && st_.layers >= p_.max_layers)
@@ -74,8 +78,8 @@ class LayeredSolve {
       Index deepest = 0;
       const Window w = search(frontier, window);
       if (window == kWhole) reachable_ = static_cast<double>(w.cells.size());
-      for (const auto& comp : components(w.cells))
-        deepest = std::max(deepest, solve_part(comp, window, w, accepted_now));
+      for (auto& part : components(w))
+        deepest = std::max(deepest, solve_part(std::move(part), window, w, accepted_now));
       window = 3 * deepest + 16;
       accepted_count_ += static_cast<double>(accepted_now.size());
       // the next frontier: this one's cells still pending, and the pending neighbours of the
@@ -117,7 +121,10 @@ class LayeredSolve {
   static constexpr double kStallOk = 1e-11;
 
   /// The pending unknowns within `depth` steps of `sources` (breadth-first, through pending
-  /// unknowns), with their depths in depth_; `cut` when pending unknowns lie beyond.
+  /// unknowns), with their depths in depth_; `cut` when pending unknowns lie beyond. The search
+  /// also finds the window's connected parts (links between two of its cells): each cell carries
+  /// the source it was reached from (part_), and a link between cells of two sources joins their
+  /// parts (union-find over the sources).
   struct Window {
     std::vector<Index> cells;  ///< by depth
     bool cut = false;
@@ -126,27 +133,46 @@ class LayeredSolve {
   Window search(const std::vector<Index>& sources, Index depth) {
     Window w;
     w.stamp = next_stamp();
+    joined_.clear();
     for (Index i : sources) {
       if (accepted_[uz(i)] || stamp_[uz(i)] == w.stamp) continue;
       stamp_[uz(i)] = w.stamp;
       depth_[uz(i)] = 0;
+      part_[uz(i)] = static_cast<Index>(joined_.size());
+      joined_.push_back(static_cast<Index>(joined_.size()));
       w.cells.push_back(i);
     }
     for (std::size_t q = 0; q < w.cells.size(); ++q) {
       const Index i = w.cells[q];
       each_neighbour(i, [&](Index nb) {
         const Index j = sys_.unknown_of_cell[uz(nb)];
-        if (j < 0 || accepted_[uz(j)] || stamp_[uz(j)] == w.stamp) return;
+        if (j < 0 || accepted_[uz(j)]) return;
+        if (stamp_[uz(j)] == w.stamp) {
+          join(part_[uz(i)], part_[uz(j)]);
+          return;
+        }
         if (depth_[uz(i)] >= depth) {
           w.cut = true;
           return;
         }
         stamp_[uz(j)] = w.stamp;
         depth_[uz(j)] = depth_[uz(i)] + 1;
+        part_[uz(j)] = part_[uz(i)];
         w.cells.push_back(j);
       });
     }
     return w;
+  }
+
+  /// The union-find root of source s of the last search (path halving).
+  Index root(Index s) {
+    while (joined_[uz(s)] != s) s = joined_[uz(s)] = joined_[uz(joined_[uz(s)])];
+    return s;
+  }
+  void join(Index a, Index b) {
+    a = root(a);
+    b = root(b);
+    if (a != b) joined_[uz(std::max(a, b))] = std::min(a, b);
   }
 
   template <class F>
@@ -156,35 +182,17 @@ class LayeredSolve {
       if (nb[k] >= 0) f(nb[k]);
   }
 
-  /// The connected parts of a window's cells (links between two of them), each by depth (the
-  /// window's order).
-  std::vector<std::vector<Index>> components(const std::vector<Index>& cells) {
-    const std::uint32_t open = next_stamp();
-    for (Index i : cells) stamp_[uz(i)] = open;
-    // label by depth-first search, the label kept in depth_'s companion part_
-    std::vector<Index> stack;
+  /// The connected parts of the window `w` (found by its search), each by depth (the window's
+  /// order), in the order of their first source.
+  std::vector<std::vector<Index>> components(const Window& w) {
+    std::vector<Index> index(joined_.size(), -1);  // per root: its part
     Index parts = 0;
-    for (Index seed : cells) {
-      if (stamp_[uz(seed)] != open) continue;
-      const std::uint32_t done = next_stamp();
-      stamp_[uz(seed)] = done;
-      part_[uz(seed)] = parts;
-      stack.push_back(seed);
-      while (!stack.empty()) {
-        const Index i = stack.back();
-        stack.pop_back();
-        each_neighbour(i, [&](Index nb) {
-          const Index j = sys_.unknown_of_cell[uz(nb)];
-          if (j < 0 || stamp_[uz(j)] != open) return;
-          stamp_[uz(j)] = done;
-          part_[uz(j)] = parts;
-          stack.push_back(j);
-        });
-      }
-      ++parts;
+    for (std::size_t s = 0; s < joined_.size(); ++s) {
+      const Index r = root(static_cast<Index>(s));
+      if (index[uz(r)] < 0) index[uz(r)] = parts++;
     }
     std::vector<std::vector<Index>> out(uz(parts));
-    for (Index i : cells) out[uz(part_[uz(i)])].push_back(i);
+    for (Index i : w.cells) out[uz(index[uz(root(part_[uz(i)]))])].push_back(i);
     return out;
   }
 
@@ -207,15 +215,22 @@ class LayeredSolve {
     });
   }
 
+  /// The largest exponent of the data of `cells`.
+  std::int64_t largest_datum_exponent(const std::vector<Index>& cells) const {
+    std::int64_t emax = std::numeric_limits<std::int64_t>::min();
+    for (Index i : cells)
+      if (has_data_[uz(i)]) each_datum(i, [&](const Wide& d) { emax = std::max(emax, d.e); });
+    return emax;
+  }
+
   /// Solves one connected part of a layer's window (cells by depth, cut at `window` when the
   /// window is cut), deeper where the cut is not negligible. Accepted cells are appended to
   /// `accepted_now`. Returns the largest depth accepted.
   Index solve_part(std::vector<Index> part, Index window, const Window& w, std::vector<Index>& accepted_now) {
-    std::int64_t emax = std::numeric_limits<std::int64_t>::min();
-    for (Index i : part) each_datum(i, [&](const Wide& d) { emax = std::max(emax, d.e); });
+    std::int64_t emax = largest_datum_exponent(part);
     bool cut = w.cut && depth_[uz(part.back())] >= window;
     for (;;) {
-      std::vector<Index> cells = part;
+      std::vector<Index>& cells = part;  // in ascending order from here on
       Eigen::VectorXd x = solve_cells(cells, emax);
       if (cut) {  // the cut's effect, from the values on its last ring
         double ring = 0.0;
@@ -230,8 +245,7 @@ class LayeredSolve {
           Window deeper = search(sources, window);
           part = std::move(deeper.cells);
           cut = deeper.cut;
-          emax = std::numeric_limits<std::int64_t>::min();
-          for (Index i : part) each_datum(i, [&](const Wide& d) { emax = std::max(emax, d.e); });
+          emax = largest_datum_exponent(part);
           continue;
         }
       }
@@ -244,6 +258,11 @@ class LayeredSolve {
         if (v >= p_.accept && std::isfinite(v)) {
           u_[uz(i)] = wv;
           accepted_[uz(i)] = 1;
+          if (!wv.is_zero())
+            each_neighbour(i, [&](Index nb) {
+              const Index j = sys_.unknown_of_cell[uz(nb)];
+              if (j >= 0) has_data_[uz(j)] = 1;
+            });
           accepted_now.push_back(i);
           deepest = std::max(deepest, depth_[uz(i)]);
         } else {
@@ -306,7 +325,7 @@ class LayeredSolve {
       const Index i = cells[uz(k)];
       sub.diagonal[uz(k)] = sys_.diagonal[uz(i)];
       double bk = 0.0;
-      each_datum(i, [&](const Wide& w) { bk += w.scaled(emax); });
+      if (has_data_[uz(i)]) each_datum(i, [&](const Wide& w) { bk += w.scaled(emax); });
       sub.b[k] = bk;
       // a start far above the data (a value from a much earlier, coarser scale) is no start
       const double start = warm_[uz(i)].scaled(emax);
@@ -346,10 +365,14 @@ class LayeredSolve {
   std::vector<Wide> u_;
   std::vector<Wide> warm_;  ///< a pending cell's value from the last solve (the next one's start)
   std::vector<char> accepted_;
+  /// per unknown: it has a datum (a goal face or an accepted neighbour with u > 0; each_datum),
+  /// set when the datum appears, so that the unknowns without one skip each_datum
+  std::vector<char> has_data_;
   std::vector<std::uint32_t> stamp_;  ///< per unknown: the last search that marked it
   std::uint32_t stamp_count_ = 0;
   std::vector<Index> depth_;
-  std::vector<Index> part_;  ///< per unknown: its part in the last components() call
+  std::vector<Index> part_;    ///< per unknown of the last search's window: the source it came from
+  std::vector<Index> joined_;  ///< the last search's sources: union-find parents
   int dims_ = 0;
   std::vector<Index> nbr_;       ///< per unknown: 2n neighbour cells, -1 for none
   std::vector<Index> xyz_;       ///< per unknown: its coordinates

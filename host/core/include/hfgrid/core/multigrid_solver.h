@@ -54,6 +54,10 @@ struct MultigridParams {
   /// Stop coarsening (and solve that level by sparse Cholesky) when more than this fraction of the
   /// 2^n boxes would join cells that are not connected inside the box (maze walls).
   double max_split_boxes = 0.2;
+  /// The same bound for systems with no-flux (Neumann) faces, on levels of at most
+  /// noflux_direct_cells active cells: such walls leave a split box's cells uncoupled.
+  double max_split_boxes_noflux = 0.05;
+  Index noflux_direct_cells = 4096;
   double kcycle_threshold = 0.25;  ///< K-cycle: skip the second Krylov step below this residual ratio
   /// A solve whose residual sets no new minimum (by 1%) over this many iterations has stagnated.
   long stagnation_window = 25;

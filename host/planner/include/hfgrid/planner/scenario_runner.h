@@ -58,12 +58,12 @@ std::vector<Scenario> select_scenarios(const std::vector<Scenario>& all, std::op
 /// `progress(done, total)` is called after each scenario (all its weights planned), from one
 /// thread at a time; `done` counts up, the scenarios finish about in file order.
 ///
-/// `jobs` component solves run at once, each on its own thread (0: one per processor; each solve
-/// then gets processors / jobs threads). The tasks are the scenarios' components in file order:
-/// a scenario's field is made by whichever worker solves its last component, so two workers keep
-/// both cores busy although a mixed field's Dirichlet component takes longer than its Neumann one.
-/// The results do not depend on which worker takes which task (every component is solved by
-/// processors / jobs threads whatever runs beside it, and the sums are taken in scenario order).
+/// `jobs` component solves run at once, each on its own thread (0: one per processor); each solve
+/// gets processors / jobs threads, at most OpenMP's thread count (OMP_NUM_THREADS). The tasks are the
+/// scenarios' components in file order: a scenario's field is made by whichever worker solves its last
+/// component, so two workers keep both cores busy although a mixed field's Dirichlet component takes longer
+/// than its Neumann one. The results do not depend on which worker takes which task (every component is
+/// solved by processors / jobs threads whatever runs beside it, and the sums are taken in scenario order).
 /// ScenarioResult::field_s is the field's own time, as PlanningField::compute() would take it: its
 /// components' solve times (the longer of the two when two workers run, their sum with one) plus
 /// the making of the field from them.

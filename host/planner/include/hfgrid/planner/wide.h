@@ -24,7 +24,14 @@ struct Wide {
   /// A nonnegative finite double as a Wide (0 for 0).
   static Wide from_double(double x) {
     if (!(x > 0.0)) return {};
-    int ex = 0;
+    if (x >= std::numeric_limits<double>::min() && x <= std::numeric_limits<double>::max()) {
+      // a normal double: its exponent and mantissa from its bits (IEEE 754 binary64)
+      const auto bits = std::bit_cast<std::uint64_t>(x);
+      constexpr std::uint64_t kExponentBits = std::uint64_t{0x7ff} << 52;
+      return {std::bit_cast<double>((bits & ~kExponentBits) | (std::uint64_t{1023} << 52)),
+              static_cast<std::int64_t>((bits & kExponentBits) >> 52) - 1023};
+    }
+    int ex = 0;                            // subnormal (or inf)
     const double mm = std::frexp(x, &ex);  // mm in [0.5, 1)
     return {mm * 2.0, static_cast<std::int64_t>(ex) - 1};
   }
