@@ -35,8 +35,9 @@ class LayeredSolve {
     sys_ = assemble_laplace(grid_, LaplaceForm::Stencil);
     const Index m = sys_.unknowns();
     st_.unknowns = m;
-    // Per unknown, its 2n neighbour cells (-1: the ring or the cell itself) and its coordinates,
-    // read once in cell order (CellCursor: no division per step).
+    // Per unknown, its 2n faces (the neighbouring unknown, kGoalFace, or -1 for the ring, an
+    // obstacle or the cell itself) and its coordinates, read once in cell order (CellCursor: no
+    // division per step).
     dims_ = shape_.dims();
     nbr_.resize(uz(m) * uz(2 * dims_));
     xyz_.resize(uz(m) * uz(dims_));
@@ -47,7 +48,9 @@ class LayeredSolve {
         xyz_[uz(i * dims_ + a)] = cur.coord(a);
         for (int d = 0; d < 2; ++d) {
           const Index nb = cur.neighbor(a, d == 0 ? -1 : 1);
-          nbr_[uz(i * 2 * dims_ + 2 * a + d)] = nb == cur.cell() ? -1 : nb;
+          nbr_[uz(i * 2 * dims_ + 2 * a + d)] = nb < 0 || nb == cur.cell()    ? -1
+                                                : grid_[nb] == CellKind::Goal ? kGoalFace
+                                                                              : sys_.unknown_of_cell[uz(nb)];
         }
       }
     }
@@ -93,10 +96,7 @@ class LayeredSolve {
       };
       for (Index i : frontier) add(i);
       for (Index i : accepted_now)
-        each_neighbour(i, [&](Index nb) {
-          const Index j = sys_.unknown_of_cell[uz(nb)];
-          if (j >= 0 && !u_[uz(i)].is_zero()) add(j);
-        });
+        if (!u_[uz(i)].is_zero()) each_neighbour(i, add);
       frontier.swap(next);
     }
     // Unknowns no goal reaches (their components carry data from none): u = 0, as accepted.
@@ -144,20 +144,21 @@ class LayeredSolve {
     }
     for (std::size_t q = 0; q < w.cells.size(); ++q) {
       const Index i = w.cells[q];
-      each_neighbour(i, [&](Index nb) {
-        const Index j = sys_.unknown_of_cell[uz(nb)];
-        if (j < 0 || accepted_[uz(j)]) return;
+      const Index label = part_[uz(i)] = root(part_[uz(i)]);  // labels stay near their roots
+      const Index next_depth = depth_[uz(i)] + 1;
+      each_neighbour(i, [&](Index j) {
+        if (accepted_[uz(j)]) return;
         if (stamp_[uz(j)] == w.stamp) {
-          join(part_[uz(i)], part_[uz(j)]);
+          if (part_[uz(j)] != label) join(label, part_[uz(j)]);
           return;
         }
-        if (depth_[uz(i)] >= depth) {
+        if (next_depth > depth) {
           w.cut = true;
           return;
         }
         stamp_[uz(j)] = w.stamp;
-        depth_[uz(j)] = depth_[uz(i)] + 1;
-        part_[uz(j)] = part_[uz(i)];
+        depth_[uz(j)] = next_depth;
+        part_[uz(j)] = label;
         w.cells.push_back(j);
       });
     }
@@ -175,6 +176,10 @@ class LayeredSolve {
     if (a != b) joined_[uz(std::max(a, b))] = std::min(a, b);
   }
 
+  /// A face of nbr_ to a goal cell (not an unknown).
+  static constexpr Index kGoalFace = -2;
+
+  /// f(j) for the neighbouring unknowns j of unknown i, one call per face.
   template <class F>
   void each_neighbour(Index i, F&& f) const {
     const Index* nb = nbr_.data() + i * 2 * dims_;
@@ -205,14 +210,14 @@ class LayeredSolve {
   /// The Dirichlet data of unknown i: its goal faces (u = 1) and its accepted neighbours.
   template <class F>
   void each_datum(Index i, F&& f) const {
-    each_neighbour(i, [&](Index nb) {
-      if (grid_[nb] == CellKind::Goal) {
+    const Index* nb = nbr_.data() + i * 2 * dims_;
+    for (int k = 0; k < 2 * dims_; ++k) {
+      const Index j = nb[k];
+      if (j == kGoalFace)
         f(Wide{1.0, 0});
-        return;
-      }
-      const Index j = sys_.unknown_of_cell[uz(nb)];
-      if (j >= 0 && accepted_[uz(j)] && !u_[uz(j)].is_zero()) f(u_[uz(j)]);
-    });
+      else if (j >= 0 && accepted_[uz(j)] && !u_[uz(j)].is_zero())
+        f(u_[uz(j)]);
+    }
   }
 
   /// The largest exponent of the data of `cells`.
@@ -258,11 +263,7 @@ class LayeredSolve {
         if (v >= p_.accept && std::isfinite(v)) {
           u_[uz(i)] = wv;
           accepted_[uz(i)] = 1;
-          if (!wv.is_zero())
-            each_neighbour(i, [&](Index nb) {
-              const Index j = sys_.unknown_of_cell[uz(nb)];
-              if (j >= 0) has_data_[uz(j)] = 1;
-            });
+          if (!wv.is_zero()) each_neighbour(i, [&](Index j) { has_data_[uz(j)] = 1; });
           accepted_now.push_back(i);
           deepest = std::max(deepest, depth_[uz(i)]);
         } else {
@@ -374,7 +375,7 @@ class LayeredSolve {
   std::vector<Index> part_;    ///< per unknown of the last search's window: the source it came from
   std::vector<Index> joined_;  ///< the last search's sources: union-find parents
   int dims_ = 0;
-  std::vector<Index> nbr_;       ///< per unknown: 2n neighbour cells, -1 for none
+  std::vector<Index> nbr_;       ///< per unknown: its 2n faces (unknown, kGoalFace or -1)
   std::vector<Index> xyz_;       ///< per unknown: its coordinates
   double work_ = 0.0;            ///< bounding-box cells solved so far
   double reachable_ = 0.0;       ///< unknowns a goal reaches (the first layer's window)
