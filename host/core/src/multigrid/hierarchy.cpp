@@ -39,7 +39,7 @@ void Hierarchy::build(const LaplaceSystem& sys) {
     // and this level is solved directly. Across a no-flux wall the cells of such a box are not
     // coupled at all, not even through the clamp a Dirichlet wall gives both, and a few per cent
     // of them already slow the cycle (a 256^2 street map with Neumann walls: 6.6 % split boxes
-    // on its third level, 39 iterations to 1e-13 against 21 when the coarsening stops there);
+    // on its third level, about 40 iterations to 1e-13 against 20 when the coarsening stops there);
     // on a level small enough for its sparse Cholesky to cost little the stricter bound applies.
     const double split = split_box_fraction(f);
     if (split > p_.max_split_boxes) break;
