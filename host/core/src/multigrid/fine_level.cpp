@@ -12,6 +12,7 @@
 namespace hfgrid::multigrid {
 
 void Hierarchy::build_fine(const LaplaceSystem& sys) {
+  noflux_ = false;  // set by build_fine_stencil or make_unit for a unit level
   const GridShape& shape = sys.shape;
   const Index cells = shape.size();
 
@@ -61,7 +62,7 @@ void Hierarchy::build_fine(const LaplaceSystem& sys) {
     fill_fine<double>(sys, lv0, fine_double_.d.data(), wd);
   }
   fine_clamp(sys);
-  make_unit(lv0);
+  make_unit(lv0, 2 * sys.shape.dims());
   finish_level(lv0);
 }
 
@@ -85,7 +86,8 @@ void Hierarchy::build_fine_stencil(const LaplaceSystem& sys) {
   const Index e0 = lv.e0;
   const int n = lv.n;
   const bool per0 = lv.per[0];
-  int bad = 0;
+  const int faces = 2 * sys.shape.dims();
+  int bad = 0, noflux = 0;
   for_range(lv.lines, threads_, par(lv), [&](Index L) {
     const Index base = L * e0;
     std::array<Index, kMaxDims> pb{}, mb{};
@@ -93,7 +95,7 @@ void Hierarchy::build_fine_stencil(const LaplaceSystem& sys) {
       pb[uz(a)] = lv.line_plus[uz(L * (n - 1) + a - 1)];
       mb[uz(a)] = lv.line_minus[uz(L * (n - 1) + a - 1)];
     }
-    bool line_bad = false;
+    bool line_bad = false, line_noflux = false;
     for (Index i = 0; i < e0; ++i) {
       const Index c = base + i;
       const Index j = uoc[c];
@@ -124,6 +126,7 @@ void Hierarchy::build_fine_stencil(const LaplaceSystem& sys) {
       }
       const int deg = diag[j];
       line_bad = line_bad || deg < links || deg == 0;
+      line_noflux = line_noflux || deg < faces;
       lv.mask[uz(c)] = static_cast<std::uint8_t>(m);
       lv.deg[uz(c)] = static_cast<std::uint8_t>(deg);
       lv.d[uz(c)] = static_cast<float>(deg);
@@ -133,8 +136,13 @@ void Hierarchy::build_fine_stencil(const LaplaceSystem& sys) {
 #pragma omp atomic write
       bad = 1;
     }
+    if (line_noflux) {
+#pragma omp atomic write
+      noflux = 1;
+    }
   });
   if (bad) throw InputError("multigrid: the Laplace stencil is not diagonally dominant");
+  noflux_ = noflux != 0;
   lv.unit = true;
   fine_exact_ = true;
   fine_double_ = {};
@@ -227,7 +235,7 @@ void Hierarchy::fine_clamp(const LaplaceSystem& sys) {
 // Switches the level to the unit form when every link weight is 0 or 1, every diagonal an integer
 // below 256, and the links are exactly the pairs of neighbouring active cells (always so for
 // assemble_laplace: a link is one face between two unknowns, a diagonal a count of faces).
-void Hierarchy::make_unit(Level& lv) {
+void Hierarchy::make_unit(Level& lv, int faces) {
   const Index cells = lv.cells;
   int ok = 1;
   for_range(lv.lines, threads_, par(lv), [&](Index L) {
@@ -258,15 +266,24 @@ void Hierarchy::make_unit(Level& lv) {
   if (!ok) return;
   lv.mask.resize(uz(cells));
   lv.deg.resize(uz(cells));
+  int noflux = 0;
   for_range(lv.lines, threads_, par(lv), [&](Index L) {
     const Index base = L * lv.e0;
+    bool line_noflux = false;
     for (Index c = base; c < base + lv.e0; ++c) {
       unsigned m = 0;
       for (int a = 0; a < lv.n; ++a) m |= (lv.w[uz(a)][uz(c)] == 1.0f ? 1u : 0u) << a;
       lv.mask[uz(c)] = static_cast<std::uint8_t>(m);
-      lv.deg[uz(c)] = static_cast<std::uint8_t>(lv.d[uz(c)]);
+      const auto deg = static_cast<std::uint8_t>(lv.d[uz(c)]);
+      lv.deg[uz(c)] = deg;
+      line_noflux = line_noflux || (deg != 0 && deg < faces);
+    }
+    if (line_noflux) {
+#pragma omp atomic write
+      noflux = 1;
     }
   });
+  noflux_ = noflux != 0;
   lv.unit = true;  // w keeps its storage for the next solve
 }
 

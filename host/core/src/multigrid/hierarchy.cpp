@@ -17,13 +17,6 @@ void Hierarchy::build(const LaplaceSystem& sys) {
 
   // Coarsen by 2^n boxes until the dense coarsest solve is cheap.
   const int n = levels_[0].n;
-  // No-flux faces (Neumann walls): an active cell of a unit fine level whose diagonal counts
-  // fewer than its 2n faces (a face is a link, the ring, a goal or a clamp; laplace_system.h).
-  bool noflux = false;
-  if (levels_[0].unit) {
-    const std::uint8_t* deg = levels_[0].deg.data();
-    noflux = std::any_of(deg, deg + levels_[0].cells, [n](std::uint8_t d) { return d > 0 && d < 2 * n; });
-  }
   double ratio = 1.0;
   // The clamp terms of a level and the next, in two buffers used in turn: clamp_ always takes the
   // fine level's, so its capacity serves the next solve of the same size without an allocation.
@@ -43,7 +36,7 @@ void Hierarchy::build(const LaplaceSystem& sys) {
     // on a level small enough for its sparse Cholesky to cost little the stricter bound applies.
     const double split = split_box_fraction(f);
     if (split > p_.max_split_boxes) break;
-    if (noflux && f.active <= p_.noflux_direct_cells && split > p_.max_split_boxes_noflux) break;
+    if (noflux_ && f.active <= p_.noflux_direct_cells && split > p_.max_split_boxes_noflux) break;
     if (levels_.size() == nlevels_) levels_.emplace_back();
     Level& c = levels_[nlevels_];
     c.krylov = false;

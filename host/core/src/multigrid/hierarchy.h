@@ -59,7 +59,7 @@ class Hierarchy {
   template <class T>
   int fill_fine(const LaplaceSystem& sys, Level& lv, T* d, const std::array<T*, kMaxDims>& w);
   void fine_clamp(const LaplaceSystem& sys);
-  void make_unit(Level& lv);
+  void make_unit(Level& lv, int faces);
   // hierarchy.cpp
   void coarsen(Level& f, const std::vector<double>& fclamp, Level& c, std::vector<double>& cclamp);
   void finish_level(Level& lv);
@@ -79,6 +79,10 @@ class Hierarchy {
   std::vector<std::uint8_t> act_;
   DoubleStencil fine_double_;
   bool fine_exact_ = true;
+  /// The fine level is unit and has a no-flux (Neumann) face: an active cell whose diagonal
+  /// counts fewer than the grid's 2n faces (a face is a link, the ring, a goal or a clamp;
+  /// laplace_system.h). Found by build_fine_stencil or make_unit as they read the diagonals.
+  bool noflux_ = false;
   CoarsestSolve coarse_;  ///< the coarsest level: Cholesky on its active cells
 };
 
