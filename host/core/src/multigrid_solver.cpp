@@ -31,8 +31,6 @@ struct MultigridWorkspace {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 /// Threads for `threads = 0`: OpenMP's default, but one thread for grids below kAutoParallelCells
 /// (the gain is small there) and on an oversubscribed machine (1-minute load average above twice
 /// the processor count): every kernel ends in a barrier, and a barrier waits for a time slice of
@@ -219,7 +217,7 @@ class OuterFcg {
 /// The solve's report under construction: status, reason and the time since t0.
 struct Report {
   SolveReport rep;
-  Clock::time_point t0;
+  SteadyClock::time_point t0;
   SolveReport finish(SolveStatus status, std::string reason) {
     rep.status = status;
     rep.reason = std::move(reason);
@@ -247,7 +245,7 @@ MultigridSolver::MultigridSolver(const MultigridParams& params) : params_(params
 }
 
 SolveReport MultigridSolver::solve(const LaplaceSystem& system, Eigen::VectorXd& u) {
-  Report out{{}, Clock::now()};
+  Report out{{}, SteadyClock::now()};
   SolveReport& rep = out.rep;
   rep.method = "mg";
   check_sizes(system);
