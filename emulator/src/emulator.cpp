@@ -15,7 +15,6 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <exception>
@@ -25,6 +24,7 @@
 #include "fast_vector_ops.h"
 #include "grid_preconditioner.h"
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/stopwatch.h"
 #include "linear_stencil.h"
 #include "parallel.h"
 #include "stencil_system.h"
@@ -37,7 +37,6 @@ static_assert(sizeof(sunindextype) == sizeof(std::int64_t),
 
 namespace {
 std::size_t uz(Index i) { return static_cast<std::size_t>(i); }
-using Clock = std::chrono::steady_clock;
 constexpr double kBoltzmannJoulePerKelvin = 1.380649e-23;  // CODATA 2018 (exact)
 /// PCG iterations per linear solve before CVODE counts a convergence failure (SUNDIALS' default
 /// is 5; the W-cycle needs about 2.4 per Newton iteration on average at 1024^2).
@@ -327,7 +326,7 @@ struct Emulator::Impl {
 
   void ensure_dc() {
     if (dc_valid) return;
-    const auto t0 = Clock::now();
+    const auto t0 = SteadyClock::now();
     std::vector<double> v(uz(ns()));
     if (ns() > 0) std::memcpy(v.data(), yd(), uz(ns()) * sizeof(double));
     dc_state = dc_operating_point(*net, v);
@@ -337,7 +336,7 @@ struct Emulator::Impl {
       dc_cells[uz(c)] = s >= 0 ? dc_state[uz(s)] : net->clamp_voltage(c);
     }
     dc_valid = true;
-    base.dc_s += std::chrono::duration<double>(Clock::now() - t0).count();
+    base.dc_s += seconds_since(t0);
   }
 
   double max_err(const double* v) const { return detail::max_abs_diff(v, dc_state.data(), ns(), threads); }
@@ -477,7 +476,7 @@ SettleResult Emulator::run_until_settled(double tol_volt, double t_max_s,
     throw InputError("settle tolerance (--settle-tol): must be > 0");
   if (!(t_max_s > m.t) || !std::isfinite(t_max_s))
     throw InputError("t_max (--t-max): must be finite and after the present time");
-  const auto w0 = Clock::now();
+  const auto w0 = SteadyClock::now();
   SettleResult r;
   r.t_start_s = m.t;
   const long steps0 = stats().steps;
@@ -488,7 +487,7 @@ SettleResult Emulator::run_until_settled(double tol_volt, double t_max_s,
     r.t_end_s = m.t;
     r.steps = stats().steps - steps0;
     r.max_error_volt = m.ns() > 0 ? m.max_err(m.yd()) : 0.0;
-    r.wall_s = std::chrono::duration<double>(Clock::now() - w0).count();
+    r.wall_s = seconds_since(w0);
     return r;
   };
   if (m.ns() == 0) {

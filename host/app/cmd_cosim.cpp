@@ -1,7 +1,6 @@
 // hfgrid cosim: one program-settle-readout run of the emulated chip (rtl + analog core in one
 // SystemC simulation) through the host driver, scored against the digital reference solution
 // quantised to the ADC (run_cosim, hfgrid/chip/cosim_run.h). docs/chip-driver.md.
-#include <chrono>
 #include <cmath>
 
 #include "cli_chip.h"
@@ -32,7 +31,7 @@ struct CosimOptions {
 nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
 
 int run_cosim_cmd(const CosimOptions& o, const CLI::App& cmd) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   CosimRequest req;
   req.mix = parse_boundary_mix(o.bc);
   req.k = o.k;

@@ -1,7 +1,6 @@
 // hfgrid emulate: the analog resistive-grid array as an RC network, integrated until settled.
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -47,7 +46,7 @@ struct EmulateOptions {
 
 int run_emulate(const EmulateOptions& o, const CLI::App& cmd) {
   using namespace emulator;
-  const auto wall0 = std::chrono::steady_clock::now();
+  const auto wall0 = SteadyClock::now();
   const bool has_t_end = cmd.count("--t-end") > 0;
   if (has_t_end == o.until_settled)
     throw InputError("emulate: give exactly one of --t-end SECONDS and --until-settled");

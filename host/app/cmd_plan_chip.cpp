@@ -1,7 +1,6 @@
 // hfgrid plan --backend chip: the field comes from the emulated chip through the host driver
 // (plan_on_chip, run_chip_scenarios: hfgrid/chip/plan.h, scenarios.h), the map and endpoints
 // downscaled by --scale first; --chip-path descent follows the chip's descent unit.
-#include <chrono>
 #include <filesystem>
 
 #include "cli_chip.h"
@@ -81,7 +80,7 @@ int run_plan_chip(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix, co
         "docs/chip-driver.md, \"A complete field through the chip\")");
   if (o.complete && (o.validity || o.verify))
     throw InputError("--validity/--verify: not with --complete (the protocol resolves every reachable cell)");
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   const Grid& fine = map.grid;
   if (!o.scen.empty()) {
     if (!o.goals.empty() || !o.start.empty() || !o.starts.empty())

@@ -14,6 +14,7 @@
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/map_io.h"
 #include "hfgrid/core/multigrid_parts.h"
+#include "hfgrid/core/parallel_for.h"
 #include "test_util.h"
 
 namespace hfgrid {
@@ -605,6 +606,74 @@ TEST(MultigridParts, AggregationIsGalerkinAndTheCoarsestSolveInverts) {
                               Eigen::Map<Eigen::VectorXf>(b.data(), c.cells).cast<double>();
     EXPECT_LE(r.cwiseAbs().maxCoeff(), 1e-5);
   }
+}
+
+// Above 512 active cells the coarsest level is factored sparsely (CHOLMOD's simplicial LDL'):
+// on 40 x 30 and 17 x 11 x 9 levels, periodic axes included, with a block of inactive cells
+// (diagonal 0, left out and returned as 0), the solve agrees with a dense LDL' of the same matrix
+// (Eigen), and an indefinite level is refused.
+TEST(MultigridParts, SparseCoarsestSolveMatchesADenseFactorAndRefusesAnIndefiniteLevel) {
+  const PartsCase cases[] = {{{40, 30}, {false, true}}, {{17, 11, 9}, {true, false, false}}};
+  unsigned seed = 41;
+  for (const PartsCase& pc : cases) {
+    const multigrid::LevelLines lv = lines_of(pc, multigrid::SeamOrder::SeamLines);
+    TestStencil t = random_stencil(lv, seed++);
+    // cells 0 .. 49 inactive: no links, no clamp, diagonal 0
+    auto inactive = [](Index c) { return c < 50; };
+    for (Index c = 0; c < lv.cells; ++c)
+      for (int a = 0; a < lv.n; ++a) {
+        const Index nb = plus_neighbour(lv, c, a);
+        if (inactive(c) || (nb >= 0 && inactive(nb))) t.w[uz(a)][uz(c)] = 0.0f;
+      }
+    for (Index c = 0; c < 50; ++c) t.clamp[uz(c)] = 0.0f;
+    finish_stencil(lv, t);
+    auto factor = [&](multigrid::CoarsestSolve& s) {
+      return s.factor(
+          lv, [&](Index k) { return double(t.d[uz(k)]); },
+          [&](int a, Index k) { return double(t.w[uz(a)][uz(k)]); });
+    };
+    multigrid::CoarsestSolve solve;
+    ASSERT_TRUE(factor(solve)) << lv.cells << " cells";
+    std::mt19937_64 rng(seed++);
+    std::uniform_real_distribution<float> val(-1.0f, 1.0f);
+    std::vector<float> b(uz(lv.cells)), x(uz(lv.cells), 7.0f);
+    for (Index k = 0; k < lv.cells; ++k) b[uz(k)] = inactive(k) ? 0.0f : val(rng);
+    solve.solve(b.data(), x.data());
+    const Index m = lv.cells - 50;
+    const Eigen::MatrixXd mat = dense_of(lv, t).bottomRightCorner(m, m);
+    const Eigen::VectorXd ref =
+        mat.ldlt().solve(Eigen::Map<Eigen::VectorXf>(b.data() + 50, m).cast<double>());
+    double err = 0.0;
+    for (Index k = 0; k < m; ++k) err = std::max(err, std::fabs(double(x[uz(50 + k)]) - ref[k]));
+    EXPECT_LE(err, 1e-5 * ref.cwiseAbs().maxCoeff()) << lv.cells << " cells";
+    for (Index c = 0; c < 50; ++c) EXPECT_EQ(x[uz(c)], 0.0f) << "inactive cell " << c;
+
+    // one cell's clamp term negative, its diagonal 1e-3: the 2 x 2 block of that cell and a
+    // neighbour (weight w >= 0.5, diagonal <= 9.2) has the determinant 1e-3 d_j - w^2 < 0, so the
+    // matrix is indefinite
+    const Index mid = lv.cells / 2;
+    t.clamp[uz(mid)] = 0.0f;
+    finish_stencil(lv, t);
+    t.clamp[uz(mid)] = 1e-3f - t.d[uz(mid)];
+    finish_stencil(lv, t);
+    multigrid::CoarsestSolve indefinite;
+    EXPECT_FALSE(factor(indefinite)) << lv.cells << " cells";
+  }
+}
+
+// or_range ORs the flags of every index, serially and in an OpenMP team (the multigrid's checks of
+// a stencil line by line raise flags this way).
+TEST(ParallelFor, OrRangeIsTheOrOfTheFlagsOfEveryIndex) {
+  for (int threads : {1, 2, 3})
+    for (bool parallel : {false, true}) {
+      // bit 0 at the indices 5, 102, 199, ...; bit 2 at 617 alone; bit 3 nowhere
+      const unsigned flags = or_range(1000, threads, parallel, [](Index k) {
+        return (k % 97 == 5 ? 1u : 0u) | (k == 617 ? 4u : 0u) | (k > 1000 ? 8u : 0u);
+      });
+      EXPECT_EQ(flags, 5u) << threads << " threads, parallel " << parallel;
+      EXPECT_EQ(or_range(999, threads, parallel, [](Index k) { return k == 999 ? 1u : 0u; }), 0u);
+      EXPECT_EQ(or_range(0, threads, parallel, [](Index) { return 1u; }), 0u);
+    }
 }
 
 /// B u: the smoother forward from x = 0, then backward (multigrid_parts.h, gauss_seidel).

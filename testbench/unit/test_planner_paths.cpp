@@ -63,6 +63,36 @@ TEST(Planner, ReachabilityEqualsBfsOnRandomMapsAndEveryReachableStartArrives) {
   EXPECT_GT(reachable, 1000);
 }
 
+// The free components are labelled once per grid; each set_goals only marks the components that
+// hold a goal. Goals moved from region to region (and a map that ships goals of its own) keep the
+// reachability equal to a breadth-first search of the grid with those goals.
+TEST(Planner, GoalsMovedBetweenRegionsKeepReachabilityEqualToBfs) {
+  Grid g = generate_random({40, 32}, 0.4, 7);
+  std::mt19937_64 rng(7);
+  auto free_cell = [&](const Grid& grid) {
+    for (;;) {
+      const Index c = static_cast<Index>(rng() % static_cast<std::uint64_t>(grid.size()));
+      if (grid[c] == CellKind::Free) return c;
+    }
+  };
+  g[free_cell(g)] = CellKind::Goal;  // the map's own goal, replaced by set_goals
+  Planner pl;
+  pl.set_grid(g);
+  int regions_changed = 0;
+  std::vector<char> before;
+  for (int round = 0; round < 12; ++round) {
+    pl.set_goals({g.shape().coord(free_cell(g)), g.shape().coord(free_cell(g))});
+    const std::vector<char> ref = test::bfs_reaches_goal(pl.grid());
+    for (Index c = 0; c < g.size(); ++c) {
+      if (is_blocked(pl.grid()[c])) continue;
+      ASSERT_EQ(pl.reachable(c), ref[static_cast<std::size_t>(c)] != 0) << "round " << round << " cell " << c;
+    }
+    if (!before.empty() && before != ref) ++regions_changed;
+    before = ref;
+  }
+  EXPECT_GT(regions_changed, 3);  // the goals did move between regions
+}
+
 TEST(Planner, SeveralGoalsAndGoalsInObstacles) {
   Grid g{GridShape({30, 20})};
   for (Index y = 0; y < 20; ++y) g.set(xy(15, y), CellKind::DirichletObstacle);  // two halves

@@ -2,7 +2,6 @@
 #include "hfgrid/arm/cspace.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -119,7 +118,7 @@ std::vector<CSpaceAxis> make_axes(const std::vector<JointRange>& ranges, const s
 ArmCSpace build_planar_cspace(const PlanarArm& arm, const Workspace2D& ws, const std::vector<Index>& cells,
                               const CSpaceParams& params) {
   arm.validate();
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   const int n = arm.dof();
   ArmCSpace cs;
   cs.axes = make_axes(arm.joints, cells);
@@ -200,7 +199,7 @@ ArmCSpace build_planar_cspace(const PlanarArm& arm, const Workspace2D& ws, const
 ArmCSpace build_spatial_cspace(const SpatialArm& arm, const Workspace3D& ws, const std::vector<Index>& cells,
                                const CSpaceParams& params) {
   arm.validate();
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   ArmCSpace cs;
   cs.axes = make_axes({arm.joints.begin(), arm.joints.end()}, cells);
   cs.grid = Grid(shape_of(cs.axes), CellKind::Free);

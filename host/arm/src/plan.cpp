@@ -2,7 +2,6 @@
 #include "hfgrid/arm/plan.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "hfgrid/core/error.h"
@@ -19,7 +18,7 @@ GoalConfig joint_goal(const ArmCSpace& cs, const std::vector<double>& goal_rad) 
 
 ArmPlanResult plan_arm(const ArmCSpace& cs, const std::vector<double>& start_rad,
                        const std::vector<GoalConfig>& goal_cells, const ArmPlanParams& params) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   const Index start_cell = cs.cell_of(start_rad, "--start-joints");
   if (is_blocked(cs.grid[start_cell]))
     throw InputError(

@@ -1,8 +1,6 @@
 // Path queries through the chip (plan.h).
 #include "hfgrid/chip/plan.h"
 
-#include <chrono>
-
 #include "hfgrid/chip/array_map.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/stopwatch.h"
@@ -58,7 +56,7 @@ ChipPlanResponse plan_on_chip(ChipFieldSource& src, ChipPlanSetup& s) {
   check_fits_array(pl.grid(), src.driver().info().width, src.driver().info().height, "--map");
   const unsigned bits = src.driver().info().adc_bits;
   ChipPlanResponse out;
-  const auto tf = std::chrono::steady_clock::now();
+  const auto tf = SteadyClock::now();
   if (req.complete) {
     CompleteParams cp;
     cp.field = src.params();
@@ -79,7 +77,7 @@ ChipPlanResponse plan_on_chip(ChipFieldSource& src, ChipPlanSetup& s) {
     }
     std::size_t u = 0;
     for (const Index c : starts) {
-      const auto q0 = std::chrono::steady_clock::now();
+      const auto q0 = SteadyClock::now();
       ChipPlanQuery q;
       PlanResult& r = q.result;
       r.reachable = pl.reachable(c);
@@ -127,7 +125,7 @@ ChipPlanResponse plan_on_chip(ChipFieldSource& src, ChipPlanSetup& s) {
         pl.grid(), req.mix == BoundaryMix::Neumann ? CellKind::NeumannObstacle : CellKind::DirichletObstacle);
     out.field_s = seconds_since(tf);
     for (const auto& st : s.scaled_starts) {
-      const auto q0 = std::chrono::steady_clock::now();
+      const auto q0 = SteadyClock::now();
       const ChipDescentPath p = src.follow_descent(pl.grid(), rd, st);
       ChipPlanQuery q;
       PlanResult& r = q.result;

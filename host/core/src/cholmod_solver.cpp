@@ -1,6 +1,5 @@
 #include "hfgrid/core/cholmod_solver.h"
 
-#include <chrono>
 #include <cmath>
 
 #include "hfgrid/core/stopwatch.h"
@@ -26,7 +25,7 @@ struct Factorisation : suitesparse::Session<SuiteSparse_long> {
 }  // namespace
 
 SolveReport CholmodSolver::solve(const LaplaceSystem& system, Eigen::VectorXd& u) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   SolveReport r;
   r.method = "cholmod";
   auto finish = [&](SolveStatus status, const char* reason) {

@@ -2,7 +2,12 @@
 // W-cycle (see multigrid_parts.h).
 #include "hfgrid/core/multigrid_parts.h"
 
+#include <algorithm>
+#include <string>
+
+#include "hfgrid/core/error.h"
 #include "hfgrid/core/grid_lines.h"
+#include "hfgrid/core/suitesparse_library.h"
 
 namespace hfgrid::multigrid {
 
@@ -62,21 +67,95 @@ void coarsen_lines(LevelLines& f, LevelLines& c, SeamOrder order) {
       f.parent_base[uz(c.child_lines[uz(k)])] = L * c.e0;
 }
 
+// The sparse coarsest level is solved once or twice in every cycle (twice under a K-cycle level),
+// tens of times per multigrid solve, and factored once per solve. CHOLMOD's simplicial LDL' does
+// both faster than Eigen's SimplicialLDLT (one thread, the build VM; docs/performance.md,
+// "Seventh pass"): on the 64 x 64 grid Laplacian (4 096 cells, 67-70 k entries in L with AMD
+// either way) it factors in 2.3 ms against 3.8 and solves in 53 us against 137 (its triangular
+// solves take several columns at a time); on the 512^2 levels where 1024^2 mazes stop
+// coarsening (n = 262 144) it factors in 27-68 ms against 55-163 and solves in 2.4-3.2 ms against
+// 2.5-10.5. Supernodal CHOLMOD is slower at these sizes (64 x 64: factor 12 ms, solve 174 us).
+struct CoarsestSolve::SparseFactor {
+  suitesparse::Session<int> chol;
+  Eigen::SparseMatrix<double> a;  // both triangles; CHOLMOD reads the lower one
+  cholmod_dense* x = nullptr;     // cholmod_solve2's result and workspace, kept from one
+  cholmod_dense* y = nullptr;     // solve to the next (it reallocates them only when the
+  cholmod_dense* e = nullptr;     // size changes)
+
+  SparseFactor() {
+    cholmod_common& c = chol.common;
+    c.supernodal = CHOLMOD_SIMPLICIAL;
+    c.final_ll = 0;  // LDL': no square roots; D is checked for positive pivots
+    c.nmethods = 1;  // AMD only (the default would also try METIS on large fill)
+    c.method[0].ordering = CHOLMOD_AMD;
+    c.postorder = 0;  // the etree postorder costs more in the analysis than it saves in the solves
+  }
+  ~SparseFactor() {
+    chol.lib.free_dense(&x, &chol.common);
+    chol.lib.free_dense(&y, &chol.common);
+    chol.lib.free_dense(&e, &chol.common);
+  }
+  SparseFactor(const SparseFactor&) = delete;
+  SparseFactor& operator=(const SparseFactor&) = delete;
+
+  /// Factors `a`; false if it is not positive definite. Throws Error when CHOLMOD fails otherwise
+  /// (out of memory).
+  bool factor() {
+    chol.release_factor();
+    cholmod_sparse av = suitesparse::symmetric_view(a);
+    chol.factor = chol.lib.analyze_p(&av, nullptr, nullptr, 0, &chol.common);
+    if (chol.factor == nullptr || chol.common.status < CHOLMOD_OK)
+      throw Error("multigrid: CHOLMOD could not analyse the coarsest level (status " +
+                  std::to_string(chol.common.status) + ")");
+    chol.lib.factorize(&av, chol.factor, &chol.common);
+    if (chol.common.status < CHOLMOD_OK)
+      throw Error("multigrid: CHOLMOD could not factor the coarsest level (status " +
+                  std::to_string(chol.common.status) + ")");
+    const cholmod_factor& f = *chol.factor;
+    if (chol.common.status == CHOLMOD_NOT_POSDEF || f.minor != f.n || f.is_ll || f.is_super) return false;
+    // simplicial LDL': D(j) is the first entry of column j (CHOLMOD user guide, cholmod_factor)
+    const auto* lp = static_cast<const int*>(f.p);
+    const auto* lx = static_cast<const double*>(f.x);
+    for (std::size_t j = 0; j < f.n; ++j)
+      if (!(lx[lp[j]] > 0.0)) return false;
+    return true;
+  }
+
+  /// rhs = A^{-1} rhs.
+  void solve(Eigen::VectorXd& rhs) {
+    cholmod_dense bv{};
+    bv.nrow = bv.d = bv.nzmax = static_cast<std::size_t>(rhs.size());
+    bv.ncol = 1;
+    bv.x = rhs.data();
+    bv.xtype = CHOLMOD_REAL;
+    bv.dtype = CHOLMOD_DOUBLE;
+    if (!chol.lib.solve2(CHOLMOD_A, chol.factor, &bv, nullptr, &x, nullptr, &y, &e, &chol.common))
+      throw Error("multigrid: CHOLMOD's solve of the coarsest level failed (status " +
+                  std::to_string(chol.common.status) + ")");
+    const auto* xv = static_cast<const double*>(x->x);
+    std::copy(xv, xv + rhs.size(), rhs.data());
+  }
+};
+
+CoarsestSolve::CoarsestSolve() = default;
+CoarsestSolve::~CoarsestSolve() = default;
+CoarsestSolve::CoarsestSolve(CoarsestSolve&&) noexcept = default;
+CoarsestSolve& CoarsestSolve::operator=(CoarsestSolve&&) noexcept = default;
+
 bool CoarsestSolve::factor_entries(std::vector<Eigen::Triplet<double>>& entries) {
   const auto m = static_cast<Eigen::Index>(cells_.size());
-  Eigen::SparseMatrix<double> a(m, m);
-  a.setFromTriplets(entries.begin(), entries.end());  // sums duplicates (periodic extent 2)
   dense_ = m <= 512;
-  bool ok = true;
-  if (dense_) {
-    llt_.compute(Eigen::MatrixXd(a));
-    ok = llt_.info() == Eigen::Success;
-  } else {
-    ldlt_.compute(a);
-    ok = ldlt_.info() == Eigen::Success && (ldlt_.vectorD().array() > 0.0).all();
-  }
   rhs_.resize(m);
-  return ok;
+  if (dense_) {
+    Eigen::SparseMatrix<double> a(m, m);
+    a.setFromTriplets(entries.begin(), entries.end());  // sums duplicates (periodic extent 2)
+    llt_.compute(Eigen::MatrixXd(a));
+    return llt_.info() == Eigen::Success;
+  }
+  if (!sparse_) sparse_ = std::make_unique<SparseFactor>();
+  sparse_->a.resize(m, m);
+  sparse_->a.setFromTriplets(entries.begin(), entries.end());
+  return sparse_->factor();
 }
 
 void CoarsestSolve::solve(const float* b, float* x) {
@@ -86,7 +165,7 @@ void CoarsestSolve::solve(const float* b, float* x) {
   if (dense_)
     llt_.solveInPlace(rhs_);
   else
-    rhs_ = ldlt_.solve(rhs_);
+    sparse_->solve(rhs_);
   for (Eigen::Index k = 0; k < m; ++k) x[cells_[uz(k)]] = static_cast<float>(rhs_[k]);
 }
 

@@ -20,10 +20,7 @@ std::string format_duration(double s) {
 }
 
 ProgressLine::ProgressLine(std::string label, std::size_t total, std::function<void(const std::string&)> sink)
-    : label_(std::move(label)),
-      total_(total),
-      sink_(std::move(sink)),
-      start_(std::chrono::steady_clock::now()) {}
+    : label_(std::move(label)), total_(total), sink_(std::move(sink)), start_(SteadyClock::now()) {}
 
 void ProgressLine::update(std::size_t done) {
   update(done, total_ > 0 ? static_cast<double>(done) / static_cast<double>(total_) : 1.0);
@@ -41,7 +38,7 @@ void ProgressLine::update_fraction(double fraction, bool last, const std::string
 
 void ProgressLine::draw(const std::string& count, double fraction, bool last, const std::string& detail) {
   if (!sink_) return;
-  const auto now = std::chrono::steady_clock::now();
+  const auto now = SteadyClock::now();
   if (!last && drawn_ && std::chrono::duration<double>(now - last_).count() < min_interval_s) return;
   last_ = now;
   drawn_ = true;

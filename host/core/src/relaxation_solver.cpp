@@ -1,6 +1,5 @@
 #include "hfgrid/core/relaxation_solver.h"
 
-#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -78,7 +77,7 @@ std::string_view RelaxationSolver::name() const {
 }
 
 SolveReport RelaxationSolver::solve(const LaplaceSystem& system, Eigen::VectorXd& u) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   const Index m = system.unknowns();
   if (u.size() != m) u = Eigen::VectorXd::Zero(m);
   SolveReport r;

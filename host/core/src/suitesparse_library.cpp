@@ -48,6 +48,8 @@ Library load() {
   bind(cholmod, kCholmod, "cholmod_factorize", l.factorize);
   bind(cholmod, kCholmod, "cholmod_copy_factor", l.copy_factor);
   bind(cholmod, kCholmod, "cholmod_free_factor", l.free_factor);
+  bind(cholmod, kCholmod, "cholmod_solve2", l.solve2);
+  bind(cholmod, kCholmod, "cholmod_free_dense", l.free_dense);
   bind(cholmod, kCholmod, "cholmod_l_start", l.l_start);
   bind(cholmod, kCholmod, "cholmod_l_finish", l.l_finish);
   bind(cholmod, kCholmod, "cholmod_l_analyze", l.l_analyze);

@@ -1,6 +1,5 @@
 #include "hfgrid/planner/planner.h"
 
-#include <chrono>
 #include <cmath>
 
 #include "hfgrid/core/error.h"
@@ -13,7 +12,8 @@ void Planner::set_grid(Grid grid) {
   base_ = std::move(grid);
   grid_ = base_;
   field_ = {};
-  update_components();
+  components_ = free_components(grid_);
+  mark_goal_components();
 }
 
 std::vector<std::string> Planner::set_goals(const std::vector<Coord>& goals) {
@@ -25,7 +25,9 @@ std::vector<std::string> Planner::set_goals(const std::vector<Coord>& goals) {
   place_goals(g, goals, warnings);
   grid_ = std::move(g);
   field_ = {};
-  update_components();
+  // Goals replace free cells only (place_goals drops those in obstacles), and goal and free cells
+  // are both passable, so the free components are those labelled in set_grid.
+  mark_goal_components();
   return warnings;
 }
 
@@ -49,7 +51,7 @@ void Planner::set_field(PlanningField field) {
 }
 
 void Planner::load_field(const std::string& path, FieldFileForm form) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   std::vector<Index> extents;
   std::vector<double> v = read_npy_field(path, &extents);
   if (extents != grid_.shape().extents()) {
@@ -92,8 +94,7 @@ void Planner::load_field(const std::string& path, FieldFileForm form) {
   stats_.seconds = seconds_since(t0);
 }
 
-void Planner::update_components() {
-  components_ = free_components(grid_);
+void Planner::mark_goal_components() {
   component_goal_.assign(static_cast<std::size_t>(components_.count()), 0);
   for (Index c = 0; c < grid_.size(); ++c)
     if (grid_[c] == CellKind::Goal) component_goal_[static_cast<std::size_t>(components_.of(c))] = 1;
@@ -105,7 +106,7 @@ bool Planner::reachable(Index cell) const {
 }
 
 PlanResult Planner::plan(const Coord& start) const {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   if (static_cast<int>(start.size()) != grid_.dims())
     throw InputError("--start " + format_coord(start) + ": has " + std::to_string(start.size()) +
                      " coordinates, the grid has " + std::to_string(grid_.dims()) + " axes");
@@ -139,7 +140,7 @@ PlanResult Planner::plan(const Coord& start) const {
 }
 
 ValidityReport Planner::validity(bool memoised) const {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   if (field_.empty()) throw Error("Planner::validity: no field");
   const auto& shape = grid_.shape();
   const int n = shape.dims();

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <exception>
 #include <future>
@@ -204,7 +203,7 @@ WideField PlanningField::compute_component(const Grid& grid, CellKind obstacle, 
   if (threads > 0) team.emplace(threads);
   PlanningFieldStats out;
   out.solver = solver;
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   Grid g = grid;
   g.set_obstacle_kind(obstacle);
   WideField f;
@@ -239,7 +238,7 @@ WideField PlanningField::compute_component(const Grid& grid, CellKind obstacle, 
 PlanningField PlanningField::compute(const Grid& grid, BoundaryMix mix, double k, PlanningFieldStats* stats,
                                      WideSolver solver) {
   if (!(k >= 0.0 && k <= 1.0)) throw InputError("--k: must lie in [0, 1], got " + std::to_string(k));
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   PlanningField pf;
   pf.grid_ = std::make_shared<const Grid>(grid);
   pf.mix_ = mix;

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
-#include <chrono>
 #include <exception>
 #include <limits>
 #include <mutex>
@@ -110,12 +109,12 @@ std::vector<ScenarioRun> run_scenarios(const Grid& map, const std::vector<Scenar
           slot.grid = pl.grid();
           slot.pending.store(static_cast<int>(per));
         });
-        const auto t0 = std::chrono::steady_clock::now();
+        const auto t0 = SteadyClock::now();
         slot.comp[static_cast<std::size_t>(c)] = PlanningField::compute_component(
             slot.grid, c == 0 ? CellKind::DirichletObstacle : CellKind::NeumannObstacle, team);
         slot.comp_s[static_cast<std::size_t>(c)] = seconds_since(t0);
         if (slot.pending.fetch_sub(1) != 1) continue;  // the other component is still being solved
-        const auto t1 = std::chrono::steady_clock::now();
+        const auto t1 = SteadyClock::now();
         const PlanningField base =
             per == 2 ? PlanningField::from_components(slot.grid, std::move(slot.comp[0].u),
                                                       std::move(slot.comp[1].u), weights[0])

@@ -1,7 +1,6 @@
 #include "hfgrid/planner/wide_cholesky.h"
 
 #include <algorithm>
-#include <chrono>
 #include <string>
 
 #include "hfgrid/core/error.h"
@@ -17,14 +16,9 @@ constexpr double kSupernodalSwitch = 400.0;
 
 }  // namespace
 
-// CHOLMOD's workspace and the factor (int interface), quiet: a failure is reported by the status
-// the callers check. CHOLMOD is loaded at the first factorisation (hfgrid/core/suitesparse_library.h).
-struct WideCholesky::Impl : suitesparse::Session<int> {
-  Impl() {
-    common.print = 0;
-    common.error_handler = nullptr;
-  }
-};
+// CHOLMOD's workspace and the factor (int interface), quiet (Session). CHOLMOD is loaded at the
+// first factorisation (hfgrid/core/suitesparse_library.h).
+struct WideCholesky::Impl : suitesparse::Session<int> {};
 
 WideCholesky::WideCholesky() : impl_(std::make_unique<Impl>()) {}
 WideCholesky::~WideCholesky() = default;
@@ -48,7 +42,7 @@ void WideCholesky::analyze(const SparseMatrix& a_in, std::span<const int> band) 
   a.makeCompressed();
 
   // Constrained minimum-degree ordering: set 0 (the farthest band) first.
-  auto t0 = std::chrono::steady_clock::now();
+  auto t0 = SteadyClock::now();
   const int max_band = *std::max_element(band.begin(), band.end());
   std::vector<int> cmember(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i)
@@ -64,7 +58,7 @@ void WideCholesky::analyze(const SparseMatrix& a_in, std::span<const int> band) 
     throw Error("camd_order failed with status " + std::to_string(st));
   stats_.order_s = seconds_since(t0);
 
-  t0 = std::chrono::steady_clock::now();
+  t0 = SteadyClock::now();
   cholmod_sparse view = suitesparse::symmetric_view(a);
   cholmod_common& c = impl_->common;
   c.nmethods = 1;
@@ -95,7 +89,7 @@ void WideCholesky::factorize(const SparseMatrix& a_in) {
   if (stats_.unknowns == 0) return;
   if (impl_->factor == nullptr || a_in.rows() != stats_.unknowns || a_in.cols() != stats_.unknowns)
     throw Error("WideCholesky::factorize: no analysis of a matrix of this size");
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   SparseMatrix a = a_in;
   a.makeCompressed();
   cholmod_sparse view = suitesparse::symmetric_view(a);
@@ -129,7 +123,7 @@ WideCholesky WideCholesky::copy_symbolic() const {
 }
 
 std::vector<Wide> WideCholesky::solve(const Eigen::VectorXd& b) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   const Index n = stats_.unknowns;
   if (b.size() != n) throw Error("WideCholesky::solve: right-hand side of the wrong size");
   std::vector<Wide> out(static_cast<std::size_t>(n));

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -389,7 +388,7 @@ WideField solve_wide_multigrid(const Grid& grid, WideMultigridStats* stats,
   if (!(params.tol > 0.0) || !(params.accept > 0.0 && params.accept <= 1.0 / (2 * kMaxDims)) ||
       params.max_layers < 0)
     throw InputError("wide field: tol must be > 0, accept in (0, 1/16] and max_layers >= 0");
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   WideMultigridStats st;
   LayeredSolve solve(grid, params, st);
   WideField f = solve.run();

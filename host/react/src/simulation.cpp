@@ -1,7 +1,6 @@
 #include "hfgrid/react/simulation.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "hfgrid/core/error.h"
@@ -169,7 +168,7 @@ std::unique_ptr<ReactField> make_digital_react_field(const Grid& model, const Re
 ReactResult simulate_react(const Grid& truth, const Grid& known, const Coord& start, const Coord& goal,
                            const ReactParams& params, const std::string& truth_name,
                            const std::string& known_name) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   check_inputs(truth, known, start, goal, params, truth_name, known_name);
   const GridShape& shape = truth.shape();
   const int n = shape.dims();

@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -25,7 +24,7 @@
 namespace hfgrid::sweep {
 
 DriverSummary run_sweep(const SweepConfig& cfg, const DriverOptions& opt) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   auto log = opt.log ? opt.log : [](const std::string& s) { std::cerr << s << std::flush; };
   DriverSummary sum;
   sum.total = cfg.runs.size();

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -232,7 +231,7 @@ RunResult execute_run(const RunSpec& run, const SweepSettings& settings) {
 
 std::vector<RunResult> execute_runs(const std::vector<RunSpec>& runs, const SweepSettings& settings) {
   using namespace emulator;
-  const auto wall0 = std::chrono::steady_clock::now();
+  const auto wall0 = SteadyClock::now();
   auto wall = [&] { return seconds_since(wall0); };
   std::vector<RunResult> res(runs.size());
   if (runs.empty()) return res;

@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -27,7 +26,7 @@
 namespace hfgrid::sweep {
 
 RunResult run_on_chip(const RunSpec& run, const SweepSettings& settings) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   if (run.adc != AdcPath::Cosim) throw InputError("run_on_chip: not an adc = cosim run");
   RunResult r = nominal_result(run, settings);
   EmulatedChipOptions o;
@@ -176,7 +175,7 @@ RunResult parse_cosim_result(const std::string& text) {
 }
 
 RunResult run_cosim_child(const CosimChild& child, const RunSpec& run, const SweepSettings& settings) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   const std::string key = run_key(run, settings);
   const std::string what = "cosim child (hfgrid sweep " + child.config_path + " --cosim-run " + key + ")";
   RunResult fail = nominal_result(run, settings);

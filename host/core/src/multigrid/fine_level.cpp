@@ -87,8 +87,8 @@ void Hierarchy::build_fine_stencil(const LaplaceSystem& sys) {
   const int n = lv.n;
   const bool per0 = lv.per[0];
   const int faces = 2 * sys.shape.dims();
-  int bad = 0, noflux = 0;
-  for_range(lv.lines, threads_, par(lv), [&](Index L) {
+  constexpr unsigned kBad = 1, kNoflux = 2;
+  const unsigned flags = or_range(lv.lines, threads_, par(lv), [&](Index L) {
     const Index base = L * e0;
     std::array<Index, kMaxDims> pb{}, mb{};
     for (int a = 1; a < n; ++a) {
@@ -132,17 +132,10 @@ void Hierarchy::build_fine_stencil(const LaplaceSystem& sys) {
       lv.d[uz(c)] = static_cast<float>(deg);
       clamp_[uz(c)] = double(deg - links);
     }
-    if (line_bad) {
-#pragma omp atomic write
-      bad = 1;
-    }
-    if (line_noflux) {
-#pragma omp atomic write
-      noflux = 1;
-    }
+    return (line_bad ? kBad : 0u) | (line_noflux ? kNoflux : 0u);
   });
-  if (bad) throw InputError("multigrid: the Laplace stencil is not diagonally dominant");
-  noflux_ = noflux != 0;
+  if (flags & kBad) throw InputError("multigrid: the Laplace stencil is not diagonally dominant");
+  noflux_ = (flags & kNoflux) != 0;
   lv.unit = true;
   fine_exact_ = true;
   fine_double_ = {};
@@ -159,12 +152,11 @@ int Hierarchy::fill_fine(const LaplaceSystem& sys, Level& lv, T* d, const std::a
   const double* val = sys.a.valuePtr();
   const bool compressed = sys.a.isCompressed();
   const int* nnz = sys.a.innerNonZeroPtr();
-  int bad = 0;
-  for_range(lv.lines, threads_, par(lv), [&](Index L) {
+  return static_cast<int>(or_range(lv.lines, threads_, par(lv), [&](Index L) {
     const Index base = L * lv.e0;
     std::array<Index, kMaxDims> xc{};
     for (int a = 1; a < n; ++a) xc[uz(a)] = lv.line_coord(L, a);
-    int line_bad = 0;
+    unsigned line_bad = 0;
     for (Index i = 0; i < lv.e0; ++i) {
       const Index c = base + i;
       d[c] = T(0);
@@ -196,12 +188,8 @@ int Hierarchy::fill_fine(const LaplaceSystem& sys, Level& lv, T* d, const std::a
       d[c] = static_cast<T>(diag);
       if (static_cast<double>(d[c]) != diag) line_bad |= 4;
     }
-    if (line_bad) {
-#pragma omp atomic update
-      bad |= line_bad;
-    }
-  });
-  return bad;
+    return line_bad;
+  }));
 }
 
 // Clamp term: the diagonal minus the incident links (ring, clamped and goal neighbours).
@@ -209,13 +197,12 @@ void Hierarchy::fine_clamp(const LaplaceSystem& sys) {
   const Level& lv0 = levels_[0];
   std::vector<double>& clamp = clamp_;
   clamp.assign(uz(lv0.cells), 0.0);
-  int bad = 0;
-  for_range(lv0.lines, threads_, par(lv0), [&](Index L) {
+  const unsigned bad = or_range(lv0.lines, threads_, par(lv0), [&](Index L) {
     const Index base = L * lv0.e0;
     auto wt = [&](int a, Index c) {
       return fine_exact_ ? double(lv0.w[uz(a)][uz(c)]) : fine_double_.w[uz(a)][uz(c)];
     };
-    int line_bad = 0;
+    unsigned line_bad = 0;
     for (Index i = 0; i < lv0.e0; ++i) {
       const Index c = base + i;
       if (sys.unknown_of_cell[uz(c)] < 0) continue;
@@ -224,10 +211,7 @@ void Hierarchy::fine_clamp(const LaplaceSystem& sys) {
       if (!(cl >= -1e-12 * dc) || !(dc > 0.0)) line_bad = 1;
       clamp[uz(c)] = std::max(cl, 0.0);
     }
-    if (line_bad) {
-#pragma omp atomic write
-      bad = 1;
-    }
+    return line_bad;
   });
   if (bad) throw InputError("multigrid: the system matrix is not a diagonally dominant grid Laplacian");
 }
@@ -237,8 +221,7 @@ void Hierarchy::fine_clamp(const LaplaceSystem& sys) {
 // assemble_laplace: a link is one face between two unknowns, a diagonal a count of faces).
 void Hierarchy::make_unit(Level& lv, int faces) {
   const Index cells = lv.cells;
-  int ok = 1;
-  for_range(lv.lines, threads_, par(lv), [&](Index L) {
+  const unsigned not_unit = or_range(lv.lines, threads_, par(lv), [&](Index L) {
     const Index base = L * lv.e0;
     bool line_ok = true;
     for (Index i = 0; i < lv.e0; ++i) {
@@ -258,16 +241,12 @@ void Hierarchy::make_unit(Level& lv, int faces) {
         line_ok = line_ok && wc == (linked ? 1.0f : 0.0f);
       }
     }
-    if (!line_ok) {
-#pragma omp atomic write
-      ok = 0;
-    }
+    return line_ok ? 0u : 1u;
   });
-  if (!ok) return;
+  if (not_unit) return;
   lv.mask.resize(uz(cells));
   lv.deg.resize(uz(cells));
-  int noflux = 0;
-  for_range(lv.lines, threads_, par(lv), [&](Index L) {
+  const unsigned noflux = or_range(lv.lines, threads_, par(lv), [&](Index L) {
     const Index base = L * lv.e0;
     bool line_noflux = false;
     for (Index c = base; c < base + lv.e0; ++c) {
@@ -278,10 +257,7 @@ void Hierarchy::make_unit(Level& lv, int faces) {
       lv.deg[uz(c)] = deg;
       line_noflux = line_noflux || (deg != 0 && deg < faces);
     }
-    if (line_noflux) {
-#pragma omp atomic write
-      noflux = 1;
-    }
+    return line_noflux ? 1u : 0u;
   });
   noflux_ = noflux != 0;
   lv.unit = true;  // w keeps its storage for the next solve

@@ -25,11 +25,12 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Dense>
-#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
 #include <algorithm>
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "hfgrid/core/grid.h"
@@ -394,17 +395,28 @@ void aggregate_links(const LevelLines& f, const LevelLines& c, int threads, Kept
 // ---- the coarsest level ----
 
 /// Cholesky of the coarsest level's matrix on its cells with a positive diagonal: dense up to 512
-/// of them, sparse (Eigen's SimplicialLDLT) above (a level where the coarsening stopped early).
+/// of them (Eigen's LLT), sparse above (a level where the coarsening stopped early: CHOLMOD's
+/// simplicial LDL' with AMD ordering, loaded at the first such factorisation; see
+/// multigrid_parts.cpp for why CHOLMOD and not Eigen's SimplicialLDLT).
 class CoarsestSolve {
  public:
+  CoarsestSolve();
+  ~CoarsestSolve();
+  CoarsestSolve(CoarsestSolve&&) noexcept;
+  CoarsestSolve& operator=(CoarsestSolve&&) noexcept;
+  CoarsestSolve(const CoarsestSolve&) = delete;
+  CoarsestSolve& operator=(const CoarsestSolve&) = delete;
+
   /// Factors the matrix of the stencil diag(c), link(a, c) (double values) on lv. Returns false if
-  /// it is not positive definite.
+  /// it is not positive definite. Throws hfgrid::Error when a sparse factorisation needs CHOLMOD
+  /// and it cannot be loaded, or runs out of memory.
   template <class Diag, class Link>
   bool factor(const LevelLines& lv, Diag&& diag, Link&& link);
   /// x = A^{-1} b on the factored cells, 0 on the others (x, b: lv.cells values).
   void solve(const float* b, float* x);
 
  private:
+  struct SparseFactor;  // CHOLMOD's workspace, factor and solve vectors (multigrid_parts.cpp)
   bool factor_entries(std::vector<Eigen::Triplet<double>>& entries);
 
   Index level_cells_ = 0;
@@ -412,7 +424,7 @@ class CoarsestSolve {
   std::vector<Index> index_;
   bool dense_ = true;
   Eigen::LLT<Eigen::MatrixXd> llt_;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
+  std::unique_ptr<SparseFactor> sparse_;
   Eigen::VectorXd rhs_;
 };
 

@@ -19,7 +19,8 @@
 //    emulator's W-cycle uses as well, in multigrid_parts.h.
 //  - Boxes whose cells are connected only through the outside (the two sides of a maze wall) make a
 //    poor coarse space; where more than MultigridParams::max_split_boxes of them would form, the
-//    coarsening stops and that level is solved by sparse Cholesky (Eigen's SimplicialLDLT). A
+//    coarsening stops and that level is solved by sparse Cholesky (CHOLMOD's simplicial LDL',
+//    loaded at the first such factorisation; multigrid_parts.h, CoarsestSolve). A
 //    random 20% obstacle map has about 5% such boxes on the fine level (two diagonal free cells);
 //    a serpentine maze of 1-wide corridors has nearly all of them on its second coarse level.
 //  - The preconditioner and the Krylov vectors of the outer flexible CG (Notay, "Flexible conjugate

@@ -72,4 +72,18 @@ void for_range(Index count, int threads, bool parallel, F&& f) {
   }
 }
 
+/// The bitwise OR of f(k) over k in [0, count), f returning flags (bits of an unsigned), run as
+/// for_range runs its loop: an OpenMP reduction when `parallel` and threads > 1.
+template <class F>
+unsigned or_range(Index count, int threads, bool parallel, F&& f) {
+  unsigned acc = 0;
+  if (parallel && threads > 1) {
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(| : acc)
+    for (Index k = 0; k < count; ++k) acc |= f(k);
+  } else {
+    for (Index k = 0; k < count; ++k) acc |= f(k);
+  }
+  return acc;
+}
+
 }  // namespace hfgrid

@@ -3,10 +3,11 @@
 // `emulate`; text goes to a sink the caller chooses (the CLI: stderr, only when it is a terminal).
 #pragma once
 
-#include <chrono>
 #include <cstddef>
 #include <functional>
 #include <string>
+
+#include "hfgrid/core/stopwatch.h"
 
 namespace hfgrid {
 
@@ -33,8 +34,8 @@ class ProgressLine {
   std::string label_;
   std::size_t total_;
   std::function<void(const std::string&)> sink_;
-  std::chrono::steady_clock::time_point start_;
-  std::chrono::steady_clock::time_point last_{};
+  SteadyClock::time_point start_;
+  SteadyClock::time_point last_{};
   bool drawn_ = false;
 };
 

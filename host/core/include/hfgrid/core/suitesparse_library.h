@@ -4,7 +4,9 @@
 // start on the build VM, and OpenBLAS starts its thread pool as it loads (docs/performance.md,
 // "Whole process"). Most commands never factor a matrix (multigrid, the relaxations, the map
 // tools, the wide field by layers), so hfgrid resolves the few entry points it calls from the
-// libraries at the first call, and a process that does not factor never loads them. OpenBLAS is
+// libraries at the first call, and a process that does not factor never loads them. Multigrid
+// factors only where its coarsening stops on a level of more than 512 active cells (mazes, walls
+// without flux: multigrid_parts.h, CoarsestSolve). OpenBLAS is
 // loaded first and into the global scope, so CHOLMOD's BLAS calls resolve to it whatever BLAS
 // the system's alternatives name (supernodal CHOLMOD is about 2x faster with it;
 // cmake/FindSuiteSparse.cmake).
@@ -30,6 +32,8 @@ struct Library {
   decltype(&::cholmod_factorize) factorize;
   decltype(&::cholmod_copy_factor) copy_factor;
   decltype(&::cholmod_free_factor) free_factor;
+  decltype(&::cholmod_solve2) solve2;
+  decltype(&::cholmod_free_dense) free_dense;
   decltype(&::cholmod_l_start) l_start;
   decltype(&::cholmod_l_finish) l_finish;
   decltype(&::cholmod_l_analyze) l_analyze;
@@ -58,11 +62,15 @@ struct Session {
   cholmod_common common{};
   cholmod_factor* factor = nullptr;
 
+  /// Quiet: CHOLMOD prints nothing (by default it prints its warnings, "not positive definite"
+  /// among them, to standard output); a failure is reported by the status the callers check.
   Session() {
     if constexpr (kLong)
       lib.l_start(&common);
     else
       lib.start(&common);
+    common.print = 0;
+    common.error_handler = nullptr;
   }
   ~Session() {
     release_factor();

@@ -83,9 +83,9 @@ class Planner {
   const PlannerParams& params() const { return params_; }
 
  private:
-  /// Labels the free components of grid_ and marks those holding a goal (paper §3.2: "no path"
-  /// is decided combinatorially).
-  void update_components();
+  /// Marks the free components of grid_ (components_, labelled once per grid by set_grid) that
+  /// hold a goal (paper §3.2: "no path" is decided combinatorially).
+  void mark_goal_components();
 
   PlannerParams params_;
   Grid base_, grid_;
