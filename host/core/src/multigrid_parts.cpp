@@ -77,10 +77,9 @@ void coarsen_lines(LevelLines& f, LevelLines& c, SeamOrder order) {
 // 2.5-10.5. Supernodal CHOLMOD is slower at these sizes (64 x 64: factor 12 ms, solve 174 us).
 struct CoarsestSolve::SparseFactor {
   suitesparse::Session<int> chol;
-  Eigen::SparseMatrix<double> a;  // both triangles; CHOLMOD reads the lower one
-  cholmod_dense* x = nullptr;     // cholmod_solve2's result and workspace, kept from one
-  cholmod_dense* y = nullptr;     // solve to the next (it reallocates them only when the
-  cholmod_dense* e = nullptr;     // size changes)
+  cholmod_dense* x = nullptr;  // cholmod_solve2's result and workspace, kept from one
+  cholmod_dense* y = nullptr;  // solve to the next (it reallocates them only when the
+  cholmod_dense* e = nullptr;  // size changes)
 
   SparseFactor() {
     cholmod_common& c = chol.common;
@@ -98,9 +97,9 @@ struct CoarsestSolve::SparseFactor {
   SparseFactor(const SparseFactor&) = delete;
   SparseFactor& operator=(const SparseFactor&) = delete;
 
-  /// Factors `a`; false if it is not positive definite. Throws Error when CHOLMOD fails otherwise
-  /// (out of memory).
-  bool factor() {
+  /// Factors `a` (both triangles stored; CHOLMOD reads the lower one); false if it is not
+  /// positive definite. Throws Error when CHOLMOD fails otherwise (out of memory).
+  bool factor(Eigen::SparseMatrix<double>& a) {
     chol.release_factor();
     cholmod_sparse av = suitesparse::symmetric_view(a);
     chol.factor = chol.lib.analyze_p(&av, nullptr, nullptr, 0, &chol.common);
@@ -144,18 +143,16 @@ CoarsestSolve& CoarsestSolve::operator=(CoarsestSolve&&) noexcept = default;
 
 bool CoarsestSolve::factor_entries(std::vector<Eigen::Triplet<double>>& entries) {
   const auto m = static_cast<Eigen::Index>(cells_.size());
+  Eigen::SparseMatrix<double> a(m, m);
+  a.setFromTriplets(entries.begin(), entries.end());  // sums duplicates (periodic extent 2)
   dense_ = m <= 512;
   rhs_.resize(m);
   if (dense_) {
-    Eigen::SparseMatrix<double> a(m, m);
-    a.setFromTriplets(entries.begin(), entries.end());  // sums duplicates (periodic extent 2)
     llt_.compute(Eigen::MatrixXd(a));
     return llt_.info() == Eigen::Success;
   }
   if (!sparse_) sparse_ = std::make_unique<SparseFactor>();
-  sparse_->a.resize(m, m);
-  sparse_->a.setFromTriplets(entries.begin(), entries.end());
-  return sparse_->factor();
+  return sparse_->factor(a);
 }
 
 void CoarsestSolve::solve(const float* b, float* x) {

@@ -49,7 +49,7 @@ void Hierarchy::build_fine(const LaplaceSystem& sys) {
     lv0.w[uz(a)].resize(uz(cells));
     wf[uz(a)] = lv0.w[uz(a)].data();
   }
-  const int bad = fill_fine<float>(sys, lv0, lv0.d.data(), wf);
+  const unsigned bad = fill_fine<float>(sys, lv0, lv0.d.data(), wf);
   if (bad & 1) throw InputError("multigrid: the system matrix links cells that are not grid neighbours");
   if (bad & 2) throw InputError("multigrid: the system matrix has a positive off-diagonal entry");
   fine_exact_ = (bad & 4) == 0;
@@ -145,14 +145,14 @@ void Hierarchy::build_fine_stencil(const LaplaceSystem& sys) {
 // its off-diagonals are the links of unknown j. Returns 0, or 1 for a link to a non-neighbour,
 // 2 for a positive off-diagonal, 4 when T = float rounds a value.
 template <class T>
-int Hierarchy::fill_fine(const LaplaceSystem& sys, Level& lv, T* d, const std::array<T*, kMaxDims>& w) {
+unsigned Hierarchy::fill_fine(const LaplaceSystem& sys, Level& lv, T* d, const std::array<T*, kMaxDims>& w) {
   const int n = lv.n;
   const int* outer = sys.a.outerIndexPtr();
   const int* inner = sys.a.innerIndexPtr();
   const double* val = sys.a.valuePtr();
   const bool compressed = sys.a.isCompressed();
   const int* nnz = sys.a.innerNonZeroPtr();
-  return static_cast<int>(or_range(lv.lines, threads_, par(lv), [&](Index L) {
+  return or_range(lv.lines, threads_, par(lv), [&](Index L) {
     const Index base = L * lv.e0;
     std::array<Index, kMaxDims> xc{};
     for (int a = 1; a < n; ++a) xc[uz(a)] = lv.line_coord(L, a);
@@ -189,7 +189,7 @@ int Hierarchy::fill_fine(const LaplaceSystem& sys, Level& lv, T* d, const std::a
       if (static_cast<double>(d[c]) != diag) line_bad |= 4;
     }
     return line_bad;
-  }));
+  });
 }
 
 // Clamp term: the diagonal minus the incident links (ring, clamped and goal neighbours).

@@ -57,7 +57,7 @@ class Hierarchy {
   void build_fine(const LaplaceSystem& sys);
   void build_fine_stencil(const LaplaceSystem& sys);
   template <class T>
-  int fill_fine(const LaplaceSystem& sys, Level& lv, T* d, const std::array<T*, kMaxDims>& w);
+  unsigned fill_fine(const LaplaceSystem& sys, Level& lv, T* d, const std::array<T*, kMaxDims>& w);
   void fine_clamp(const LaplaceSystem& sys);
   void make_unit(Level& lv, int faces);
   // hierarchy.cpp
