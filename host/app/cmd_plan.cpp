@@ -129,12 +129,20 @@ int run_scen(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix, const P
   if (!o.goals.empty()) throw InputError("--goal: not with --scen (each scenario has its own goal)");
   if (!o.field.empty()) throw InputError("--field: not with --scen (each scenario has its own goal)");
   if (!o.start.empty() || !o.starts.empty()) throw InputError("--start/--starts: not with --scen");
+  const ScenarioFields fields = parse_scenario_fields(o.scen_fields, "--scen-fields");
   check_csv_output(o);
   const Grid& grid = map.grid;
   const std::vector<Scenario> chosen =
       select_scenarios(read_scenarios_for(o.scen, o.map.path), sample(o, cmd), o.seed);
   auto runs = run_scenarios(grid, chosen, o.scen, mix, o.ks, {}, !o.png.empty() || o.verify,
-                            scen_progress("plan --scen"), o.jobs);
+                            scen_progress("plan --scen"), o.jobs, fields);
+  if (!runs.empty()) {
+    const ScenarioRun& r0 = runs.front();
+    if (r0.factor_s > 0.0)
+      note("plan --scen: the map factored in " + std::to_string(r0.factor_s) + " s, " +
+           std::to_string(r0.factor_fields) + " component fields from it");
+    if (!r0.factor_note.empty()) note("plan --scen: " + r0.factor_note);
+  }
   nlohmann::json out = nlohmann::json::array();
   bool failed = false;
   for (auto& run : runs) {
@@ -170,6 +178,9 @@ int run_scen(const PlanOptions& o, const CLI::App& cmd, BoundaryMix mix, const P
                    {"turning_per_cell_rad", run.turning_per_cell_rad},
                    {"field_s", run.field_s},
                    {"query_s", run.query_s},
+                   {"factor_s", run.factor_s},
+                   {"factor_fields", run.factor_fields},
+                   {"factor_note", run.factor_note},
                    {"results", std::move(results)}});
   }
   if (!o.csv.empty()) {
@@ -203,6 +214,7 @@ int run_plan(PlanOptions o, const CLI::App& cmd) {
   if (modes != 1) throw InputError("plan: give exactly one of --start, --start-world, --starts, --scen");
   if (cmd.count("--sample") && o.scen.empty()) throw InputError("--sample: goes with --scen");
   if (cmd.count("--jobs") && o.scen.empty()) throw InputError("--jobs: goes with --scen");
+  if (cmd.count("--scen-fields") && o.scen.empty()) throw InputError("--scen-fields: goes with --scen");
   if (o.jobs < 0)
     throw InputError("--jobs: must be >= 1 (0: one per processor), got " + std::to_string(o.jobs));
   if (cmd.count("--csv") && o.scen.empty()) throw InputError("--csv: goes with --scen (one row per query)");
@@ -272,6 +284,10 @@ void add_plan_command(CLI::App& app, std::function<int()>& run) {
   cmd->add_option("--jobs", o->jobs,
                   "With --scen: field components solved at once, one thread each (default 0: one per "
                   "processor)")
+      ->capture_default_str();
+  cmd->add_option("--scen-fields", o->scen_fields,
+                  "With --scen: auto (one factorisation of the map for every goal on 2-D maps with 8 or "
+                  "more scenarios), per-scenario (each field solved on its own) or map-factor")
       ->capture_default_str();
   cmd->add_option("--goal", o->goals, "Goal cell X,Y[,Z...] (repeatable; goals in obstacles are dropped)");
   cmd->add_option("--start-world", o->start_world,

@@ -27,6 +27,14 @@
 // (docs/performance.md, "Whole process"). A CLI process is short, and its memory is returned when
 // it exits.
 //
+// Every thread allocates from glibc's main arena (M_ARENA_MAX 1). A thread's own arena grows in
+// heaps of at most 64 MiB, and 2 MiB-aligned blocks carved from them leave pieces that the next
+// aligned block cannot use; since nothing is trimmed, the two workers of a scenario set, which
+// allocate the fields' 1-2 MiB blocks and free them on the other thread, grew Berlin_1_256's full
+// set (`hfgrid plan --scen`, mixed, three weights) to a peak of 650 MiB against 280 MiB in the
+// main arena alone (docs/performance.md, "Eighth pass"). The program allocates a few blocks per
+// field, not per cell, so the one arena's lock is not contended.
+//
 // Sanitizer builds keep the runtime's own allocation functions (their checks live there).
 #include <malloc.h>
 #include <sys/mman.h>
@@ -69,6 +77,7 @@ const struct KeepFreedBlocks {
   KeepFreedBlocks() {
     mallopt(M_MMAP_THRESHOLD, 1 << 30);  // bytes; larger blocks are still mapped on their own
     mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+    mallopt(M_ARENA_MAX, 1);
   }
 } keep_freed_blocks;
 

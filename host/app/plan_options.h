@@ -30,7 +30,8 @@ struct PlanOptions {
   std::vector<double> ks{0.5};
   std::size_t sample = 0;
   std::uint64_t seed = 1;
-  int jobs = 0;  ///< --jobs: --scen component solves at once (0: one per processor)
+  int jobs = 0;                      ///< --jobs: --scen component solves at once (0: one per processor)
+  std::string scen_fields = "auto";  ///< --scen-fields: auto|per-scenario|map-factor
   bool json = false;
   bool validity = false;
   bool verify = false;

@@ -2,6 +2,7 @@
 # on any grid of hfgrid::core.
 hfgrid_add_library(planner
   SOURCES
+    src/map_factor.cpp
     src/wide_cholesky.cpp
     src/wide_field.cpp
     src/wide_multigrid.cpp

@@ -298,28 +298,36 @@ void bind_planner(py::module_& m) {
       .def_readonly("turning_max_rad", &ScenarioRun::turning_max_rad)
       .def_readonly("turning_per_cell_rad", &ScenarioRun::turning_per_cell_rad)
       .def_readonly("field_s", &ScenarioRun::field_s)
-      .def_readonly("query_s", &ScenarioRun::query_s);
+      .def_readonly("query_s", &ScenarioRun::query_s)
+      .def_readonly("factor_s", &ScenarioRun::factor_s,
+                    "seconds factoring the map once for every goal (0 without it)")
+      .def_readonly("factor_fields", &ScenarioRun::factor_fields,
+                    "component fields taken from the map's factor")
+      .def_readonly("factor_note", &ScenarioRun::factor_note, "why a component was not factored");
 
   m.def(
       "run_scenarios",
       [](const PyMap& map, const std::string& scen_path, const std::string& bc, const std::vector<double>& ks,
-         std::optional<std::size_t> sample, std::uint64_t seed, bool keep_paths, int jobs) {
+         std::optional<std::size_t> sample, std::uint64_t seed, bool keep_paths, int jobs,
+         const std::string& fields) {
         const BoundaryMix mix = parse_boundary_mix(bc, "bc");
+        const ScenarioFields how = parse_scenario_fields(fields, "fields");
         for (double k : ks)
           if (!(k >= 0.0 && k <= 1.0)) throw InputError("ks: must lie in [0, 1], got " + std::to_string(k));
         return without_gil([&] {
           const auto all = map.meta.path.empty() ? read_scenarios(scen_path)
                                                  : read_scenarios_for(scen_path, map.meta.path);
           return run_scenarios(map.grid, select_scenarios(all, sample, seed), scen_path, mix, ks, {},
-                               keep_paths, {}, jobs);
+                               keep_paths, {}, jobs, how);
         });
       },
       py::arg("map"), py::arg("scen_path"), py::arg("bc") = "dirichlet",
       py::arg("ks") = std::vector<double>{0.5}, py::arg("sample") = py::none(), py::arg("seed") = 1,
-      py::arg("keep_paths") = false, py::arg("jobs") = 0,
+      py::arg("keep_paths") = false, py::arg("jobs") = 0, py::arg("fields") = "auto",
       "Plans every scenario of a MovingAI .scen file (or a seeded sample of them) on the map: one "
       "ScenarioRun per weight in ks (bc mixed), or one. jobs field components are solved at once, one "
-      "thread each (0: one per processor).");
+      "thread each (0: one per processor). fields: 'auto' (one factorisation of a 2-D map for every "
+      "goal from 8 scenarios on), 'per-scenario' or 'map-factor'.");
   m.def(
       "check_crossings",
       [](const PyMap& map, ScenarioRun& run) {

@@ -82,3 +82,14 @@ def test_scenarios(tmp_path):
     assert [(r.reached, r.failures) for r in one] == [(2, 0), (2, 0)]
     with pytest.raises(ValueError, match="jobs"):
         hfgrid.run_scenarios(m, str(scen), bc="mixed", jobs=-1)
+    # the map factored once for both goals, against the fields solved one by one
+    fac = hfgrid.run_scenarios(m, str(scen), bc="mixed", ks=[0.0, 1.0], fields="map-factor")
+    per = hfgrid.run_scenarios(m, str(scen), bc="mixed", ks=[0.0, 1.0], fields="per-scenario")
+    assert [r.factor_fields for r in fac] == [4, 4] and fac[0].factor_s > 0 and fac[0].factor_note == ""
+    assert [r.factor_fields for r in per] == [0, 0] and per[0].factor_s == 0
+    for f, p in zip(fac, per):
+        assert (f.reached, f.failures) == (p.reached, p.failures) == (2, 0)
+        for a, b in zip(f.results, p.results):
+            assert abs(a.length - b.length) <= 0.05 * b.length
+    with pytest.raises(ValueError, match="fields: 'cholesky' is not one of"):
+        hfgrid.run_scenarios(m, str(scen), fields="cholesky")

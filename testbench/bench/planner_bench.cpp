@@ -219,7 +219,9 @@ BENCHMARK(BM_Query_Street256)
 // fields are the slowest of the four maps), mixed, k = 0, 0.5, 1 planned on each field pair.
 // variant 0, the peer: one scenario at a time, its two components side by side on two threads
 // (PlanningField::compute) and its queries after them. variant 1: run_scenarios, whose workers
-// (one per processor) take the components of all scenarios as tasks.
+// (one per processor) take the components of all scenarios as tasks, each field solved on its own.
+// variant 2: run_scenarios with the map factored once for every goal (map_factor.h; the
+// factorisation is inside the timed region).
 void BM_ScenarioSet_Berlin40(benchmark::State& state) {
   static const std::string path = std::string(HFGRID_MOVINGAI_DIR) + "/Berlin_1_256.map";
   static const Grid map = read_movingai_map(path);
@@ -242,7 +244,10 @@ void BM_ScenarioSet_Berlin40(benchmark::State& state) {
         }
       }
     } else {
-      for (const auto& run : run_scenarios(map, scen, path + ".scen", BoundaryMix::Mixed, ks))
+      const ScenarioFields fields =
+          state.range(0) == 1 ? ScenarioFields::PerScenario : ScenarioFields::MapFactor;
+      for (const auto& run :
+           run_scenarios(map, scen, path + ".scen", BoundaryMix::Mixed, ks, {}, false, {}, 0, fields))
         reached += run.reached;
     }
   }
@@ -252,9 +257,10 @@ void BM_ScenarioSet_Berlin40(benchmark::State& state) {
                          benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_ScenarioSet_Berlin40)
-    ->ArgNames({"variant(0=one_at_a_time,1=run_scenarios)"})
+    ->ArgNames({"variant(0=one_at_a_time,1=run_scenarios,2=map_factor)"})
     ->Arg(0)
     ->Arg(1)
+    ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(2);

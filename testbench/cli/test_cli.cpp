@@ -394,6 +394,33 @@ TEST(Cli, PlanScenJobs) {
   EXPECT_NE(alone.err.find("--jobs: goes with --scen"), std::string::npos) << alone.err;
 }
 
+// --scen-fields: the map factored once for every goal (auto from 8 scenarios on a 2-D map, or
+// asked for), or each field solved on its own; both plan every query of the sample.
+TEST(Cli, PlanScenFields) {
+  const std::string base = "plan --map " + kBerlin + " --scen " + kBerlin + ".scen --bc mixed --k 0.5 --json";
+  auto factor_fields = [&](const std::string& extra) {
+    const auto r = run_cli(base + extra);
+    EXPECT_EQ(r.code, 0) << r.err;
+    const auto run = nlohmann::json::parse(r.out);
+    EXPECT_EQ(run["failures"], 0) << run.dump();
+    EXPECT_EQ(run["factor_note"], "") << run.dump();
+    EXPECT_EQ(run["factor_s"].get<double>() > 0.0, run["factor_fields"].get<long>() > 0) << run.dump();
+    return run["factor_fields"].get<long>();
+  };
+  EXPECT_EQ(factor_fields(" --sample 4"), 0);  // auto: too few scenarios to factor
+  EXPECT_EQ(factor_fields(" --sample 4 --scen-fields map-factor"), 8);
+  EXPECT_EQ(factor_fields(" --sample 8"), 16);
+  EXPECT_EQ(factor_fields(" --sample 8 --scen-fields per-scenario"), 0);
+  const auto bad = run_cli(base + " --sample 2 --scen-fields cholesky");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--scen-fields: 'cholesky' is not one of auto|per-scenario|map-factor"),
+            std::string::npos)
+      << bad.err;
+  const auto alone = run_cli("plan --map " + kBerlin + " --goal 10,10 --start 20,20 --scen-fields auto");
+  EXPECT_EQ(alone.code, 2);
+  EXPECT_NE(alone.err.find("--scen-fields: goes with --scen"), std::string::npos) << alone.err;
+}
+
 // On a terminal, a long --scen run draws one progress line, redrawn in place and ended; off a
 // terminal (every other test here) it writes none.
 TEST(Cli, PlanScenShowsProgressOnATerminal) {

@@ -17,7 +17,7 @@ hfgrid_add_test(hfgrid_multigrid_tests SOURCES test_multigrid.cpp LIBS hfgrid::c
 
 # planner: wide-exponent fields, streamlines, path queries, the acceptance sample
 hfgrid_add_test(hfgrid_planner_tests
-  SOURCES test_planner_field.cpp test_planner_paths.cpp test_planner_accept.cpp
+  SOURCES test_planner_field.cpp test_planner_paths.cpp test_planner_accept.cpp test_planner_map_factor.cpp
   LIBS hfgrid::planner SuiteSparse::CHOLMOD)
 # The core's baseline build as well as its x86-64-v3 variant (host/core/CMakeLists.txt), which
 # is what a CPU of that level loads: the core's, the multigrid's and the planner's tests once more

@@ -65,30 +65,15 @@ INSTANTIATE_TEST_SUITE_P(Planner, StreetMapSample, ::testing::ValuesIn(kStreetMa
 // run_scenarios schedules the scenarios' components on worker threads. Whatever the worker count,
 // every query must get what a Planner of its own gives (the field of that scenario's goal, the
 // same path), in file order, including unreachable starts. 160^2 takes the layered multigrid, and
-// its levels are below the multigrid's parallel threshold, so every solve is one thread's.
+// its levels are below the multigrid's parallel threshold, so every solve is one thread's. (The
+// fields solved scenario by scenario; the map's factor is test_planner_map_factor.cpp's.)
 TEST(RunScenarios, WorkersGiveEachScenarioThePlannersOwnResult) {
   Grid map = generate_random({160, 160}, 0.25, 7);
   // a pocket walled off: the start of the last scenario, which no goal reaches
   for (Index y = 79; y <= 81; ++y)
     for (Index x = 79; x <= 81; ++x)
       map.set(Coord{x, y}, x == 80 && y == 80 ? CellKind::Free : CellKind::DirichletObstacle);
-  std::vector<Scenario> scen;
-  std::mt19937_64 rng(11);
-  std::uniform_int_distribution<Index> pick(0, 159);
-  auto free_cell = [&] {
-    for (;;) {
-      Coord c{pick(rng), pick(rng)};
-      if (map.at(c) == CellKind::Free) return c;
-    }
-  };
-  while (scen.size() < 8) {
-    Scenario s;
-    s.width = s.height = 160;
-    s.line = static_cast<long>(scen.size()) + 2;
-    s.start = free_cell();
-    s.goal = free_cell();
-    scen.push_back(s);
-  }
+  std::vector<Scenario> scen = test::random_scenarios(map, 8, 11);
   scen.back().start = {80, 80};
   const std::vector<double> ks{0.0, 0.5, 1.0};
   int unreachable = 0;
@@ -109,7 +94,8 @@ TEST(RunScenarios, WorkersGiveEachScenarioThePlannersOwnResult) {
       }
     }
     for (int jobs : {1, 2, 3}) {
-      const auto runs = run_scenarios(map, scen, "synthetic.scen", mix, ks, {}, true, {}, jobs);
+      const auto runs = run_scenarios(map, scen, "synthetic.scen", mix, ks, {}, true, {}, jobs,
+                                      ScenarioFields::PerScenario);
       ASSERT_EQ(runs.size(), mix == BoundaryMix::Mixed ? 3u : 1u);
       for (std::size_t w = 0; w < runs.size(); ++w) {
         ASSERT_EQ(runs[w].results.size(), scen.size());

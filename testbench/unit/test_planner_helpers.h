@@ -4,10 +4,13 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "hfgrid/core/grid.h"
+#include "hfgrid/core/map_io.h"
 #include "hfgrid/planner/streamline.h"
 
 namespace hfgrid::test {
@@ -42,6 +45,30 @@ inline std::vector<char> bfs_reaches_goal(const Grid& g) {
       }
   }
   return seen;
+}
+
+/// `n` scenarios on a 2-D `map` with start and goal drawn uniformly among its free cells
+/// (std::mt19937_64 seeded with `seed`), lines numbered from 2 as in a .scen file.
+inline std::vector<Scenario> random_scenarios(const Grid& map, std::size_t n, std::uint64_t seed) {
+  std::vector<Scenario> scen;
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<Index> px(0, map.shape().extent(0) - 1), py(0, map.shape().extent(1) - 1);
+  auto free_cell = [&] {
+    for (;;) {
+      Coord c{px(rng), py(rng)};
+      if (map.at(c) == CellKind::Free) return c;
+    }
+  };
+  while (scen.size() < n) {
+    Scenario s;
+    s.width = map.shape().extent(0);
+    s.height = map.shape().extent(1);
+    s.line = static_cast<long>(scen.size()) + 2;
+    s.start = free_cell();
+    s.goal = free_cell();
+    scen.push_back(s);
+  }
+  return scen;
 }
 
 /// Separating-axis test (Ericson, "Real-Time Collision Detection", §5.3.3): does the segment

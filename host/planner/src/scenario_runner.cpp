@@ -6,6 +6,7 @@
 #include <exception>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -13,6 +14,7 @@
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/parallel_for.h"
 #include "hfgrid/core/stopwatch.h"
+#include "hfgrid/planner/map_factor.h"
 #include "hfgrid/planner/path_check.h"
 
 namespace hfgrid {
@@ -36,7 +38,24 @@ std::vector<std::size_t> sample_scenarios(std::size_t total, std::size_t n, std:
   return idx;
 }
 
+ScenarioFields parse_scenario_fields(const std::string& text, const std::string& what) {
+  for (ScenarioFields f : {ScenarioFields::Auto, ScenarioFields::PerScenario, ScenarioFields::MapFactor})
+    if (text == to_string(f)) return f;
+  throw InputError(what + ": '" + text + "' is not one of auto|per-scenario|map-factor");
+}
+
+const char* to_string(ScenarioFields fields) {
+  switch (fields) {
+    case ScenarioFields::Auto: return "auto";
+    case ScenarioFields::PerScenario: return "per-scenario";
+    case ScenarioFields::MapFactor: return "map-factor";
+  }
+  return "?";
+}
+
 namespace {
+
+constexpr auto uz = [](int i) { return static_cast<std::size_t>(i); };
 
 /// One scenario in flight: its goal's grid, set up by the first of its component tasks to start,
 /// and the components, planned on by the task that finishes last.
@@ -57,7 +76,7 @@ std::vector<ScenarioRun> run_scenarios(const Grid& map, const std::vector<Scenar
                                        const std::vector<double>& ks, const StreamlineParams& params,
                                        bool keep_paths,
                                        const std::function<void(std::size_t, std::size_t)>& progress,
-                                       int jobs) {
+                                       int jobs, ScenarioFields fields) {
   if (jobs < 0) throw InputError("jobs: must be >= 1 (0: one per processor), got " + std::to_string(jobs));
   for (const auto& s : scenarios) check_scenario(s, map, scen_path);
   std::vector<double> weights =
@@ -81,6 +100,44 @@ std::vector<ScenarioRun> run_scenarios(const Grid& map, const std::vector<Scenar
   // threads of each worker's solves: its share of the processors, within OpenMP's thread count
   // (OMP_NUM_THREADS=1 keeps every solve on one thread, also with one worker)
   const int team = std::max(1, std::min(max_threads(), procs / workers));
+  // The map's factors (component 0 Dirichlet, 1 Neumann), made before the scenarios start, the
+  // two on two threads when there are two workers.
+  const bool factored =
+      fields == ScenarioFields::MapFactor ||
+      (fields == ScenarioFields::Auto && map.dims() == 2 && scenarios.size() >= kMapFactorMinScenarios);
+  std::array<std::optional<MapFactor>, 2> factor;
+  std::array<std::string, 2> declined;
+  double factor_s = 0.0;
+  if (factored && !scenarios.empty()) {
+    const auto t0 = SteadyClock::now();
+    auto make = [&](int c) {
+      factor[uz(c)] = MapFactor::make(map, c == 0 ? CellKind::DirichletObstacle : CellKind::NeumannObstacle,
+                                      &declined[uz(c)]);
+    };
+    if (per == 2 && workers >= 2) {
+      std::exception_ptr neumann_failure;
+      std::thread neumann([&] {
+        try {
+          make(1);
+        } catch (...) {
+          neumann_failure = std::current_exception();
+        }
+      });
+      try {
+        make(0);
+      } catch (...) {
+        neumann.join();
+        throw;
+      }
+      neumann.join();
+      if (neumann_failure) std::rethrow_exception(neumann_failure);
+    } else {
+      for (int c = 0; c < 2; ++c)
+        if (per == 2 || c == (mix == BoundaryMix::Neumann ? 1 : 0)) make(c);
+    }
+    factor_s = seconds_since(t0);
+  }
+  std::atomic<Index> factor_fields{0};
   std::vector<Slot> slots(scenarios.size());
   std::atomic<std::size_t> next{0};
   std::atomic<bool> stop{false};
@@ -110,8 +167,15 @@ std::vector<ScenarioRun> run_scenarios(const Grid& map, const std::vector<Scenar
           slot.pending.store(static_cast<int>(per));
         });
         const auto t0 = SteadyClock::now();
-        slot.comp[static_cast<std::size_t>(c)] = PlanningField::compute_component(
-            slot.grid, c == 0 ? CellKind::DirichletObstacle : CellKind::NeumannObstacle, team);
+        const std::optional<MapFactor>& mf = factor[static_cast<std::size_t>(c)];
+        const Index goal_cell = map.shape().index(scenarios[si].goal);
+        if (mf && mf->covers(goal_cell)) {
+          slot.comp[static_cast<std::size_t>(c)] = mf->field(goal_cell);
+          factor_fields.fetch_add(1);
+        } else {
+          slot.comp[static_cast<std::size_t>(c)] = PlanningField::compute_component(
+              slot.grid, c == 0 ? CellKind::DirichletObstacle : CellKind::NeumannObstacle, team);
+        }
         slot.comp_s[static_cast<std::size_t>(c)] = seconds_since(t0);
         if (slot.pending.fetch_sub(1) != 1) continue;  // the other component is still being solved
         const auto t1 = SteadyClock::now();
@@ -149,6 +213,16 @@ std::vector<ScenarioRun> run_scenarios(const Grid& map, const std::vector<Scenar
   }
   if (failure) std::rethrow_exception(failure);
 
+  std::string factor_note;
+  for (int c = 0; c < 2; ++c)
+    if (!declined[uz(c)].empty())
+      factor_note += std::string(factor_note.empty() ? "" : "; ") + (c == 0 ? "dirichlet" : "neumann") +
+                     " component not factored: " + declined[uz(c)];
+  for (ScenarioRun& run : runs) {
+    run.factor_s = factor_s;
+    run.factor_fields = factor_fields.load();
+    run.factor_note = factor_note;
+  }
   std::vector<std::vector<double>> angles(weights.size());
   std::vector<double> turn_sum(weights.size(), 0.0), len_sum(weights.size(), 0.0);
   std::vector<double> ratio_sum(weights.size(), 0.0);

@@ -1,6 +1,10 @@
 #include "hfgrid/planner/wide_cholesky.h"
 
 #include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <string>
 
 #include "hfgrid/core/error.h"
@@ -30,7 +34,7 @@ void WideCholesky::factor(const SparseMatrix& a, std::span<const int> band) {
   factorize(a);
 }
 
-void WideCholesky::analyze(const SparseMatrix& a_in, std::span<const int> band) {
+void WideCholesky::analyze(const SparseMatrix& a_in, std::span<const int> band, bool simplicial) {
   const int n = static_cast<int>(a_in.rows());
   if (a_in.cols() != n || static_cast<int>(band.size()) != n)
     throw Error("WideCholesky::analyze: matrix and band sizes disagree");
@@ -72,7 +76,7 @@ void WideCholesky::analyze(const SparseMatrix& a_in, std::span<const int> band) 
   // 30-50% system time) make two factorisations on two threads cost twice the CPU time of
   // the simplicial ones; 3-D C-spaces (thousands of flops per entry) stay supernodal.
   // Both are left in LL^T form and walked by solve().
-  c.supernodal = CHOLMOD_AUTO;
+  c.supernodal = simplicial ? CHOLMOD_SIMPLICIAL : CHOLMOD_AUTO;
   c.supernodal_switch = kSupernodalSwitch;
   c.final_ll = 1;
   c.final_super = 1;
@@ -122,20 +126,13 @@ WideCholesky WideCholesky::copy_symbolic() const {
   return out;
 }
 
-std::vector<Wide> WideCholesky::solve(const Eigen::VectorXd& b) {
-  const auto t0 = SteadyClock::now();
-  const Index n = stats_.unknowns;
-  if (b.size() != n) throw Error("WideCholesky::solve: right-hand side of the wrong size");
-  std::vector<Wide> out(static_cast<std::size_t>(n));
-  if (n == 0) return out;
-  const cholmod_factor* f = impl_->factor;
-  const int* perm = static_cast<const int*>(f->Perm);
+namespace {
+
+/// The two substitutions L y = x, L^T u = y in place on x (the permuted numbering of the factor
+/// f, LL^T form). Every term added is nonnegative for b >= 0 (wide_cholesky.h); columns whose y
+/// is zero are skipped, so a unit right-hand side costs its elimination-tree path forwards.
+void substitute(const cholmod_factor* f, std::vector<Wide>& x) {
   const double* lx = static_cast<const double*>(f->x);
-
-  // L is the factor of P A P^T: work in the permuted numbering, x[k] = (P b)_k.
-  std::vector<Wide> x(static_cast<std::size_t>(n));
-  for (Index k = 0; k < n; ++k) x[static_cast<std::size_t>(k)] = Wide::from_double(b[perm[k]]);
-
   if (f->is_super) {
     const int* super = static_cast<const int*>(f->super);
     const int* pi = static_cast<const int*>(f->pi);
@@ -151,8 +148,8 @@ std::vector<Wide> WideCholesky::solve(const Eigen::VectorXd& b) {
       for (int jj = 0; jj < nscol; ++jj) {
         const double* col = block + static_cast<std::ptrdiff_t>(jj) * nsrow;
         Wide& yj = x[static_cast<std::size_t>(k1 + jj)];
-        yj = yj * (1.0 / col[jj]);
         if (yj.is_zero()) continue;
+        yj = yj * (1.0 / col[jj]);
         for (int ii = jj + 1; ii < nsrow; ++ii)
           add_scaled(x[static_cast<std::size_t>(rows[psi + ii])], -col[ii], yj);
       }
@@ -170,28 +167,98 @@ std::vector<Wide> WideCholesky::solve(const Eigen::VectorXd& b) {
         x[static_cast<std::size_t>(k1 + jj)] = acc * (1.0 / col[jj]);
       }
     }
-  } else {
-    // Simplicial LL^T: column j holds p[j] .. p[j] + nz[j] - 1, its diagonal first.
-    const int* cp = static_cast<const int*>(f->p);
-    const int* ci = static_cast<const int*>(f->i);
-    const int* cnz = static_cast<const int*>(f->nz);
-    for (Index j = 0; j < n; ++j) {
-      const int p0 = cp[j], p1 = cp[j] + cnz[j];
-      Wide& yj = x[static_cast<std::size_t>(j)];
-      yj = yj * (1.0 / lx[p0]);
-      if (yj.is_zero()) continue;
-      for (int k = p0 + 1; k < p1; ++k) add_scaled(x[static_cast<std::size_t>(ci[k])], -lx[k], yj);
-    }
-    for (Index j = n - 1; j >= 0; --j) {
-      const int p0 = cp[j], p1 = cp[j] + cnz[j];
-      Wide acc = x[static_cast<std::size_t>(j)];
-      for (int k = p0 + 1; k < p1; ++k) add_scaled(acc, -lx[k], x[static_cast<std::size_t>(ci[k])]);
-      x[static_cast<std::size_t>(j)] = acc * (1.0 / lx[p0]);
-    }
+    return;
   }
+  // Simplicial LL^T: column j holds p[j] .. p[j] + nz[j] - 1, its diagonal first.
+  const auto n = static_cast<Index>(f->n);
+  const int* cp = static_cast<const int*>(f->p);
+  const int* ci = static_cast<const int*>(f->i);
+  const int* cnz = static_cast<const int*>(f->nz);
+  for (Index j = 0; j < n; ++j) {
+    const int p0 = cp[j], p1 = cp[j] + cnz[j];
+    Wide& yj = x[static_cast<std::size_t>(j)];
+    if (yj.is_zero()) continue;
+    yj = yj * (1.0 / lx[p0]);
+    for (int k = p0 + 1; k < p1; ++k) add_scaled(x[static_cast<std::size_t>(ci[k])], -lx[k], yj);
+  }
+  // Back substitution u_j = (y_j + sum_k |l_kj| u_k) / l_jj, summed in double at the column's
+  // largest exponent E: each term is m_k 2^(e_k - E) scaled exactly by a power of two built from
+  // its bits, so the sum rounds as add_scaled's would, without a renormalisation per term. A term
+  // below 2^-1022 of 2^E is dropped (it is zero or, as add_scaled drops it, negligible).
+  constexpr std::int64_t kNone = std::numeric_limits<std::int64_t>::min();
+  auto scale = [](std::int64_t d) {  // 2^d for d <= 0; 0 below -1022
+    d = std::max<std::int64_t>(d, -1023);
+    return std::bit_cast<double>(static_cast<std::uint64_t>(std::min<std::int64_t>(d, 0) + 1023) << 52);
+  };
+  for (Index j = n - 1; j >= 0; --j) {
+    const int p0 = cp[j], p1 = cp[j] + cnz[j];
+    const Wide xj = x[static_cast<std::size_t>(j)];
+    std::int64_t emax = xj.m > 0.0 ? xj.e : kNone;
+    for (int k = p0 + 1; k < p1; ++k) {
+      const Wide& w = x[static_cast<std::size_t>(ci[k])];
+      emax = std::max(emax, w.m > 0.0 ? w.e : kNone);
+    }
+    if (emax == kNone) continue;  // u_j = 0
+    double sum = xj.m * scale(xj.e - emax);
+    for (int k = p0 + 1; k < p1; ++k) {
+      const Wide& w = x[static_cast<std::size_t>(ci[k])];
+      sum += -lx[k] * w.m * scale(w.e - emax);
+    }
+    x[static_cast<std::size_t>(j)] = wide_detail::normalize(sum * (1.0 / lx[p0]), emax);
+  }
+}
+
+}  // namespace
+
+std::vector<Wide> WideCholesky::solve(const Eigen::VectorXd& b) {
+  const auto t0 = SteadyClock::now();
+  const Index n = stats_.unknowns;
+  if (b.size() != n) throw Error("WideCholesky::solve: right-hand side of the wrong size");
+  std::vector<Wide> out(static_cast<std::size_t>(n));
+  if (n == 0) return out;
+  const cholmod_factor* f = impl_->factor;
+  const int* perm = static_cast<const int*>(f->Perm);
+  // L is the factor of P A P^T: work in the permuted numbering, x[k] = (P b)_k.
+  std::vector<Wide> x(static_cast<std::size_t>(n));
+  for (Index k = 0; k < n; ++k) x[static_cast<std::size_t>(k)] = Wide::from_double(b[perm[k]]);
+  substitute(f, x);
   for (Index k = 0; k < n; ++k) out[static_cast<std::size_t>(perm[k])] = x[static_cast<std::size_t>(k)];
   stats_.solve_s = seconds_since(t0);
   return out;
+}
+
+void WideCholesky::solve_unit(Index i, std::vector<Wide>& x) const {
+  const Index n = stats_.unknowns;
+  if (i < 0 || i >= n)
+    throw Error("WideCholesky::solve_unit: unknown " + std::to_string(i) + " out of range");
+  const cholmod_factor* f = impl_->factor;
+  if (f == nullptr || f->xtype == CHOLMOD_PATTERN) throw Error("WideCholesky::solve_unit: no numeric factor");
+  const int* perm = static_cast<const int*>(f->Perm);
+  x.assign(static_cast<std::size_t>(n), Wide{});
+  for (Index k = 0; k < n; ++k)
+    if (perm[k] == i) x[static_cast<std::size_t>(k)] = Wide{1.0, 0};
+  substitute(f, x);
+}
+
+std::span<const int> WideCholesky::permutation() const {
+  const cholmod_factor* f = impl_->factor;
+  if (f == nullptr || stats_.unknowns == 0) return {};
+  return {static_cast<const int*>(f->Perm), static_cast<std::size_t>(stats_.unknowns)};
+}
+
+double WideCholesky::smallest_offdiagonal() const {
+  const cholmod_factor* f = impl_->factor;
+  if (f == nullptr || f->xtype == CHOLMOD_PATTERN || stats_.unknowns == 0)
+    return std::numeric_limits<double>::infinity();
+  const double* lx = static_cast<const double*>(f->x);
+  double smallest = std::numeric_limits<double>::infinity();
+  // a supernodal factor stores explicit zeros in its relaxed supernodes: no test of underflow
+  if (f->is_super) throw Error("WideCholesky::smallest_offdiagonal: needs a simplicial factor");
+  const int* cp = static_cast<const int*>(f->p);
+  const int* cnz = static_cast<const int*>(f->nz);
+  for (std::size_t j = 0; j < f->n; ++j)
+    for (int k = cp[j] + 1; k < cp[j] + cnz[j]; ++k) smallest = std::min(smallest, std::abs(lx[k]));
+  return smallest;
 }
 
 }  // namespace hfgrid

@@ -42,7 +42,32 @@ struct ScenarioRun {
   double field_s =
       0.0;  ///< seconds, summed over the scenarios, each field shared among the weights planned on it
   double query_s = 0.0;  ///< seconds, summed over queries
+  /// Seconds spent factoring the map for every goal at once (MapFactor, both components, wall
+  /// time), shared by all scenarios and weights and not part of any field_s; 0 without it.
+  double factor_s = 0.0;
+  /// Component fields taken from the map's factor; the others were solved scenario by scenario.
+  Index factor_fields = 0;
+  /// Why a component was not factored (MapFactor::make's reason), empty when both were or
+  /// none was tried.
+  std::string factor_note;
 };
+
+/// How run_scenarios makes each scenario's field.
+enum class ScenarioFields {
+  /// One factorisation of the map per component, every goal's field from it (map_factor.h),
+  /// for a 2-D map with at least kMapFactorMinScenarios scenarios; otherwise per scenario.
+  Auto,
+  /// Every field solved on its own (PlanningField::compute_component).
+  PerScenario,
+  /// The map's factor whatever the map and the number of scenarios.
+  MapFactor,
+};
+/// "auto", "per-scenario" or "map-factor" (InputError naming `what` otherwise), and back.
+ScenarioFields parse_scenario_fields(const std::string& text, const std::string& what);
+const char* to_string(ScenarioFields fields);
+/// Scenarios from which ScenarioFields::Auto factors a 2-D map: a factorisation costs about two
+/// layered fields on a 256^2 street map (docs/performance.md, "Eighth pass").
+inline constexpr std::size_t kMapFactorMinScenarios = 8;
 
 /// `n` distinct indices of [0, total) drawn by a seeded partial Fisher-Yates shuffle of
 /// std::mt19937_64 (its sequence is fixed by the standard), returned in ascending order; all of
@@ -58,6 +83,10 @@ std::vector<Scenario> select_scenarios(const std::vector<Scenario>& all, std::op
 /// `progress(done, total)` is called after each scenario (all its weights planned), from one
 /// thread at a time; `done` counts up, the scenarios finish about in file order.
 ///
+/// `fields` chooses how the fields are made. With a map factor, a component the factor declines
+/// (MapFactor::make: underflow, size) and a goal it does not cover are solved per scenario, and
+/// ScenarioRun::factor_note says why.
+///
 /// `jobs` component solves run at once, each on its own thread (0: one per processor); each solve
 /// gets processors / jobs threads, at most OpenMP's thread count (OMP_NUM_THREADS). The tasks are the
 /// scenarios' components in file order: a scenario's field is made by whichever worker solves its last
@@ -66,13 +95,14 @@ std::vector<Scenario> select_scenarios(const std::vector<Scenario>& all, std::op
 /// solved by processors / jobs threads whatever runs beside it, and the sums are taken in scenario order).
 /// ScenarioResult::field_s is the field's own time, as PlanningField::compute() would take it: its
 /// components' solve times (the longer of the two when two workers run, their sum with one) plus
-/// the making of the field from them.
+/// the making of the field from them. With the map's factor a component's time is its two
+/// substitutions; the factorisation, made once before the scenarios, is ScenarioRun::factor_s.
 std::vector<ScenarioRun> run_scenarios(const Grid& map, const std::vector<Scenario>& scenarios,
                                        const std::string& scen_path, BoundaryMix mix,
                                        const std::vector<double>& ks, const StreamlineParams& params = {},
                                        bool keep_paths = false,
                                        const std::function<void(std::size_t, std::size_t)>& progress = {},
-                                       int jobs = 0);
+                                       int jobs = 0, ScenarioFields fields = ScenarioFields::Auto);
 
 /// The columns of scenario_csv, in order.
 const std::vector<std::string>& scenario_csv_columns();

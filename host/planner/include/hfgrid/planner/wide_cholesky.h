@@ -64,7 +64,9 @@ class WideCholesky {
   /// factorize() computes the numeric factor of a matrix with exactly the analysed pattern
   /// (explicit zeros allowed). Several matrices with one pattern (the Dirichlet and Neumann
   /// systems of one map differ only in values) share one analysis through copy_symbolic().
-  void analyze(const SparseMatrix& a, std::span<const int> band);
+  /// `simplicial` keeps CHOLMOD from choosing its supernodal factorisation (see
+  /// smallest_offdiagonal()).
+  void analyze(const SparseMatrix& a, std::span<const int> band, bool simplicial = false);
   void factorize(const SparseMatrix& a);
   /// A new factorisation object holding a copy of this one's symbolic analysis (call after
   /// analyze(), before factorize()); it has its own CHOLMOD workspace, so the two may factorize
@@ -73,6 +75,20 @@ class WideCholesky {
 
   /// Solves A u = b (b >= 0) with wide-exponent substitutions.
   std::vector<Wide> solve(const Eigen::VectorXd& b);
+  /// Column i of A^{-1} (A u = e_i) with the same substitutions, into `x` in the factor's order:
+  /// x[k] is u at unknown permutation()[k]. Const, so several threads may solve on one factor at
+  /// once (each with its own `x`). The forward substitution visits only the columns on the
+  /// elimination-tree path of i. Throws hfgrid::Error without a numeric factor.
+  void solve_unit(Index i, std::vector<Wide>& x) const;
+  /// The fill-reducing order: position k of the factor holds unknown permutation()[k] (empty
+  /// before analyze()).
+  std::span<const int> permutation() const;
+  /// The smallest magnitude of an entry of L below its diagonal, +inf without one. In a
+  /// simplicial factor of an M-matrix every such entry is a sum of same-signed terms and nonzero
+  /// in exact arithmetic, so one far inside the double range was computed without losing a term
+  /// that matters to underflow (docs/planner.md, "One factor for every goal"). Throws
+  /// hfgrid::Error for a supernodal factor (its relaxed supernodes hold explicit zeros).
+  double smallest_offdiagonal() const;
 
   const WideFactorStats& stats() const { return stats_; }
 
