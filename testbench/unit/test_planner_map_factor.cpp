@@ -84,6 +84,26 @@ TEST(MapFactor, EachGoalsFieldMatchesTheWideCholeskyOfThatGoalOnStreetMaps) {
   }
 }
 
+TEST(MapFactor, MatchesTheWideCholeskyIn3DWithAPeriodicAxis) {
+  // the factor is n-dimensional (only run_scenarios keeps to 2-D maps): a 14 x 11 x 9 grid with a
+  // periodic first axis, 25 % obstacles, against the banded wide Cholesky of each goal
+  Grid map = generate_random({14, 11, 9}, 0.25, 4);
+  map.shape().set_periodic(0, true);
+  for (CellKind kind : {CellKind::DirichletObstacle, CellKind::NeumannObstacle}) {
+    const auto mf = MapFactor::make(map, kind);
+    ASSERT_TRUE(mf.has_value());
+    int goals = 0;
+    for (Index cell = 7; cell < map.size() && goals < 6; cell += 97) {
+      if (map[cell] != CellKind::Free || !mf->covers(cell)) continue;
+      ++goals;
+      const Agreement a = compare(mf->field(cell), solve_wide(with_goal(map, map.shape().coord(cell), kind)));
+      EXPECT_EQ(a.zero_mismatches, 0) << to_string(kind) << " cell " << cell;
+      EXPECT_LT(a.worst, 1e-10) << to_string(kind) << " cell " << cell;
+    }
+    EXPECT_EQ(goals, 6);
+  }
+}
+
 TEST(MapFactor, OneWideCorridorFollowsTheAnalyticDecayWhereDoubleUnderflows) {
   // u = sinh(a (len - x)) / sinh(a len), cosh a = 2: the 1-wide case of the corridor solution
   // of test_planner_field.cpp (the ring lies above, below and beyond x = len - 1; the goal at x = 0).
