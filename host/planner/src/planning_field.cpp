@@ -87,36 +87,36 @@ std::shared_ptr<const WideField> with_neumann_ghosts(const Grid& grid, const Wid
   auto out = std::make_shared<WideField>(f);
   const auto& shape = grid.shape();
   const int n = shape.dims();
-  for (Index c = 0; c < grid.size(); ++c) {
+  int blocks = 1;
+  for (int a = 0; a < n; ++a) blocks *= 3;
+  // a cell's coordinates and neighbours from the cursor (no division, no allocation per cell)
+  for (CellCursor cur(shape); cur.valid(); cur.next()) {
+    const Index c = cur.cell();
     if (!is_blocked(grid[c]) || grid[c] == CellKind::Source) continue;
     Wide sum;
     int cnt = 0;
     for (int a = 0; a < n; ++a)
       for (int d = -1; d <= 1; d += 2) {
-        const Index nb = shape.neighbor(c, a, d);
+        const Index nb = cur.neighbor(a, d);
         if (nb >= 0 && !is_blocked(grid[nb])) {
           sum = sum + f.u[static_cast<std::size_t>(nb)];
           ++cnt;
         }
       }
     if (cnt == 0) {
-      const Coord cc = shape.coord(c);
-      int blocks = 1;
-      for (int a = 0; a < n; ++a) blocks *= 3;
       for (int j = 0; j < blocks; ++j) {
-        Coord q = cc;
+        Index nb = 0;
         bool inside = true;
-        for (int a = 0, r = j; a < n; ++a, r /= 3) {
-          Index& x = q[static_cast<std::size_t>(a)];
-          x += r % 3 - 1;
+        for (int a = 0, r = j; a < n && inside; ++a, r /= 3) {
+          Index x = cur.coord(a) + r % 3 - 1;
           const Index e = shape.extent(a);
           if (shape.periodic(a))
             x = (x % e + e) % e;
           else if (x < 0 || x >= e)
             inside = false;
+          nb += x * shape.stride(a);
         }
         if (!inside) continue;
-        const Index nb = shape.index(q);
         if (!is_blocked(grid[nb])) {
           sum = sum + f.u[static_cast<std::size_t>(nb)];
           ++cnt;

@@ -181,18 +181,41 @@ void substitute(const cholmod_factor* f, std::vector<Wide>& x) {
     yj = yj * (1.0 / lx[p0]);
     for (int k = p0 + 1; k < p1; ++k) add_scaled(x[static_cast<std::size_t>(ci[k])], -lx[k], yj);
   }
-  // Back substitution u_j = (y_j + sum_k |l_kj| u_k) / l_jj, summed in double at the column's
-  // largest exponent E: each term is m_k 2^(e_k - E) scaled exactly by a power of two built from
-  // its bits, so the sum rounds as add_scaled's would, without a renormalisation per term. A term
-  // below 2^-1022 of 2^E is dropped (it is zero or, as add_scaled drops it, negligible).
+  // Back substitution u_j = (y_j + sum_k |l_kj| u_k) / l_jj, summed in double at a reference
+  // exponent R: each term m_k 2^(e_k - R) is scaled exactly by a power of two built from its bits,
+  // so the sum rounds as add_scaled's would, without a renormalisation per term. R is the
+  // exponent of the column's first row below the diagonal (its parent in the elimination tree),
+  // so the largest term is at least 2^0 of 2^R; should it exceed 2^960 of it (a double could
+  // overflow), or the parent be zero, the column is summed again at its largest exponent. A term
+  // below 2^-1022 of the largest is dropped, as add_scaled drops it.
   constexpr std::int64_t kNone = std::numeric_limits<std::int64_t>::min();
-  auto scale = [](std::int64_t d) {  // 2^d for d <= 0; 0 below -1022
-    d = std::max<std::int64_t>(d, -1023);
-    return std::bit_cast<double>(static_cast<std::uint64_t>(std::min<std::int64_t>(d, 0) + 1023) << 52);
+  constexpr std::int64_t kMaxShift = 960;
+  auto scale = [](std::int64_t d) {  // 2^d, 0 below -1022, d capped at 1023
+    d = std::clamp<std::int64_t>(d, -1023, 1023);
+    return std::bit_cast<double>(static_cast<std::uint64_t>(d + 1023) << 52);
   };
   for (Index j = n - 1; j >= 0; --j) {
     const int p0 = cp[j], p1 = cp[j] + cnz[j];
     const Wide xj = x[static_cast<std::size_t>(j)];
+    const double inv_diag = 1.0 / lx[p0];
+    if (p1 > p0 + 1) {
+      const Wide& parent = x[static_cast<std::size_t>(ci[p0 + 1])];
+      if (parent.m > 0.0) {
+        const std::int64_t ref = parent.e;
+        std::int64_t dmax = xj.m > 0.0 ? xj.e - ref : 0;
+        double sum = xj.m * scale(xj.e - ref);
+        for (int k = p0 + 1; k < p1; ++k) {
+          const Wide& w = x[static_cast<std::size_t>(ci[k])];
+          const std::int64_t d = w.e - ref;
+          dmax = std::max(dmax, w.m > 0.0 ? d : 0);
+          sum += -lx[k] * w.m * scale(d);
+        }
+        if (dmax <= kMaxShift) {
+          x[static_cast<std::size_t>(j)] = wide_detail::normalize(sum * inv_diag, ref);
+          continue;
+        }
+      }
+    }
     std::int64_t emax = xj.m > 0.0 ? xj.e : kNone;
     for (int k = p0 + 1; k < p1; ++k) {
       const Wide& w = x[static_cast<std::size_t>(ci[k])];
@@ -204,7 +227,7 @@ void substitute(const cholmod_factor* f, std::vector<Wide>& x) {
       const Wide& w = x[static_cast<std::size_t>(ci[k])];
       sum += -lx[k] * w.m * scale(w.e - emax);
     }
-    x[static_cast<std::size_t>(j)] = wide_detail::normalize(sum * (1.0 / lx[p0]), emax);
+    x[static_cast<std::size_t>(j)] = wide_detail::normalize(sum * inv_diag, emax);
   }
 }
 
