@@ -25,7 +25,6 @@ std::optional<MapFactor> MapFactor::make(const Grid& map, CellKind obstacle, std
   const LaplaceSystem sys = assemble_laplace(g);
   MapFactor out;
   out.shape_ = g.shape();
-  out.unknown_of_cell_ = sys.unknown_of_cell;
   out.stats_.unknowns = sys.unknowns();
   if (sys.unknowns() > 0) {
     // one elimination band: a fill-reducing order (CAMD with one set is AMD), simplicial so that
@@ -63,7 +62,7 @@ std::optional<MapFactor> MapFactor::make(const Grid& map, CellKind obstacle, std
 }
 
 bool MapFactor::covers(Index cell) const {
-  return cell >= 0 && cell < shape_.size() && unknown_of_cell_[static_cast<std::size_t>(cell)] >= 0;
+  return cell >= 0 && cell < shape_.size() && position_of_cell_[static_cast<std::size_t>(cell)] >= 0;
 }
 
 WideField MapFactor::field(Index cell) const {
@@ -72,8 +71,9 @@ WideField MapFactor::field(Index cell) const {
   // the column in the factor's order, in a buffer each thread keeps (a field per goal: no
   // allocation but the field's own)
   thread_local std::vector<Wide> v;
-  chol_.solve_unit(unknown_of_cell_[static_cast<std::size_t>(cell)], v);
-  const Wide vg = v[static_cast<std::size_t>(position_of_cell_[static_cast<std::size_t>(cell)])];
+  const int pos = position_of_cell_[static_cast<std::size_t>(cell)];
+  chol_.solve_unit(chol_.permutation()[static_cast<std::size_t>(pos)], v);
+  const Wide vg = v[static_cast<std::size_t>(pos)];
   if (vg.is_zero() || !std::isfinite(vg.m))
     throw Error("map factor: the goal's own entry of A^{-1} is " + std::to_string(vg.m));
   // u = v / v_g: the mantissas divided, the exponents subtracted

@@ -4,6 +4,7 @@
 #include <array>
 #include <atomic>
 #include <exception>
+#include <future>
 #include <limits>
 #include <mutex>
 #include <optional>
@@ -115,22 +116,10 @@ std::vector<ScenarioRun> run_scenarios(const Grid& map, const std::vector<Scenar
                                       &declined[uz(c)]);
     };
     if (per == 2 && workers >= 2) {
-      std::exception_ptr neumann_failure;
-      std::thread neumann([&] {
-        try {
-          make(1);
-        } catch (...) {
-          neumann_failure = std::current_exception();
-        }
-      });
-      try {
-        make(0);
-      } catch (...) {
-        neumann.join();
-        throw;
-      }
-      neumann.join();
-      if (neumann_failure) std::rethrow_exception(neumann_failure);
+      // the future's destructor waits for the Neumann factor should the Dirichlet one throw
+      auto neumann = std::async(std::launch::async, [&] { make(1); });
+      make(0);
+      neumann.get();  // rethrows the Neumann factor's failure
     } else {
       for (int c = 0; c < 2; ++c)
         if (per == 2 || c == (mix == BoundaryMix::Neumann ? 1 : 0)) make(c);

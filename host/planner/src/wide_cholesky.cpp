@@ -1,7 +1,6 @@
 #include "hfgrid/planner/wide_cholesky.h"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -190,44 +189,38 @@ void substitute(const cholmod_factor* f, std::vector<Wide>& x) {
   // below 2^-1022 of the largest is dropped, as add_scaled drops it.
   constexpr std::int64_t kNone = std::numeric_limits<std::int64_t>::min();
   constexpr std::int64_t kMaxShift = 960;
-  auto scale = [](std::int64_t d) {  // 2^d, 0 below -1022, d capped at 1023
-    d = std::clamp<std::int64_t>(d, -1023, 1023);
-    return std::bit_cast<double>(static_cast<std::uint64_t>(d + 1023) << 52);
-  };
   for (Index j = n - 1; j >= 0; --j) {
     const int p0 = cp[j], p1 = cp[j] + cnz[j];
     const Wide xj = x[static_cast<std::size_t>(j)];
-    const double inv_diag = 1.0 / lx[p0];
-    if (p1 > p0 + 1) {
-      const Wide& parent = x[static_cast<std::size_t>(ci[p0 + 1])];
-      if (parent.m > 0.0) {
-        const std::int64_t ref = parent.e;
-        std::int64_t dmax = xj.m > 0.0 ? xj.e - ref : 0;
-        double sum = xj.m * scale(xj.e - ref);
-        for (int k = p0 + 1; k < p1; ++k) {
-          const Wide& w = x[static_cast<std::size_t>(ci[k])];
-          const std::int64_t d = w.e - ref;
-          dmax = std::max(dmax, w.m > 0.0 ? d : 0);
-          sum += -lx[k] * w.m * scale(d);
-        }
-        if (dmax <= kMaxShift) {
-          x[static_cast<std::size_t>(j)] = wide_detail::normalize(sum * inv_diag, ref);
-          continue;
-        }
+    // the column's sum at exponent ref, and the largest shift of a nonzero term above ref
+    // (pow2 of -1023, the clamp's floor, is 0: such a term is dropped)
+    auto sum_at = [&](std::int64_t ref, std::int64_t& dmax) {
+      auto term = [&](const Wide& w, double c) {
+        const std::int64_t d = w.e - ref;
+        dmax = std::max(dmax, w.m > 0.0 ? d : std::int64_t{0});
+        return c * w.m * wide_detail::pow2(std::clamp<std::int64_t>(d, -1023, 1023));
+      };
+      double sum = term(xj, 1.0);
+      for (int k = p0 + 1; k < p1; ++k) sum += term(x[static_cast<std::size_t>(ci[k])], -lx[k]);
+      return sum;
+    };
+    std::int64_t ref = kNone, dmax = 0;
+    double sum = 0.0;
+    if (p1 > p0 + 1 && x[static_cast<std::size_t>(ci[p0 + 1])].m > 0.0) {
+      ref = x[static_cast<std::size_t>(ci[p0 + 1])].e;
+      sum = sum_at(ref, dmax);
+    }
+    if (ref == kNone || dmax > kMaxShift) {  // again at the column's largest exponent
+      ref = kNone;
+      if (xj.m > 0.0) ref = xj.e;
+      for (int k = p0 + 1; k < p1; ++k) {
+        const Wide& w = x[static_cast<std::size_t>(ci[k])];
+        if (w.m > 0.0) ref = std::max(ref, w.e);
       }
+      if (ref == kNone) continue;  // u_j = 0
+      sum = sum_at(ref, dmax);
     }
-    std::int64_t emax = xj.m > 0.0 ? xj.e : kNone;
-    for (int k = p0 + 1; k < p1; ++k) {
-      const Wide& w = x[static_cast<std::size_t>(ci[k])];
-      emax = std::max(emax, w.m > 0.0 ? w.e : kNone);
-    }
-    if (emax == kNone) continue;  // u_j = 0
-    double sum = xj.m * scale(xj.e - emax);
-    for (int k = p0 + 1; k < p1; ++k) {
-      const Wide& w = x[static_cast<std::size_t>(ci[k])];
-      sum += -lx[k] * w.m * scale(w.e - emax);
-    }
-    x[static_cast<std::size_t>(j)] = wide_detail::normalize(sum * inv_diag, emax);
+    x[static_cast<std::size_t>(j)] = wide_detail::normalize(sum * (1.0 / lx[p0]), ref);
   }
 }
 

@@ -65,7 +65,6 @@ class MapFactor {
  private:
   MapFactor() = default;
   GridShape shape_;
-  std::vector<Index> unknown_of_cell_;
   std::vector<int> position_of_cell_;  ///< per cell: its unknown's position in the factor, or -1
   WideCholesky chol_;
   MapFactorStats stats_;

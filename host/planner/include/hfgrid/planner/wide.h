@@ -74,7 +74,7 @@ struct Wide {
 
 namespace wide_detail {
 
-/// 2^k for an integer k in [-1022, 1023], built from its bits.
+/// 2^k for an integer k in [-1022, 1023] (0 for k = -1023), built from its bits.
 inline double pow2(std::int64_t k) {
   return std::bit_cast<double>(static_cast<std::uint64_t>(k + 1023) << 52);
 }
