@@ -758,11 +758,20 @@ std::vector<float> rb_sweep_reference(const multigrid::LevelLines& lv, const Eig
 }
 
 // The smoother's sweeps (both colours in one lagged pass over the lines wherever no axis >= 1 is
-// periodic) against the cell-by-cell red-black reference, forward and backward, on 2-D and 3-D
-// levels large enough for several threads.
+// periodic) against the cell-by-cell red-black reference, forward and backward, and the first
+// half sweep from a zero guess, on 1-D, 2-D and 3-D levels. The lines of 37 and 36 cells take the
+// vectorised blend of eight cells at a time (multigrid_parts.h, blend_colour) with a remainder,
+// in both colours, with and without the wrap of a periodic x axis (odd: its two ends share a
+// colour).
 TEST(MultigridParts, SweepsMatchTheCellByCellRedBlackSweep) {
-  const PartsCase cases[] = {
-      {{9, 7}, {false, false}}, {{8, 6, 5}, {false, false, false}}, {{7, 6}, {true, false}}};
+  const PartsCase cases[] = {{{9, 7}, {false, false}},
+                             {{8, 6, 5}, {false, false, false}},
+                             {{7, 6}, {true, false}},
+                             {{37, 5}, {false, false}},
+                             {{37, 4}, {true, false}},
+                             {{36, 3}, {true, false}},
+                             {{19, 4, 3}, {false, false, false}},
+                             {{41}, {false}}};
   unsigned seed = 31;
   for (const PartsCase& pc : cases) {
     const multigrid::LevelLines lv = lines_of(pc, multigrid::SeamOrder::SeamLines);
@@ -783,6 +792,13 @@ TEST(MultigridParts, SweepsMatchTheCellByCellRedBlackSweep) {
         EXPECT_NEAR(x[uz(k)], ref[uz(k)], 2e-6f * (1.0f + std::fabs(ref[uz(k)])))
             << "cell " << k << " of " << lv.cells << (forward ? " forward" : " backward");
     }
+    // from a zero guess: x holds values that the sweep must not read
+    std::vector<float> x(uz(lv.cells), 1e3f);
+    multigrid::gauss_seidel(lv, t.view(), 1, b.data(), x.data(), true, true);
+    const std::vector<float> ref = rb_sweep_reference(lv, m, b, std::vector<float>(uz(lv.cells), 0.0f), 0);
+    for (Index k = 0; k < lv.cells; ++k)
+      EXPECT_NEAR(x[uz(k)], ref[uz(k)], 2e-6f * (1.0f + std::fabs(ref[uz(k)])))
+          << "cell " << k << " of " << lv.cells << " from a zero guess";
   }
 }
 

@@ -10,6 +10,7 @@
 
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/parallel_for.h"
+#include "huge_pages.h"
 
 namespace hfgrid {
 
@@ -245,16 +246,23 @@ LaplaceSystem assemble_laplace(const Grid& grid, LaplaceForm form) {
     throw InputError("grid " + shape.to_string() + ": " + std::to_string(unknowns) +
                      " unknowns exceed the single-process sparse matrix limit");
   // The two maps are value-initialised by std::vector (a serial fill of 15 MB at 1024^2, the
-  // first touch of their pages): each on its own thread.
+  // first touch of their pages): each on its own thread, on huge pages.
   std::exception_ptr failed;
   auto allocate = [&](int part) {
     try {
+      // each block on huge pages before its first touch (huge_pages.h)
+      auto sized = [](auto& v, Index count) {
+        v.reserve(static_cast<std::size_t>(count));
+        detail::advise_huge_pages(v.data(), v.capacity() * sizeof(v[0]));
+        v.resize(static_cast<std::size_t>(count));
+      };
       if (part == 0) {
-        sys.unknown_of_cell.resize(static_cast<std::size_t>(n));
+        sized(sys.unknown_of_cell, n);
       } else {
-        sys.cell_of_unknown.resize(static_cast<std::size_t>(unknowns));
-        sys.diagonal.resize(static_cast<std::size_t>(unknowns));
+        sized(sys.cell_of_unknown, unknowns);
+        sized(sys.diagonal, unknowns);
         sys.b.resize(unknowns);
+        detail::advise_huge_pages(sys.b.data(), static_cast<std::size_t>(unknowns) * sizeof(double));
       }
     } catch (...) {
 #pragma omp critical(hfgrid_assemble_failure)

@@ -12,6 +12,7 @@
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/parallel_for.h"
 #include "hfgrid/core/stopwatch.h"
+#include "huge_pages.h"
 #include "multigrid/hierarchy.h"
 
 namespace hfgrid {
@@ -102,6 +103,29 @@ class OuterFcg {
     auto run = [&](const auto& st) {
       return multigrid::sum_range<1>(f_.lines, threads_, pf_, [&](Index L, double* acc) {
         const Index base = L * f_.e0;
+        if (f_.n <= 2 && f_.e0 > 1) {  // one loop (multigrid_parts.h, with_axis1_lines)
+          const Index e0 = f_.e0;
+          const double* xl = xp + base;
+          double sum = 0.0;
+          multigrid::with_axis1_lines(f_, L, [&](auto p, auto m, Index pb, Index mb) {
+            constexpr bool kP = decltype(p)::value, kM = decltype(m)::value;
+            auto row = [&](Index i, double nb) {
+              const double r =
+                  multigrid::keep(st, base + i, bp[base + i] - (double(st.diag(base + i)) * xl[i] - nb));
+              rf[base + i] = static_cast<float>(r);
+              return r * r;
+            };
+            auto off = [&](Index i) { return multigrid::axis1_at<kP, kM, double>(st, base, pb, mb, xp, i); };
+            sum += row(0, off(0) + multigrid::axis0_at<double>(st, e0, base, xl, 0));
+#pragma omp simd reduction(+ : sum)
+            for (Index i = 1; i < e0 - 1; ++i)
+              sum += row(i, off(i) + double(st.link(0, base + i)) * xl[i + 1] +
+                                double(st.link(0, base + i - 1)) * xl[i - 1]);
+            sum += row(e0 - 1, off(e0 - 1) + multigrid::axis0_at<double>(st, e0, base, xl, e0 - 1));
+          });
+          acc[0] += sum;
+          return;
+        }
         double* tmp = multigrid::scratch<double>(f_.e0);
         multigrid::offaxis_sum<double>(f_, st, L, xp, tmp);
         multigrid::add_axis0<double>(st, f_.e0, base, xp + base, tmp);
@@ -109,8 +133,7 @@ class OuterFcg {
           tmp[i] = multigrid::keep(st, base + i,
                                    bp[base + i] - (double(st.diag(base + i)) * xp[base + i] - tmp[i]));
         for (Index i = 0; i < f_.e0; ++i) rf[base + i] = static_cast<float>(tmp[i]);
-        acc[0] +=
-            multigrid::lane_sum(f_.e0, [&](Index i) { return std::array<double, 1>{tmp[i] * tmp[i]}; })[0];
+        acc[0] += multigrid::dot_line(tmp, tmp, f_.e0);
       })[0];
     };
     if (!h_.fine_weights_exact()) return run(exact_op_);
@@ -250,11 +273,14 @@ SolveReport MultigridSolver::solve(const LaplaceSystem& system, Eigen::VectorXd&
   rep.method = "mg";
   check_sizes(system);
   const Index m = system.unknowns();
-  // A u of another size is a cold start from 0: u is only sized here (its pages are first
-  // touched when the solution is stored, and so land on the caller's huge pages where it has
-  // them) and the iterate starts at 0 without reading u.
+  // A u of another size is a cold start from 0: u is only sized here, its whole 2 MiB pages
+  // marked for huge pages (huge_pages.h; they are first touched when the solution is stored),
+  // and the iterate starts at 0 without reading u.
   const bool cold = u.size() != m;
-  if (cold) u.resize(m);
+  if (cold) {
+    u.resize(m);
+    detail::advise_huge_pages(u.data(), static_cast<std::size_t>(m) * sizeof(double));
+  }
   last_levels_ = 0;
   last_setup_s_ = 0.0;
   const double bnorm = system.b.norm();

@@ -27,6 +27,26 @@ void residual_restrict(const Level& f, Level& c, int threads, const float* b, co
       for (Index k = c.child_begin[uz(L)]; k < c.child_begin[uz(L + 1)]; ++k) {
         const Index fl = c.child_lines[uz(k)];
         const Index fbase = fl * f.e0;
+        if (f.n <= 2 && f.e0 > 1) {  // the residual in one loop (multigrid_parts.h, with_axis1_lines)
+          const Index e0 = f.e0;
+          const float* xl = x + fbase;
+          with_axis1_lines(f, fl, [&](auto p, auto m, Index pb, Index mb) {
+            constexpr bool kP = decltype(p)::value, kM = decltype(m)::value;
+            auto res = [&](Index i, float nb) {
+              return keep(st, fbase + i, b[fbase + i] - st.diag(fbase + i) * xl[i] + nb);
+            };
+            tmp[0] = res(
+                0, axis1_at<kP, kM, float>(st, fbase, pb, mb, x, 0) + axis0_at<float>(st, e0, fbase, xl, 0));
+            for (Index i = 1; i < e0 - 1; ++i)
+              tmp[i] = res(i, axis1_at<kP, kM, float>(st, fbase, pb, mb, x, i) +
+                                  st.link(0, fbase + i) * xl[i + 1] + st.link(0, fbase + i - 1) * xl[i - 1]);
+            tmp[e0 - 1] = res(e0 - 1, axis1_at<kP, kM, float>(st, fbase, pb, mb, x, e0 - 1) +
+                                          axis0_at<float>(st, e0, fbase, xl, e0 - 1));
+          });
+          for (Index j = 0; j < pairs; ++j) cb[cbase + j] += tmp[2 * j] + tmp[2 * j + 1];
+          if (f.e0 & 1) cb[cbase + pairs] += tmp[f.e0 - 1];
+          continue;
+        }
         offaxis_sum<float>(f, st, fl, x, tmp);
         add_axis0<float>(st, f.e0, fbase, x + fbase, tmp);
         for (Index i = 0; i < f.e0; ++i)
@@ -73,9 +93,7 @@ void Hierarchy::kcycle(int l) {
   auto s1 = sum_range<2>(lv.lines, threads_, pl, [&](Index L, double* acc) {
     acc[0] += apply_line<float>(lv, st, L, x, v);  // rho1 = c1.A c1
     const Index base = L * lv.e0;
-    acc[1] += lane_sum(lv.e0, [&](Index i) {  // alpha1
-      return std::array<double, 1>{double(x[base + i]) * double(b[base + i])};
-    })[0];
+    acc[1] += dot_line(x + base, b + base, lv.e0);  // alpha1
   });
   const double rho1 = s1[0], alpha1 = s1[1];
   if (!(rho1 > 0.0)) return;
@@ -101,10 +119,7 @@ void Hierarchy::kcycle(int l) {
   auto s3 = sum_range<3>(lv.lines, threads_, pl, [&](Index L, double* acc) {
     acc[1] += apply_line<float>(lv, st, L, c2, wv);  // beta = c2.A c2
     const Index base = L * lv.e0;
-    const auto sums = lane_sum<2>(lv.e0, [&](Index i) {
-      return std::array<double, 2>{double(c2[base + i]) * double(v[base + i]),    // gamma
-                                   double(c2[base + i]) * double(rt[base + i])};  // alpha2
-    });
+    const auto sums = dot2_line(c2 + base, v + base, rt + base, lv.e0);  // gamma, alpha2
     acc[0] += sums[0];
     acc[2] += sums[1];
   });

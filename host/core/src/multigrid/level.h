@@ -96,37 +96,57 @@ decltype(auto) with_stencil(const Level& lv, F&& f) {
   return f(weights_of(lv));
 }
 
-/// The sum of f(i) over i in [0, n) in double, in four interleaved partial sums: one running sum
-/// is a chain of dependent additions, four let the processor overlap them.
-template <int K = 1, class F>
-inline std::array<double, K> lane_sum(Index n, F&& f) {
-  std::array<std::array<double, K>, 4> s{};
-  Index i = 0;
-  for (; i + 4 <= n; i += 4)
-    for (int j = 0; j < 4; ++j) {
-      const std::array<double, K> v = f(i + j);
-      for (int k = 0; k < K; ++k) s[uz(j)][uz(k)] += v[uz(k)];
-    }
-  for (; i < n; ++i) {
-    const std::array<double, K> v = f(i);
-    for (int k = 0; k < K; ++k) s[0][uz(k)] += v[uz(k)];
+/// sum_i a_i b_i over i in [0, n), in double, as one vectorised loop (omp simd: each lane keeps
+/// its partial sum, which also breaks the chain of dependent additions). The vectors come as
+/// arguments: read through a lambda's captures, GCC 12 left these loops scalar.
+template <class T>
+inline double dot_line(const T* a, const T* b, Index n) {
+  double sum = 0.0;
+#pragma omp simd reduction(+ : sum)
+  for (Index i = 0; i < n; ++i) sum += double(a[i]) * double(b[i]);
+  return sum;
+}
+
+/// {c.a, c.b} over i in [0, n), as dot_line.
+inline std::array<double, 2> dot2_line(const float* c, const float* a, const float* b, Index n) {
+  double ca = 0.0, cb = 0.0;
+#pragma omp simd reduction(+ : ca, cb)
+  for (Index i = 0; i < n; ++i) {
+    ca += double(c[i]) * double(a[i]);
+    cb += double(c[i]) * double(b[i]);
   }
-  std::array<double, K> out{};
-  for (int k = 0; k < K; ++k) out[uz(k)] = (s[0][uz(k)] + s[1][uz(k)]) + (s[2][uz(k)] + s[3][uz(k)]);
-  return out;
+  return {ca, cb};
 }
 
 /// y = A x on the line L; returns the line's sum of x * y (for p^T A p).
 template <class T, class St>
 inline double apply_line(const LevelLines& lv, const St& st, Index L, const T* x, T* y) {
   const Index e0 = lv.e0, base = L * e0;
+  if (lv.n <= 2 && e0 > 1) {  // one loop (multigrid_parts.h, with_axis1_lines)
+    double sum = 0.0;
+    with_axis1_lines(lv, L, [&](auto p, auto m, Index pb, Index mb) {
+      constexpr bool kP = decltype(p)::value, kM = decltype(m)::value;
+      const T* xl = x + base;
+      auto row = [&](Index i, T nb) {
+        y[base + i] = keep(st, base + i, T(st.diag(base + i)) * xl[i] - nb);
+        return double(y[base + i]) * double(xl[i]);
+      };
+      sum += row(0, axis1_at<kP, kM, T>(st, base, pb, mb, x, 0) + axis0_at<T>(st, e0, base, xl, 0));
+#pragma omp simd reduction(+ : sum)
+      for (Index i = 1; i < e0 - 1; ++i)
+        sum += row(i, axis1_at<kP, kM, T>(st, base, pb, mb, x, i) + T(st.link(0, base + i)) * xl[i + 1] +
+                          T(st.link(0, base + i - 1)) * xl[i - 1]);
+      sum += row(e0 - 1,
+                 axis1_at<kP, kM, T>(st, base, pb, mb, x, e0 - 1) + axis0_at<T>(st, e0, base, xl, e0 - 1));
+    });
+    return sum;
+  }
   T* tmp = scratch<T>(e0);
   offaxis_sum<T>(lv, st, L, x, tmp);
   add_axis0<T>(st, e0, base, x + base, tmp);
   for (Index i = 0; i < e0; ++i)
     y[base + i] = keep(st, base + i, T(st.diag(base + i)) * x[base + i] - tmp[i]);
-  return lane_sum(
-      e0, [&](Index i) { return std::array<double, 1>{double(y[base + i]) * double(x[base + i])}; })[0];
+  return dot_line(y + base, x + base, e0);
 }
 
 // ---- parallel reductions (for_range: hfgrid/core/parallel_for.h) ----

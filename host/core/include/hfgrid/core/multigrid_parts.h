@@ -29,8 +29,10 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <memory>
+#include <type_traits>
 #include <vector>
 
 #include "hfgrid/core/grid.h"
@@ -189,6 +191,101 @@ inline T axis0_at(const St& st, Index e0, Index base, const T* xl, Index i) {
   return left + right;
 }
 
+// ---- the same kernels in one loop over a line of a level of at most two axes ----
+// On such a level a line has at most two neighbour lines (along axis 1), so a cell's whole
+// neighbour sum is one expression: the line kernels below compute it in the loop that uses it,
+// where the n-D kernels first add the off-axis terms into a temporary line (offaxis_sum) and the
+// axis-0 terms into it again (add_axis0).
+
+/// f(P, M, pb, mb) for the line L of a level of one or two axes, with P (M) std::true_type where
+/// the line has a neighbour line at +1 (-1) along axis 1, whose first cell is pb (mb).
+template <class F>
+inline void with_axis1_lines(const LevelLines& lv, Index L, F&& f) {
+  const Index pb = lv.n == 2 ? lv.line_plus[uz(L)] : kNone;
+  const Index mb = lv.n == 2 ? lv.line_minus[uz(L)] : kNone;
+  if (pb != kNone && mb != kNone)
+    f(std::true_type{}, std::true_type{}, pb, mb);
+  else if (pb != kNone)
+    f(std::true_type{}, std::false_type{}, pb, mb);
+  else if (mb != kNone)
+    f(std::false_type{}, std::true_type{}, pb, mb);
+  else
+    f(std::false_type{}, std::false_type{}, pb, mb);
+}
+
+/// The axis-1 neighbour sum of cell base + i (P, M: with_axis1_lines).
+template <bool P, bool M, class T, class St>
+inline T axis1_at(const St& st, Index base, Index pb, Index mb, const T* x, Index i) {
+  T sum = T(0);
+  if constexpr (P) sum += T(st.link(1, base + i)) * x[pb + i];
+  if constexpr (M) sum += T(st.link(1, mb + i)) * x[mb + i];
+  return sum;
+}
+
+// Eight cells at a time (GCC's and Clang's vector extensions; the baseline x86-64 build runs
+// them as two SSE halves). No function takes or returns such a vector, so the baseline and the
+// x86-64-v3 builds of the core agree on every function's ABI.
+using Mask8 = std::int32_t __attribute__((vector_size(32)));
+
+/// xl[i] = tmp[i] for the cells 1 <= i < last of colour `start` (i % 2 == start), eight cells at
+/// a time on the bits: red-black Gauss-Seidel stores every other cell, which GCC 12 does not
+/// vectorise (a store under a condition is control flow in the loop). Computing the new values
+/// straight into the line would save this pass but stalls: the next vector's load of its left
+/// neighbours partly overlaps the store just made, which the store buffer cannot forward.
+inline void blend_colour(const float* tmp, float* xl, Index last, Index start) {
+  Mask8 keep_new;
+  for (int k = 0; k < 8; ++k) keep_new[k] = ((1 + k) & 1) == start ? -1 : 0;  // the lane of cell 1 + k
+  Index i = 1;
+  for (; i + 8 <= last; i += 8) {
+    Mask8 v, old;
+    std::memcpy(&v, tmp + i, sizeof v);
+    std::memcpy(&old, xl + i, sizeof old);
+    old = (v & keep_new) | (old & ~keep_new);
+    std::memcpy(xl + i, &old, sizeof old);
+  }
+  for (; i < last; ++i)
+    if ((i & 1) == start) xl[i] = tmp[i];
+}
+
+/// The cells 1 <= i < last of colour `start` of the line at `base` take their Gauss-Seidel values
+/// (b_i + tmp_i + the axis-0 links) / d_i; the other cells keep theirs. A cell of one colour reads
+/// only neighbours of the other colour on its line, which this half sweep does not change: every
+/// new value is computed into tmp (a loop that only reads the line, so it vectorises), then
+/// blended into the line.
+template <class St>
+inline void gs_interior(const St& st, Index base, const float* bl, float* tmp, float* xl, Index last,
+                        Index start) {
+  for (Index i = 1; i < last; ++i)
+    tmp[i] = st.inv(base + i) *
+             (bl[i] + tmp[i] + st.link(0, base + i) * xl[i + 1] + st.link(0, base + i - 1) * xl[i - 1]);
+  blend_colour(tmp, xl, last, start);
+}
+
+/// gs_line on a level of one or two axes: the new value of every inner cell in one loop, then
+/// the blend of gs_interior.
+template <class St>
+void gs_line_2d(const LevelLines& lv, const St& st, const float* b, float* x, Index L, Index start) {
+  const Index e0 = lv.e0, base = L * e0, last = e0 - 1;
+  float* xl = x + base;
+  const float* bl = b + base;
+  with_axis1_lines(lv, L, [&](auto p, auto m, Index pb, Index mb) {
+    constexpr bool kP = decltype(p)::value, kM = decltype(m)::value;
+    auto off = [&](Index i) { return axis1_at<kP, kM, float>(st, base, pb, mb, x, i); };
+    if (e0 == 1) {
+      if (start == 0) xl[0] = st.inv(base) * (bl[0] + off(0));
+      return;
+    }
+    if (start == 0) xl[0] = st.inv(base) * (bl[0] + off(0) + axis0_at<float>(st, e0, base, xl, 0));
+    float* tmp = scratch<float>(e0);
+    for (Index i = 1; i < last; ++i)
+      tmp[i] = st.inv(base + i) *
+               (bl[i] + off(i) + st.link(0, base + i) * xl[i + 1] + st.link(0, base + i - 1) * xl[i - 1]);
+    blend_colour(tmp, xl, last, start);
+    if ((last & 1) == start)
+      xl[last] = st.inv(base + last) * (bl[last] + off(last) + axis0_at<float>(st, e0, base, xl, last));
+  });
+}
+
 /// One Gauss-Seidel half sweep of colour c (0 or 1) on the line L (of colour 0 or 1): eq. (5) of
 /// Connolly & Grupen 1993 with the row of A in place of the 1/4 average, cells of one parity at a
 /// time. With `zero_guess`, x is taken as zero on entry (and need not be): the first half sweep of
@@ -206,14 +303,33 @@ void gs_line(const LevelLines& lv, const St& st, const float* b, float* x, Index
       std::fill(xl, xl + e0, 0.0f);
       return;
     }
-    for (Index i = 0; i < e0; ++i) xl[i] = ((i & 1) == start) ? st.inv(base + i) * bl[i] : 0.0f;
+    // x_i = b_i / d_i on the cells of this colour, 0 on the others (as blend_colour, on the bits)
+    Mask8 keep_new;
+    for (int k = 0; k < 8; ++k) keep_new[k] = (k & 1) == start ? -1 : 0;  // the lane of cell k
+    Index i = 0;
+    for (; i + 8 <= e0; i += 8) {
+      float v[8];
+      for (int k = 0; k < 8; ++k) v[k] = st.inv(base + i + k) * bl[i + k];
+      Mask8 bits;
+      std::memcpy(&bits, v, sizeof bits);
+      bits &= keep_new;
+      std::memcpy(xl + i, &bits, sizeof bits);
+    }
+    for (; i < e0; ++i) xl[i] = (i & 1) == start ? st.inv(base + i) * bl[i] : 0.0f;
+    // the two ends of an odd periodic line share colour 0: the last reads the new first
+    if (e0 > 1 && start == 0 && (e0 & 1) == 1)
+      xl[e0 - 1] = st.inv(base + e0 - 1) * (bl[e0 - 1] + wrap_link(st, base + e0 - 1) * xl[0]);
     return;
   }
   if (colour == 2) return;
-  // The new value of every cell of the line from the old values (this loop only reads x, so it
-  // vectorises), then the cells of this colour take theirs: a cell of one colour has no link to
-  // another of the same colour on its line, except the two ends of an odd periodic line, where
-  // the last cell is updated again from the new first one, as an ordered sweep would.
+  if (lv.n <= 2) {
+    gs_line_2d(lv, st, b, x, L, start);
+    return;
+  }
+  // The off-axis neighbour sums first (this loop only reads other lines, so it vectorises), then
+  // the cells of this colour take their new values in place (gs_interior). The two ends of an
+  // odd periodic line share a colour: the last cell is updated after the first and reads its new
+  // value, as an ordered sweep would.
   float* tmp = scratch<float>(e0);
   offaxis_sum<float>(lv, st, L, x, tmp);
   if (e0 == 1) {
@@ -221,15 +337,10 @@ void gs_line(const LevelLines& lv, const St& st, const float* b, float* x, Index
     return;
   }
   const Index last = e0 - 1;
-  const float t_last = tmp[last];
-  tmp[0] = st.inv(base) * (bl[0] + tmp[0] + axis0_at<float>(st, e0, base, xl, 0));
-  for (Index i = 1; i < last; ++i)
-    tmp[i] = st.inv(base + i) *
-             (bl[i] + tmp[i] + st.link(0, base + i) * xl[i + 1] + st.link(0, base + i - 1) * xl[i - 1]);
-  tmp[last] = st.inv(base + last) * (bl[last] + t_last + axis0_at<float>(st, e0, base, xl, last));
-  for (Index i = start; i < e0; i += 2) xl[i] = tmp[i];
-  if (start == 0 && (e0 & 1) == 1)
-    xl[last] = st.inv(base + last) * (bl[last] + t_last + axis0_at<float>(st, e0, base, xl, last));
+  if (start == 0) xl[0] = st.inv(base) * (bl[0] + tmp[0] + axis0_at<float>(st, e0, base, xl, 0));
+  gs_interior(st, base, bl, tmp, xl, last, start);
+  if ((last & 1) == start)
+    xl[last] = st.inv(base + last) * (bl[last] + tmp[last] + axis0_at<float>(st, e0, base, xl, last));
 }
 
 /// The half sweep of colour c over every line of colour 0 and 1.
