@@ -1,12 +1,12 @@
 // The allocator of the multigrid's large work arrays (private to hfgrid::core).
 #pragma once
 
-#include <sys/mman.h>
-
 #include <cstdlib>
 #include <new>
 #include <utility>
 #include <vector>
+
+#include "../huge_pages.h"
 
 namespace hfgrid::multigrid {
 
@@ -25,7 +25,7 @@ struct BufferAllocator {
     void* p = nullptr;
     if (bytes >= 2 * kHuge) {
       if (posix_memalign(&p, kHuge, (bytes + kHuge - 1) / kHuge * kHuge) != 0) throw std::bad_alloc();
-      madvise(p, (bytes + kHuge - 1) / kHuge * kHuge, MADV_HUGEPAGE);  // a hint; failure is harmless
+      detail::advise_huge_pages(p, (bytes + kHuge - 1) / kHuge * kHuge);
     } else {
       p = std::malloc(bytes > 0 ? bytes : 1);
       if (p == nullptr) throw std::bad_alloc();
