@@ -16,9 +16,23 @@
 // cores from the multigrid's own threads (a 1024^2 solve on two threads: 0.18 s against 0.13 s
 // without the spinning; docs/performance.md, "What OpenBLAS costs"). OPENBLAS_THREAD_TIMEOUT=4
 // makes them sleep after 2^4 cycles (OpenBLAS's documented minimum; its BLAS calls still use every
-// thread); main sets it unless the environment already does. The modules are opened with lazy
-// binding: a function's symbol is looked up at its first call, not for every function of every
-// library at load (about 1.5 ms of the start).
+// thread); main sets it unless the environment already does.
+//
+// The multigrid's own OpenMP threads (GCC's libgomp, loaded with the modules) wait for work by
+// spinning GOMP_SPINCOUNT times before they sleep (libgomp manual, "GOMP_SPINCOUNT"); the default,
+// 300 000 spins, is about 8 ms on this machine. A short process pays that spin where the Linux
+// scheduler first queues a new worker thread on the CPU of the master: the master spins in the
+// region's barrier for its whole count before it sleeps and lets the worker run, and the next
+// region often again until the scheduler has moved one of them. The first two parallel regions
+// of a two-thread program took 2.7-13.4 ms together in 12 of 15 runs (0.3-0.7 ms in the others),
+// 0.4-1.1 ms in all 15 with 10 000 spins, which is what main sets. `hfgrid solve` of a 1024^2
+// map then takes 86 ms against 95-100 ms and the other sizes and methods 5-10 ms less, while the
+// solves themselves keep their time (docs/performance.md, "Tenth pass"). main leaves it to the
+// environment where that sets GOMP_SPINCOUNT or OMP_WAIT_POLICY (which implies a count of its
+// own).
+//
+// The modules are opened with lazy binding: a function's symbol is looked up at its first call,
+// not for every function of every library at load (about 1.5 ms of the start).
 #include <dlfcn.h>
 
 #include <cstdlib>
@@ -76,6 +90,8 @@ int run_module(const char* name, int argc, char** argv) {
 
 int main(int argc, char** argv) {
   setenv("OPENBLAS_THREAD_TIMEOUT", "4", 0);  // before any module loads OpenBLAS (see above)
+  // before any module loads libgomp, which reads its environment once, when it is loaded
+  if (std::getenv("OMP_WAIT_POLICY") == nullptr) setenv("GOMP_SPINCOUNT", "10000", 0);
 #ifdef HFGRID_CLI_MODULE_ALL
   if (needs_all(argc, argv)) return run_module(HFGRID_CLI_MODULE_ALL, argc, argv);
   const int light = run_module(HFGRID_CLI_MODULE_LIGHT, argc, argv);

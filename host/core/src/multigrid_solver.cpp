@@ -90,9 +90,15 @@ class OuterFcg {
       bp_[c] = j >= 0 ? sb[j] : 0.0;
     });
   }
-  /// u = x on the unknowns.
+  /// u = x on the unknowns (in parallel as the other passes: a cold-started u is first touched
+  /// here, so each thread also takes its share of the page faults).
   void store(const LaplaceSystem& system, Eigen::VectorXd& u) const {
-    for (Index j = 0; j < system.unknowns(); ++j) u[j] = xp_[system.cell_of_unknown[uz(j)]];
+    const Index* coc = system.cell_of_unknown.data();
+    const double* xp = xp_;
+    double* uu = u.data();
+    multigrid::for_blocks(system.unknowns(), threads_, pf_, [&](Index k0, Index k1) {
+      multigrid::gather_line(uu + k0, xp, coc + k0, k1 - k0);
+    });
   }
 
   /// r = b - A x with the exact operator in double; returns ||b - A x||^2.
@@ -159,24 +165,14 @@ class OuterFcg {
       double beta = 0.0;
       if (fcg) {
         const double zq = multigrid::sum_blocks<1>(cells, threads_, pf_, [&](Index k0, Index k1) {
-          double acc = 0.0;
-#pragma omp simd reduction(+ : acc)
-          for (Index i = k0; i < k1; ++i) acc += double(zf[i]) * double(qp[i]);
-          return std::array<double, 1>{acc};
+          return std::array<double, 1>{multigrid::dot_line(zf + k0, qp + k0, k1 - k0)};
         })[0];
         beta = -zq / pq_prev_;
       }
       const auto betaf = static_cast<float>(beta);
       const auto dir = multigrid::sum_blocks<3>(cells, threads_, pf_, [&](Index k0, Index k1) {
-        double pr_acc = 0.0, pp_acc = 0.0, zz_acc = 0.0;
-#pragma omp simd reduction(+ : pr_acc, pp_acc, zz_acc)
-        for (Index i = k0; i < k1; ++i) {
-          pp[i] = fcg ? zf[i] + betaf * pp[i] : zf[i];  // p holds no value before the first iteration
-          pr_acc += double(pp[i]) * double(rf[i]);
-          pp_acc += double(pp[i]) * double(pp[i]);
-          zz_acc += double(zf[i]) * double(zf[i]);
-        }
-        return std::array<double, 3>{pr_acc, pp_acc, zz_acc};
+        return fcg ? multigrid::direction_line<false>(pp + k0, zf + k0, rf + k0, betaf, k1 - k0)
+                   : multigrid::direction_line<true>(pp + k0, zf + k0, rf + k0, betaf, k1 - k0);
       });
       if (fcg && !(dir[1] > 1e-12 * dir[2])) {
         fcg = false;
@@ -196,20 +192,12 @@ class OuterFcg {
 
   /// x += alpha p, r -= alpha q; returns ||r||^2 (the recursive residual).
   double step(double alpha) {
-    const auto alphaf = static_cast<float>(alpha);
     double* xp = xp_;
     float* rf = rf_;
     const float* pp = pp_;
     const float* qp = qp_;
     return multigrid::sum_blocks<1>(f_.cells, threads_, pf_, [&](Index k0, Index k1) {
-      double acc = 0.0;
-#pragma omp simd reduction(+ : acc)
-      for (Index i = k0; i < k1; ++i) {
-        xp[i] += alpha * double(pp[i]);
-        rf[i] -= alphaf * qp[i];
-        acc += double(rf[i]) * double(rf[i]);
-      }
-      return std::array<double, 1>{acc};
+      return std::array<double, 1>{multigrid::step_line(xp + k0, rf + k0, pp + k0, qp + k0, alpha, k1 - k0)};
     })[0];
   }
 

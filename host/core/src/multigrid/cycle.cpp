@@ -100,17 +100,10 @@ void Hierarchy::kcycle(int l) {
   const auto a1 = static_cast<float>(alpha1 / rho1);
   float* rt = lv.rt.data();
   auto s2 = sum_blocks<2>(lv.cells, threads_, pl, [&](Index k0, Index k1) {
-    double rr = 0.0, bb = 0.0;
-#pragma omp simd reduction(+ : rr, bb)
-    for (Index i = k0; i < k1; ++i) {
-      rt[i] = b[i] - a1 * v[i];
-      rr += double(rt[i]) * double(rt[i]);
-      bb += double(b[i]) * double(b[i]);
-    }
-    return std::array<double, 2>{rr, bb};
+    return axpy_norms(rt + k0, b + k0, a1, v + k0, k1 - k0);  // {rt.rt, b.b}
   });
   if (s2[0] <= p_.kcycle_threshold * p_.kcycle_threshold * s2[1]) {
-    for_range(lv.cells, threads_, pl, [&](Index i) { x[i] *= a1; });
+    for_blocks(lv.cells, threads_, pl, [&](Index k0, Index k1) { scale_line(x + k0, a1, k1 - k0); });
     return;
   }
   float* c2 = lv.c2.data();
@@ -126,12 +119,13 @@ void Hierarchy::kcycle(int l) {
   const double gamma = s3[0], beta = s3[1], alpha2 = s3[2];
   const double rho2 = beta - gamma * gamma / rho1;
   if (!(rho2 > 0.0)) {
-    for_range(lv.cells, threads_, pl, [&](Index i) { x[i] *= a1; });
+    for_blocks(lv.cells, threads_, pl, [&](Index k0, Index k1) { scale_line(x + k0, a1, k1 - k0); });
     return;
   }
   const auto f1 = static_cast<float>(alpha1 / rho1 - gamma * alpha2 / (rho1 * rho2));
   const auto f2 = static_cast<float>(alpha2 / rho2);
-  for_range(lv.cells, threads_, pl, [&](Index i) { x[i] = f1 * x[i] + f2 * c2[i]; });
+  for_blocks(lv.cells, threads_, pl,
+             [&](Index k0, Index k1) { combine_line(x + k0, f1, c2 + k0, f2, k1 - k0); });
 }
 
 }  // namespace hfgrid::multigrid

@@ -98,7 +98,10 @@ decltype(auto) with_stencil(const Level& lv, F&& f) {
 
 /// sum_i a_i b_i over i in [0, n), in double, as one vectorised loop (omp simd: each lane keeps
 /// its partial sum, which also breaks the chain of dependent additions). The vectors come as
-/// arguments: read through a lambda's captures, GCC 12 left these loops scalar.
+/// arguments: read through a lambda's captures, GCC 12 left such loops scalar, at least in the
+/// copy that OpenMP outlines for a parallel region (perf annotate of a two-thread solve showed
+/// the outer CG's dots, direction and step scalar there, a quarter of the samples). The block
+/// kernels below follow the same rule.
 template <class T>
 inline double dot_line(const T* a, const T* b, Index n) {
   double sum = 0.0;
@@ -116,6 +119,64 @@ inline std::array<double, 2> dot2_line(const float* c, const float* a, const flo
     cb += double(c[i]) * double(b[i]);
   }
   return {ca, cb};
+}
+
+/// x = s x on [0, n).
+inline void scale_line(float* x, float s, Index n) {
+#pragma omp simd
+  for (Index i = 0; i < n; ++i) x[i] *= s;
+}
+
+/// x = s x + t y on [0, n) (the K-cycle's combination of its two steps).
+inline void combine_line(float* x, float s, const float* y, float t, Index n) {
+#pragma omp simd
+  for (Index i = 0; i < n; ++i) x[i] = s * x[i] + t * y[i];
+}
+
+/// y_j = x[index_j] on [0, n).
+inline void gather_line(double* y, const double* x, const Index* index, Index n) {
+  for (Index j = 0; j < n; ++j) y[j] = x[index[j]];
+}
+
+/// y = a - s v on [0, n); returns {y.y, a.a} (the K-cycle's residual after its first step).
+inline std::array<double, 2> axpy_norms(float* y, const float* a, float s, const float* v, Index n) {
+  double yy = 0.0, aa = 0.0;
+#pragma omp simd reduction(+ : yy, aa)
+  for (Index i = 0; i < n; ++i) {
+    y[i] = a[i] - s * v[i];
+    yy += double(y[i]) * double(y[i]);
+    aa += double(a[i]) * double(a[i]);
+  }
+  return {yy, aa};
+}
+
+/// The outer FCG's new direction on [0, n): p = z + beta p, or p = z with kFirst (p holds no value
+/// then); returns {p.r, p.p, z.z}.
+template <bool kFirst>
+inline std::array<double, 3> direction_line(float* p, const float* z, const float* r, float beta, Index n) {
+  double pr = 0.0, pp = 0.0, zz = 0.0;
+#pragma omp simd reduction(+ : pr, pp, zz)
+  for (Index i = 0; i < n; ++i) {
+    p[i] = kFirst ? z[i] : z[i] + beta * p[i];
+    pr += double(p[i]) * double(r[i]);
+    pp += double(p[i]) * double(p[i]);
+    zz += double(z[i]) * double(z[i]);
+  }
+  return {pr, pp, zz};
+}
+
+/// The outer FCG's step on [0, n): x += alpha p in double, r -= alpha q in single precision;
+/// returns r.r.
+inline double step_line(double* x, float* r, const float* p, const float* q, double alpha, Index n) {
+  const auto alphaf = static_cast<float>(alpha);
+  double rr = 0.0;
+#pragma omp simd reduction(+ : rr)
+  for (Index i = 0; i < n; ++i) {
+    x[i] += alpha * double(p[i]);
+    r[i] -= alphaf * q[i];
+    rr += double(r[i]) * double(r[i]);
+  }
+  return rr;
 }
 
 /// y = A x on the line L; returns the line's sum of x * y (for p^T A p).
@@ -176,6 +237,17 @@ std::array<double, K> sum_blocks(Index count, int threads, bool parallel, F&& f)
     const std::array<double, K> part = f(blk * kBlock, std::min(count, (blk + 1) * kBlock));
     for (int k = 0; k < K; ++k) acc[k] += part[uz(k)];
   });
+}
+
+/// f(k0, k1) over blocks of [0, count), in parallel as for_range. f should hand the block to a
+/// function that takes its vectors as arguments, such as scale_line: a loop that reads them through
+/// a lambda's captures is left scalar in OpenMP's outlined copy (see dot_line).
+template <class F>
+void for_blocks(Index count, int threads, bool parallel, F&& f) {
+  constexpr Index kBlock = 4096;
+  const Index blocks = (count + kBlock - 1) / kBlock;
+  for_range(blocks, threads, parallel,
+            [&](Index blk) { f(blk * kBlock, std::min(count, (blk + 1) * kBlock)); });
 }
 
 }  // namespace hfgrid::multigrid
