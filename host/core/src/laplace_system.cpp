@@ -347,10 +347,8 @@ std::vector<double> scatter_field(const Grid& grid, const LaplaceSystem& system,
   const CellKind* kinds = grid.cells().data();
   const Index* uoc = system.unknown_of_cell.data();
   const double* uu = u.data();
-  constexpr Index kBlock = 4096;
-  for_range((n + kBlock - 1) / kBlock, max_threads(), n >= kParallelCells, [&](Index blk) {
-    const Index end = std::min(n, (blk + 1) * kBlock);
-    for (Index c = blk * kBlock; c < end; ++c) {
+  for_blocks(n, max_threads(), n >= kParallelCells, [&](Index k0, Index k1) {
+    for (Index c = k0; c < k1; ++c) {
       const Index i = uoc[c];
       out[static_cast<std::size_t>(c)] = i >= 0 ? uu[i] : (kinds[c] == CellKind::Goal ? 1.0 : 0.0);
     }

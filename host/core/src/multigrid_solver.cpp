@@ -96,9 +96,8 @@ class OuterFcg {
     const Index* coc = system.cell_of_unknown.data();
     const double* xp = xp_;
     double* uu = u.data();
-    multigrid::for_blocks(system.unknowns(), threads_, pf_, [&](Index k0, Index k1) {
-      multigrid::gather_line(uu + k0, xp, coc + k0, k1 - k0);
-    });
+    for_blocks(system.unknowns(), threads_, pf_,
+               [&](Index k0, Index k1) { multigrid::gather_line(uu + k0, xp, coc + k0, k1 - k0); });
   }
 
   /// r = b - A x with the exact operator in double; returns ||b - A x||^2.

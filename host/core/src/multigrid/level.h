@@ -227,27 +227,16 @@ std::array<double, K> sum_range(Index count, int threads, bool parallel, F&& f) 
   return out;
 }
 
-/// Sums K values over blocks of [0, count): f(k0, k1) returns the block's sums. The block loop
-/// keeps its accumulators in registers (a store through a double* would alias the vectors).
+/// Sums K values over the blocks of for_blocks (hfgrid/core/parallel_for.h): f(k0, k1) returns the
+/// block's sums. The block loop keeps its accumulators in registers (a store through a double*
+/// would alias the vectors).
 template <int K, class F>
 std::array<double, K> sum_blocks(Index count, int threads, bool parallel, F&& f) {
-  constexpr Index kBlock = 4096;
-  const Index blocks = (count + kBlock - 1) / kBlock;
+  const Index blocks = (count + kBlockCells - 1) / kBlockCells;
   return sum_range<K>(blocks, threads, parallel, [&](Index blk, double* acc) {
-    const std::array<double, K> part = f(blk * kBlock, std::min(count, (blk + 1) * kBlock));
+    const std::array<double, K> part = f(blk * kBlockCells, std::min(count, (blk + 1) * kBlockCells));
     for (int k = 0; k < K; ++k) acc[k] += part[uz(k)];
   });
-}
-
-/// f(k0, k1) over blocks of [0, count), in parallel as for_range. f should hand the block to a
-/// function that takes its vectors as arguments, such as scale_line: a loop that reads them through
-/// a lambda's captures is left scalar in OpenMP's outlined copy (see dot_line).
-template <class F>
-void for_blocks(Index count, int threads, bool parallel, F&& f) {
-  constexpr Index kBlock = 4096;
-  const Index blocks = (count + kBlock - 1) / kBlock;
-  for_range(blocks, threads, parallel,
-            [&](Index blk) { f(blk * kBlock, std::min(count, (blk + 1) * kBlock)); });
 }
 
 }  // namespace hfgrid::multigrid

@@ -1,4 +1,4 @@
-// One OpenMP loop helper for the grid kernels of the core (multigrid, assembly) and the emulator.
+// The OpenMP loop helpers for the grid kernels of the core (multigrid, assembly) and the emulator.
 #pragma once
 
 #ifdef _OPENMP
@@ -70,6 +70,20 @@ void for_range(Index count, int threads, bool parallel, F&& f) {
   } else {
     for (Index k = 0; k < count; ++k) f(k);
   }
+}
+
+/// Cells per block of for_blocks (and of the multigrid's sum_blocks): enough that a block's loop
+/// outweighs its call, few enough that the blocks share out evenly between the threads.
+inline constexpr Index kBlockCells = 4096;
+
+/// f(k0, k1) for the blocks [k0, k1) of kBlockCells cells that cover [0, count), run as for_range
+/// runs its loop. A vectorisable block loop belongs in a function that takes its vectors as
+/// arguments: GCC 12 leaves a loop that reads them through a lambda's captures scalar in the copy
+/// OpenMP outlines for the parallel region (docs/performance.md, "Tenth pass").
+template <class F>
+void for_blocks(Index count, int threads, bool parallel, F&& f) {
+  for_range((count + kBlockCells - 1) / kBlockCells, threads, parallel,
+            [&](Index blk) { f(blk * kBlockCells, std::min(count, (blk + 1) * kBlockCells)); });
 }
 
 /// The bitwise OR of f(k) over k in [0, count), f returning flags (bits of an unsigned), run as
