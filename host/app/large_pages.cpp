@@ -27,6 +27,21 @@
 // (docs/performance.md, "Whole process"). A CLI process is short, and its memory is returned when
 // it exits.
 //
+// The smaller blocks get huge pages too, in the heap's first 64 MiB: glibc grows the main arena's
+// heap by 64 MiB beyond a request (M_TOP_PAD), and after each block this file's malloc marks the
+// whole 2 MiB pages that the heap has grown by since the last block MADV_HUGEPAGE, before anything
+// but glibc's chunk headers has touched them (glibc keeps the break in a variable, so sbrk(0) is
+// no system call). Address space costs nothing until it is touched, and a touched 2 MiB range is
+// then one huge page instead of 512 first-touch faults. Blocks below 1 MiB are most of what the
+// field of a 256^2 map allocates (its unknowns' maps, the layers' windows, the multigrid's levels):
+// a cold `hfgrid plan --bc mixed` on Berlin_1_256 took some 6 800 page faults, about 55 ms, before,
+// and `hfgrid solve` at 256^2 took 28-30 ms against 16 ms now (docs/performance.md, "Eleventh
+// pass"). Beyond the first 64 MiB the heap stays on 4 KiB pages: there a process allocates mostly
+// blocks of 1 MiB and more (huge pages above), and the pieces that their 2 MiB alignment leaves in
+// the heap, which smaller blocks then use, would each commit a whole huge page (the peak memory of
+// `hfgrid solve` at 1024^2: 132 MiB with 4 KiB pages, 184 MiB with the whole heap marked, 150 MiB
+// with its first 64 MiB).
+//
 // Every thread allocates from glibc's main arena (M_ARENA_MAX 1). A thread's own arena grows in
 // heaps of at most 64 MiB, and 2 MiB-aligned blocks carved from them leave pieces that the next
 // aligned block cannot use; since nothing is trimmed, the two workers of a scenario set, which
@@ -39,6 +54,11 @@
 #include <malloc.h>
 #include <sys/mman.h>
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdint>
 #include <cstdlib>
 #include <limits>
 #include <new>
@@ -52,16 +72,39 @@ void* __libc_memalign(std::size_t alignment, std::size_t bytes);  // NOLINT: gli
 
 namespace {
 
-constexpr std::size_t kHugePage = std::size_t{2} << 20;  // x86-64 PMD page, bytes
-constexpr std::size_t kLarge = std::size_t{1} << 20;     // smaller blocks: glibc's malloc as is
+constexpr std::size_t kHugePage = std::size_t{2} << 20;         // x86-64 PMD page, bytes
+constexpr std::size_t kLarge = std::size_t{1} << 20;            // smaller blocks: glibc's malloc as is
+constexpr int kTopPad = 64 << 20;                               // bytes the heap grows by beyond a request
+constexpr std::uintptr_t kHugeHeap = std::uintptr_t{64} << 20;  // heap growth marked, bytes
+
+/// The end of the part of the main arena's heap that has been marked for huge pages.
+std::atomic<std::uintptr_t> marked_end{0};
+std::uintptr_t heap_start = 0;  ///< the break before main
+
+/// Marks the whole 2 MiB pages of the heap that glibc has grown since the last call (sbrk(0) is
+/// glibc's record of the break, not a system call). Two threads racing here mark parts of the
+/// same range, which does no harm (madvise(2) of a marked range changes nothing).
+void mark_heap_growth() noexcept {
+  const auto end = reinterpret_cast<std::uintptr_t>(sbrk(0));
+  std::uintptr_t seen = marked_end.load(std::memory_order_relaxed);
+  if (seen == 0 || end <= seen || !marked_end.compare_exchange_strong(seen, end)) return;
+  const std::uintptr_t lo = (seen + kHugePage - 1) & ~(kHugePage - 1);
+  const std::uintptr_t hi = std::min(end, heap_start + kHugeHeap) & ~(kHugePage - 1);
+  if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);  // a hint
+}
 
 /// A block of `bytes` from glibc's allocator, on huge pages when it is large; nullptr when the
 /// memory is not there (errno ENOMEM, as glibc sets it).
 void* allocate_block(std::size_t bytes) noexcept {
-  if (bytes < kLarge) return __libc_malloc(bytes);
+  if (bytes < kLarge) {
+    void* p = __libc_malloc(bytes);
+    mark_heap_growth();
+    return p;
+  }
   if (bytes > ~std::size_t{0} - kHugePage) return nullptr;  // rounding would overflow
   const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
   void* p = __libc_memalign(kHugePage, rounded);
+  mark_heap_growth();
   if (p != nullptr) madvise(p, rounded, MADV_HUGEPAGE);  // a hint: without it the block still works
   return p;
 }
@@ -72,12 +115,15 @@ void* allocate(std::size_t bytes) {
   return p;
 }
 
-/// Sets glibc's thresholds once, before main.
+/// Sets glibc's thresholds once, before main, and starts marking the heap's growth.
 const struct KeepFreedBlocks {
   KeepFreedBlocks() {
     mallopt(M_MMAP_THRESHOLD, 1 << 30);  // bytes; larger blocks are still mapped on their own
     mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
+    mallopt(M_TOP_PAD, kTopPad);
     mallopt(M_ARENA_MAX, 1);
+    heap_start = reinterpret_cast<std::uintptr_t>(sbrk(0));
+    marked_end.store(heap_start);  // the heap so far: touched
   }
 } keep_freed_blocks;
 

@@ -4,19 +4,26 @@
 // N = 256 .. 2048. Counters: solve_s (the mean of the children's reports), ratio = wall / solve_s,
 // and max_rss_MiB, the largest resident set of any child so far (getrusage(RUSAGE_CHILDREN): the
 // cases run in increasing size, so it is this case's). Each child is started by posix_spawn
-// without a shell (hfgrid/core/process.h). docs/performance.md, "Whole process".
+// without a shell (hfgrid/core/process.h). docs/performance.md, "Whole process". BM_ColdPlanMixed:
+// one cold `hfgrid plan --bc mixed` query per process on each shared street map, with the field_s
+// it reports (docs/performance.md, "Eleventh pass").
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <initializer_list>
 #include <map>
+#include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "hfgrid/core/map_generator.h"
 #include "hfgrid/core/npy.h"
@@ -91,6 +98,57 @@ void BM_WholeProcessSolve(benchmark::State& state, std::string method) {
   state.SetLabel(method + " random " + std::to_string(n) + "^2");
 }
 
+/// The four shared street maps (HFGRID_MOVINGAI_DIR), by the benchmark's argument.
+constexpr const char* kStreetMaps[] = {"Berlin_1_256", "Boston_2_256", "Denver_2_256", "Milan_2_256"};
+
+/// The start and goal ("X,Y") of the last scenario of a MovingAI .scen file (the longest bucket).
+std::pair<std::string, std::string> last_scenario(const std::string& scen) {
+  std::ifstream in(scen);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty() && line.rfind("version", 0) != 0) last = line;
+  std::istringstream fields(last);
+  std::string bucket, map, w, h, sx, sy, gx, gy;
+  if (!(fields >> bucket >> map >> w >> h >> sx >> sy >> gx >> gy))
+    throw std::runtime_error(scen + ": no scenario line");
+  return {sx + "," + sy, gx + "," + gy};
+}
+
+/// One cold `hfgrid plan` query per process on a street map, the mixed field (k = 0.5) of its last
+/// scenario: the field_s it reports (mean, median and largest over the processes) against the
+/// issue's 50 ms, and the process's wall time (the benchmark's time).
+void BM_ColdPlanMixed(benchmark::State& state) {
+  const std::string name = kStreetMaps[state.range(0)];
+  const std::string map = std::string(HFGRID_MOVINGAI_DIR) + "/" + name + ".map";
+  const auto [start, goal] = last_scenario(map + ".scen");
+  const std::vector<std::string> argv{HFGRID_CLI, "plan", "--map", map,   "--start", start,   "--goal",
+                                      goal,       "--bc", "mixed", "--k", "0.5",     "--json"};
+  ProcessOptions opts;
+  opts.capture_output = true;
+  std::vector<double> field_s;
+  for (auto _ : state) {
+    const ProcessResult r = run_process(argv, opts);
+    const auto brace = r.output.find('{');
+    if (!r.ok() || brace == std::string::npos) {
+      state.SkipWithError(("hfgrid plan: " + r.describe() + ": " + r.output).c_str());
+      return;
+    }
+    const auto json = nlohmann::json::parse(r.output.substr(brace));
+    if (!json.at("reached").get<bool>()) {
+      state.SkipWithError("hfgrid plan did not reach the goal");
+      return;
+    }
+    field_s.push_back(json.at("field_s").get<double>());
+  }
+  std::sort(field_s.begin(), field_s.end());
+  double sum = 0.0;
+  for (double f : field_s) sum += f;
+  state.counters["field_ms"] = 1e3 * sum / static_cast<double>(field_s.size());
+  state.counters["field_ms_median"] = 1e3 * field_s[field_s.size() / 2];
+  state.counters["field_ms_max"] = 1e3 * field_s.back();
+  state.SetLabel(name + " mixed k=0.5, last scenario");
+}
+
 /// A method's ladder of sizes N (N^2 cells), in milliseconds of real time (the child process's
 /// wall time), each size run for at least 2 s.
 void ladder(benchmark::internal::Benchmark* b, std::initializer_list<std::int64_t> sizes) {
@@ -108,6 +166,7 @@ BENCHMARK_CAPTURE(BM_WholeProcessSolve, cholmod, std::string("cholmod"))->Apply(
 BENCHMARK_CAPTURE(BM_WholeProcessSolve, rbsor, std::string("rbsor"))->Apply([](Bench* b) {
   ladder(b, {256});
 });
+BENCHMARK(BM_ColdPlanMixed)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 
 }  // namespace
 

@@ -613,7 +613,9 @@ TEST(MultigridParts, AggregationIsGalerkinAndTheCoarsestSolveInverts) {
 // (diagonal 0, left out and returned as 0), the solve agrees with a dense LDL' of the same matrix
 // (Eigen), and an indefinite level is refused.
 TEST(MultigridParts, SparseCoarsestSolveMatchesADenseFactorAndRefusesAnIndefiniteLevel) {
-  const PartsCase cases[] = {{{40, 30}, {false, true}}, {{17, 11, 9}, {true, false, false}}};
+  // 1 150 and 1 633 active cells: Eigen's SimplicialLDLT; 2 158: CHOLMOD (above 2 048)
+  const PartsCase cases[] = {
+      {{40, 30}, {false, true}}, {{17, 11, 9}, {true, false, false}}, {{48, 46}, {false, false}}};
   unsigned seed = 41;
   for (const PartsCase& pc : cases) {
     const multigrid::LevelLines lv = lines_of(pc, multigrid::SeamOrder::SeamLines);
@@ -641,8 +643,7 @@ TEST(MultigridParts, SparseCoarsestSolveMatchesADenseFactorAndRefusesAnIndefinit
     solve.solve(b.data(), x.data());
     const Index m = lv.cells - 50;
     const Eigen::MatrixXd mat = dense_of(lv, t).bottomRightCorner(m, m);
-    const Eigen::VectorXd ref =
-        mat.ldlt().solve(Eigen::Map<Eigen::VectorXf>(b.data() + 50, m).cast<double>());
+    const Eigen::VectorXd ref = mat.llt().solve(Eigen::Map<Eigen::VectorXf>(b.data() + 50, m).cast<double>());
     double err = 0.0;
     for (Index k = 0; k < m; ++k) err = std::max(err, std::fabs(double(x[uz(50 + k)]) - ref[k]));
     EXPECT_LE(err, 1e-5 * ref.cwiseAbs().maxCoeff()) << lv.cells << " cells";

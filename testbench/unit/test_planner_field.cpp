@@ -239,11 +239,13 @@ double layered_vs_cholesky(const Grid& g, WideMultigridStats* stats = nullptr) {
 }
 
 TEST(WideMultigrid, MatchesTheWideCholeskyFieldOnTheStreetMaps) {
-  // the four shared MovingAI maps, each with a goal at a scenario's goal, both conditions
-  const std::pair<const char*, std::vector<Index>> maps[] = {{"Berlin_1_256.map", {231, 224}},
-                                                             {"Boston_2_256.map", {20, 200}},
-                                                             {"Denver_2_256.map", {128, 128}},
-                                                             {"Milan_2_256.map", {128, 128}}};
+  // the four shared MovingAI maps, each with a goal at a scenario's goal, both conditions; the
+  // goals of Denver's and Milan's last scenarios make the layers widen cut windows to every
+  // pending cell (WideMultigridStats::widened), which the others do not
+  const std::pair<const char*, std::vector<Index>> maps[] = {
+      {"Berlin_1_256.map", {231, 224}}, {"Boston_2_256.map", {20, 200}}, {"Denver_2_256.map", {128, 128}},
+      {"Denver_2_256.map", {35, 1}},    {"Milan_2_256.map", {128, 128}}, {"Milan_2_256.map", {231, 246}}};
+  Index widened = 0;
   for (const auto& [name, goal] : maps) {
     Grid g = read_movingai_map(std::string(HFGRID_MOVINGAI_DIR) + "/" + name);
     std::vector<Index> at = goal;
@@ -257,8 +259,10 @@ TEST(WideMultigrid, MatchesTheWideCholeskyFieldOnTheStreetMaps) {
       EXPECT_LT(layered_vs_cholesky(gk, &st), 1e-6) << name << " kind " << static_cast<int>(kind);
       EXPECT_GE(st.layers, 1);
       EXPECT_LE(st.worst_residual, 1e-11);
+      widened += st.widened;
     }
   }
+  EXPECT_GT(widened, 0);
 }
 
 TEST(WideMultigrid, MatchesTheWideCholeskyFieldIn3DAnd4DWithPeriodicAxes) {

@@ -2,6 +2,7 @@
 // W-cycle (see multigrid_parts.h).
 #include "hfgrid/core/multigrid_parts.h"
 
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <string>
 
@@ -136,6 +137,20 @@ struct CoarsestSolve::SparseFactor {
   }
 };
 
+// A sparse coarsest level of up to kSmallSparse cells is factored by Eigen's SimplicialLDLT
+// instead: a process that needs no other factorisation then never loads CHOLMOD, OpenBLAS, LAPACK
+// and METIS (4-6 ms of a cold process and OpenBLAS's thread pool; suitesparse_library.h). The
+// Neumann component of a 256^2 street map's wide field stops coarsening on levels of 800-3 500
+// cells: by Eigen, a cold `hfgrid plan --bc neumann` took a median 22.5 ms against 29 ms on
+// Milan_2_256 (813 and 967 cells) and 17 ms against 22.5 ms on Boston_2_256 (917), and fields in
+// a warm process stayed within 5 % (docs/performance.md, "Eleventh pass"). Larger levels keep
+// CHOLMOD, for the factorisation and solve times above.
+constexpr Eigen::Index kSmallSparse = 2048;
+
+struct CoarsestSolve::SmallFactor {
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> ldlt;
+};
+
 CoarsestSolve::CoarsestSolve() = default;
 CoarsestSolve::~CoarsestSolve() = default;
 CoarsestSolve::CoarsestSolve(CoarsestSolve&&) noexcept = default;
@@ -151,6 +166,14 @@ bool CoarsestSolve::factor_entries(std::vector<Eigen::Triplet<double>>& entries)
     llt_.compute(Eigen::MatrixXd(a));
     return llt_.info() == Eigen::Success;
   }
+  small_ = m <= kSmallSparse;
+  if (small_) {
+    if (!small_factor_) small_factor_ = std::make_unique<SmallFactor>();
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>>& f =
+        small_factor_->ldlt;
+    f.compute(a);
+    return f.info() == Eigen::Success && (f.vectorD().array() > 0.0).all();
+  }
   if (!sparse_) sparse_ = std::make_unique<SparseFactor>();
   return sparse_->factor(a);
 }
@@ -161,6 +184,8 @@ void CoarsestSolve::solve(const float* b, float* x) {
   for (Eigen::Index k = 0; k < m; ++k) rhs_[k] = b[cells_[uz(k)]];
   if (dense_)
     llt_.solveInPlace(rhs_);
+  else if (small_)
+    rhs_ = small_factor_->ldlt.solve(rhs_);
   else
     sparse_->solve(rhs_);
   for (Eigen::Index k = 0; k < m; ++k) x[cells_[uz(k)]] = static_cast<float>(rhs_[k]);

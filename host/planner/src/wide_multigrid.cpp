@@ -19,6 +19,12 @@ namespace {
 using std::size_t;
 constexpr auto uz = [](Index i) { return static_cast<size_t>(i); };
 
+/// An unknown, a coordinate or a breadth-first depth in the per-unknown arrays: 32 bits
+/// (assemble_laplace refuses systems of more than 2^31 / 17 unknowns). The searches read these
+/// arrays in breadth-first order, one cache line per cell, so their size is their speed: with
+/// 64-bit entries a 256^2 map's faces alone (1.5 MB) did not fit a core's 1 MiB L2 cache.
+using Local = std::int32_t;
+
 class LayeredSolve {
  public:
   LayeredSolve(const Grid& grid, const WideMultigridParams& p, WideMultigridStats& st)
@@ -38,18 +44,22 @@ class LayeredSolve {
     // obstacle or the cell itself) and its coordinates, read once in cell order (CellCursor: no
     // division per step).
     dims_ = shape_.dims();
+    for (int a = 0; a < dims_; ++a)
+      if (shape_.extent(a) > std::numeric_limits<Local>::max())
+        throw InputError("wide field: grid " + shape_.to_string() + " has an axis of more than 2^31 cells");
     nbr_.resize(uz(m) * uz(2 * dims_));
     xyz_.resize(uz(m) * uz(dims_));
     for (CellCursor cur(shape_); cur.valid(); cur.next()) {
       const Index i = sys_.unknown_of_cell[uz(cur.cell())];
       if (i < 0) continue;
       for (int a = 0; a < dims_; ++a) {
-        xyz_[uz(i * dims_ + a)] = cur.coord(a);
+        xyz_[uz(i * dims_ + a)] = static_cast<Local>(cur.coord(a));
         for (int d = 0; d < 2; ++d) {
           const Index nb = cur.neighbor(a, d == 0 ? -1 : 1);
-          nbr_[uz(i * 2 * dims_ + 2 * a + d)] = nb < 0 || nb == cur.cell()    ? -1
-                                                : grid_[nb] == CellKind::Goal ? kGoalFace
-                                                                              : sys_.unknown_of_cell[uz(nb)];
+          nbr_[uz(i * 2 * dims_ + 2 * a + d)] = nb < 0 || nb == cur.cell() ? Local{-1}
+                                                : grid_[nb] == CellKind::Goal
+                                                    ? kGoalFace
+                                                    : static_cast<Local>(sys_.unknown_of_cell[uz(nb)]);
         }
       }
     }
@@ -78,8 +88,13 @@ class LayeredSolve {
       ++st_.layers;
       std::vector<Index> accepted_now;
       Index deepest = 0;
-      const Window w = search(frontier, window);
-      if (window == kWhole) reachable_ = static_cast<double>(w.cells.size());
+      Window w = search(frontier, window);
+      if (st_.layers > 1 && w.cut && most_pending(w)) {
+        ++st_.widened;
+        window = kWhole;
+        w = search(frontier, kWhole);
+      }
+      if (st_.layers == 1) reachable_ = static_cast<double>(w.cells.size());
       for (auto& part : components(w))
         deepest = std::max(deepest, solve_part(std::move(part), window, w, accepted_now));
       window = 3 * deepest + 16;
@@ -137,14 +152,14 @@ class LayeredSolve {
       if (accepted_[uz(i)] || stamp_[uz(i)] == w.stamp) continue;
       stamp_[uz(i)] = w.stamp;
       depth_[uz(i)] = 0;
-      part_[uz(i)] = static_cast<Index>(joined_.size());
-      joined_.push_back(static_cast<Index>(joined_.size()));
+      part_[uz(i)] = static_cast<Local>(joined_.size());
+      joined_.push_back(static_cast<Local>(joined_.size()));
       w.cells.push_back(i);
     }
     for (std::size_t q = 0; q < w.cells.size(); ++q) {
       const Index i = w.cells[q];
-      const Index label = part_[uz(i)] = root(part_[uz(i)]);  // labels stay near their roots
-      const Index next_depth = depth_[uz(i)] + 1;
+      const Local label = part_[uz(i)] = root(part_[uz(i)]);  // labels stay near their roots
+      const Index next_depth = Index{depth_[uz(i)]} + 1;
       each_neighbour(i, [&](Index j) {
         if (accepted_[uz(j)]) return;
         if (stamp_[uz(j)] == w.stamp) {
@@ -156,7 +171,7 @@ class LayeredSolve {
           return;
         }
         stamp_[uz(j)] = w.stamp;
-        depth_[uz(j)] = next_depth;
+        depth_[uz(j)] = static_cast<Local>(next_depth);
         part_[uz(j)] = label;
         w.cells.push_back(j);
       });
@@ -164,39 +179,70 @@ class LayeredSolve {
     return w;
   }
 
+  /// A cut window holding at least half the cells still pending: its solve costs about as much
+  /// as one of all of them, and a cut that proves too shallow costs both (each solve's cost grows
+  /// with its cells), so such a window is widened to everything pending (no cut, no cut error).
+  bool most_pending(const Window& w) const {
+    return 2.0 * static_cast<double>(w.cells.size()) >= reachable_ - accepted_count_;
+  }
+
   /// The union-find root of source s of the last search (path halving).
-  Index root(Index s) {
+  Local root(Local s) {
     while (joined_[uz(s)] != s) s = joined_[uz(s)] = joined_[uz(joined_[uz(s)])];
     return s;
   }
-  void join(Index a, Index b) {
+  void join(Local a, Local b) {
     a = root(a);
     b = root(b);
     if (a != b) joined_[uz(std::max(a, b))] = std::min(a, b);
   }
 
   /// A face of nbr_ to a goal cell (not an unknown).
-  static constexpr Index kGoalFace = -2;
+  static constexpr Local kGoalFace = -2;
 
   /// f(j) for the neighbouring unknowns j of unknown i, one call per face.
   template <class F>
   void each_neighbour(Index i, F&& f) const {
-    const Index* nb = nbr_.data() + i * 2 * dims_;
+    const Local* nb = nbr_.data() + i * 2 * dims_;
     for (int k = 0; k < 2 * dims_; ++k)
-      if (nb[k] >= 0) f(nb[k]);
+      if (nb[k] >= 0) f(Index{nb[k]});
   }
 
-  /// The connected parts of the window `w` (found by its search), each by depth (the window's
-  /// order), in the order of their first source.
+  /// The connected parts of the window `w` (found by its search), each in ascending order of
+  /// its unknowns (solve_cells' order), in the order of their first source.
   std::vector<std::vector<Index>> components(const Window& w) {
     std::vector<Index> index(joined_.size(), -1);  // per root: its part
     Index parts = 0;
     for (std::size_t s = 0; s < joined_.size(); ++s) {
-      const Index r = root(static_cast<Index>(s));
+      const Local r = root(static_cast<Local>(s));
       if (index[uz(r)] < 0) index[uz(r)] = parts++;
     }
     std::vector<std::vector<Index>> out(uz(parts));
-    for (Index i : w.cells) out[uz(index[uz(root(part_[uz(i)]))])].push_back(i);
+    auto add = [&](Index i) { out[uz(index[uz(root(part_[uz(i)]))])].push_back(i); };
+    if (sweeps(w)) {
+      for (Index i = 0; i < static_cast<Index>(stamp_.size()); ++i)
+        if (stamp_[uz(i)] == w.stamp) add(i);
+    } else {
+      for (Index i : w.cells) add(i);
+      for (auto& part : out) std::sort(part.begin(), part.end());
+    }
+    return out;
+  }
+
+  /// A window of at least 1/8 of the unknowns is put in order by a sweep of them all (in order,
+  /// cache line by cache line), a smaller one by sorting its cells.
+  bool sweeps(const Window& w) const { return 8 * w.cells.size() >= stamp_.size(); }
+
+  /// The cells of `w` in ascending order.
+  std::vector<Index> ascending(Window&& w) const {
+    if (!sweeps(w)) {
+      std::sort(w.cells.begin(), w.cells.end());
+      return std::move(w.cells);
+    }
+    std::vector<Index> out;
+    out.reserve(w.cells.size());
+    for (Index i = 0; i < static_cast<Index>(stamp_.size()); ++i)
+      if (stamp_[uz(i)] == w.stamp) out.push_back(i);
     return out;
   }
 
@@ -209,9 +255,9 @@ class LayeredSolve {
   /// The Dirichlet data of unknown i: its goal faces (u = 1) and its accepted neighbours.
   template <class F>
   void each_datum(Index i, F&& f) const {
-    const Index* nb = nbr_.data() + i * 2 * dims_;
+    const Local* nb = nbr_.data() + i * 2 * dims_;
     for (int k = 0; k < 2 * dims_; ++k) {
-      const Index j = nb[k];
+      const Local j = nb[k];
       if (j == kGoalFace)
         f(Wide{1.0, 0});
       else if (j >= 0 && accepted_[uz(j)] && !u_[uz(j)].is_zero())
@@ -227,14 +273,16 @@ class LayeredSolve {
     return emax;
   }
 
-  /// Solves one connected part of a layer's window (cells by depth, cut at `window` when the
-  /// window is cut), deeper where the cut is not negligible. Accepted cells are appended to
-  /// `accepted_now`. Returns the largest depth accepted.
+  /// Solves one connected part of a layer's window (its cells in ascending order, cut at
+  /// `window` when the window is cut), deeper where the cut is not negligible. Accepted cells are
+  /// appended to `accepted_now`. Returns the largest depth accepted.
   Index solve_part(std::vector<Index> part, Index window, const Window& w, std::vector<Index>& accepted_now) {
     std::int64_t emax = largest_datum_exponent(part);
-    bool cut = w.cut && depth_[uz(part.back())] >= window;
+    bool cut = false;
+    if (w.cut)
+      for (Index i : part) cut = cut || depth_[uz(i)] >= window;
     for (;;) {
-      std::vector<Index>& cells = part;  // in ascending order from here on
+      const std::vector<Index>& cells = part;
       Eigen::VectorXd x = solve_cells(cells, emax);
       if (cut) {  // the cut's effect, from the values on its last ring
         double ring = 0.0;
@@ -247,8 +295,13 @@ class LayeredSolve {
             if (depth_[uz(i)] == 0) sources.push_back(i);
           window = window >= kWhole / 4 ? kWhole : 4 * window;
           Window deeper = search(sources, window);
-          part = std::move(deeper.cells);
+          if (deeper.cut && most_pending(deeper)) {
+            ++st_.widened;
+            window = kWhole;
+            deeper = search(sources, kWhole);
+          }
           cut = deeper.cut;
+          part = ascending(std::move(deeper));
           emax = largest_datum_exponent(part);
           continue;
         }
@@ -264,7 +317,7 @@ class LayeredSolve {
           accepted_[uz(i)] = 1;
           if (!wv.is_zero()) each_neighbour(i, [&](Index j) { has_data_[uz(j)] = 1; });
           accepted_now.push_back(i);
-          deepest = std::max(deepest, depth_[uz(i)]);
+          deepest = std::max(deepest, Index{depth_[uz(i)]});
         } else {
           warm_[uz(i)] = wv;  // the start of the next layer's solve
         }
@@ -273,19 +326,19 @@ class LayeredSolve {
     }
   }
 
-  /// Solves the equations of `cells` (unknowns; put in ascending order here, the order of the
-  /// result) with every other unknown held at its accepted value (0 if none), in the bounding box
-  /// of the cells and in units of 2^emax.
-  Eigen::VectorXd solve_cells(std::vector<Index>& cells, std::int64_t emax) {
+  /// Solves the equations of `cells` (unknowns in ascending order, the order of the result)
+  /// with every other unknown held at its accepted value (0 if none), in the bounding box of
+  /// the cells and in units of 2^emax.
+  Eigen::VectorXd solve_cells(const std::vector<Index>& cells, std::int64_t emax) {
     const int dims = shape_.dims();
     std::array<Index, kMaxDims> lo{}, hi{};
     lo.fill(std::numeric_limits<Index>::max());
     hi.fill(-1);
     for (Index i : cells) {
-      const Index* x = xyz_.data() + i * dims;
+      const Local* x = xyz_.data() + i * dims;
       for (int a = 0; a < dims; ++a) {
-        lo[uz(a)] = std::min(lo[uz(a)], x[a]);
-        hi[uz(a)] = std::max(hi[uz(a)], x[a]);
+        lo[uz(a)] = std::min(lo[uz(a)], Index{x[a]});
+        hi[uz(a)] = std::max(hi[uz(a)], Index{x[a]});
       }
     }
     // periodic axes stay periodic where the box spans them (only then can a link wrap)
@@ -302,21 +355,15 @@ class LayeredSolve {
     sub.cell_of_unknown.resize(uz(n));
     sub.diagonal.resize(uz(n));
     sub.b.resize(n);
-    // The unknowns in cell order (laplace_system.h): mark each cell of the box with its unknown,
-    // then number them by a sweep of the box (the box is the solve's size anyway).
-    for (Index i : cells) {
-      const Index* xc = xyz_.data() + i * dims;
-      Index sc = 0;
-      for (int a = 0; a < dims; ++a) sc += (xc[a] - lo[uz(a)]) * sub.shape.stride(a);
-      sub.unknown_of_cell[uz(sc)] = i;
-    }
+    // The unknowns in cell order (laplace_system.h): the cells are in ascending order of their
+    // unknowns, which is the order of their cells in the grid and so in the box.
     Index k = 0;
-    for (Index sc = 0; sc < sub.shape.size(); ++sc) {
-      Index& slot = sub.unknown_of_cell[uz(sc)];
-      if (slot < 0) continue;
-      cells[uz(k)] = slot;
+    for (; k < n; ++k) {
+      const Local* xc = xyz_.data() + cells[uz(k)] * dims;
+      Index sc = 0;
+      for (int a = 0; a < dims; ++a) sc += (Index{xc[a]} - lo[uz(a)]) * sub.shape.stride(a);
+      sub.unknown_of_cell[uz(sc)] = k;
       sub.cell_of_unknown[uz(k)] = sc;
-      slot = k++;
     }
     // Warm start: a cell's value from the solve before, in this solve's units. Below that
     // solve's acceptance it still carries several correct digits near the top of this layer.
@@ -370,12 +417,12 @@ class LayeredSolve {
   std::vector<char> has_data_;
   std::vector<std::uint32_t> stamp_;  ///< per unknown: the last search that marked it
   std::uint32_t stamp_count_ = 0;
-  std::vector<Index> depth_;
-  std::vector<Index> part_;    ///< per unknown of the last search's window: the source it came from
-  std::vector<Index> joined_;  ///< the last search's sources: union-find parents
+  std::vector<Local> depth_;
+  std::vector<Local> part_;    ///< per unknown of the last search's window: the source it came from
+  std::vector<Local> joined_;  ///< the last search's sources: union-find parents
   int dims_ = 0;
-  std::vector<Index> nbr_;       ///< per unknown: its 2n faces (unknown, kGoalFace or -1)
-  std::vector<Index> xyz_;       ///< per unknown: its coordinates
+  std::vector<Local> nbr_;       ///< per unknown: its 2n faces (unknown, kGoalFace or -1)
+  std::vector<Local> xyz_;       ///< per unknown: its coordinates
   double work_ = 0.0;            ///< bounding-box cells solved so far
   double reachable_ = 0.0;       ///< unknowns a goal reaches (the first layer's window)
   double accepted_count_ = 0.0;  ///< unknowns accepted so far

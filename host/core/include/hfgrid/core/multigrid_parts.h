@@ -506,9 +506,9 @@ void aggregate_links(const LevelLines& f, const LevelLines& c, int threads, Kept
 // ---- the coarsest level ----
 
 /// Cholesky of the coarsest level's matrix on its cells with a positive diagonal: dense up to 512
-/// of them (Eigen's LLT), sparse above (a level where the coarsening stopped early: CHOLMOD's
-/// simplicial LDL' with AMD ordering, loaded at the first such factorisation; see
-/// multigrid_parts.cpp for why CHOLMOD and not Eigen's SimplicialLDLT).
+/// of them (Eigen's LLT), sparse above (a level where the coarsening stopped early): Eigen's
+/// SimplicialLDLT up to 2 048 cells, CHOLMOD's simplicial LDL' above, both with AMD ordering,
+/// CHOLMOD loaded at the first such factorisation (see multigrid_parts.cpp for why each).
 class CoarsestSolve {
  public:
   CoarsestSolve();
@@ -528,14 +528,17 @@ class CoarsestSolve {
 
  private:
   struct SparseFactor;  // CHOLMOD's workspace, factor and solve vectors (multigrid_parts.cpp)
+  struct SmallFactor;   // Eigen's SimplicialLDLT
   bool factor_entries(std::vector<Eigen::Triplet<double>>& entries);
 
   Index level_cells_ = 0;
   std::vector<Index> cells_;
   std::vector<Index> index_;
   bool dense_ = true;
+  bool small_ = false;  ///< sparse, by SmallFactor
   Eigen::LLT<Eigen::MatrixXd> llt_;
   std::unique_ptr<SparseFactor> sparse_;
+  std::unique_ptr<SmallFactor> small_factor_;
   Eigen::VectorXd rhs_;
 };
 

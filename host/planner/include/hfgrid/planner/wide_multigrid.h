@@ -51,10 +51,13 @@ inline constexpr double kSolveCost = 512.0;
 
 struct WideMultigridStats {
   Index unknowns = 0;
-  Index layers = 0;             ///< layers solved
-  Index solves = 0;             ///< multigrid solves (connected parts of the layers)
-  long iterations = 0;          ///< outer iterations summed over the solves
-  Index cells_solved = 0;       ///< bounding-box cells summed over the solves (the work)
+  Index layers = 0;        ///< layers solved
+  Index solves = 0;        ///< multigrid solves (connected parts of the layers)
+  long iterations = 0;     ///< outer iterations summed over the solves
+  Index cells_solved = 0;  ///< bounding-box cells summed over the solves (the work)
+  /// cut windows that held at least half of the pending cells and were widened to all of them
+  /// (docs/planner.md, "The window")
+  Index widened = 0;
   double worst_residual = 0.0;  ///< the largest final relative residual of a solve
   bool abandoned = false;       ///< the work exceeded WideMultigridParams::max_work
   double seconds = 0.0;
