@@ -17,15 +17,13 @@
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <initializer_list>
 #include <map>
-#include <sstream>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "hfgrid/core/map_generator.h"
+#include "hfgrid/core/map_io.h"
 #include "hfgrid/core/npy.h"
 #include "hfgrid/core/process.h"
 
@@ -101,18 +99,8 @@ void BM_WholeProcessSolve(benchmark::State& state, std::string method) {
 /// The four shared street maps (HFGRID_MOVINGAI_DIR), by the benchmark's argument.
 constexpr const char* kStreetMaps[] = {"Berlin_1_256", "Boston_2_256", "Denver_2_256", "Milan_2_256"};
 
-/// The start and goal ("X,Y") of the last scenario of a MovingAI .scen file (the longest bucket).
-std::pair<std::string, std::string> last_scenario(const std::string& scen) {
-  std::ifstream in(scen);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty() && line.rfind("version", 0) != 0) last = line;
-  std::istringstream fields(last);
-  std::string bucket, map, w, h, sx, sy, gx, gy;
-  if (!(fields >> bucket >> map >> w >> h >> sx >> sy >> gx >> gy))
-    throw std::runtime_error(scen + ": no scenario line");
-  return {sx + "," + sy, gx + "," + gy};
-}
+/// "X,Y" of a scenario's start or goal.
+std::string xy(const Coord& c) { return std::to_string(c[0]) + "," + std::to_string(c[1]); }
 
 /// One cold `hfgrid plan` query per process on a street map, the mixed field (k = 0.5) of its last
 /// scenario: the field_s it reports (mean, median and largest over the processes) against the
@@ -120,7 +108,8 @@ std::pair<std::string, std::string> last_scenario(const std::string& scen) {
 void BM_ColdPlanMixed(benchmark::State& state) {
   const std::string name = kStreetMaps[state.range(0)];
   const std::string map = std::string(HFGRID_MOVINGAI_DIR) + "/" + name + ".map";
-  const auto [start, goal] = last_scenario(map + ".scen");
+  const Scenario last = read_scenarios(map + ".scen").back();  // the longest bucket
+  const std::string start = xy(last.start), goal = xy(last.goal);
   const std::vector<std::string> argv{HFGRID_CLI, "plan", "--map", map,   "--start", start,   "--goal",
                                       goal,       "--bc", "mixed", "--k", "0.5",     "--json"};
   ProcessOptions opts;

@@ -89,11 +89,7 @@ class LayeredSolve {
       std::vector<Index> accepted_now;
       Index deepest = 0;
       Window w = search(frontier, window);
-      if (st_.layers > 1 && w.cut && most_pending(w)) {
-        ++st_.widened;
-        window = kWhole;
-        w = search(frontier, kWhole);
-      }
+      widen(w, frontier, window);
       if (st_.layers == 1) reachable_ = static_cast<double>(w.cells.size());
       for (auto& part : components(w))
         deepest = std::max(deepest, solve_part(std::move(part), window, w, accepted_now));
@@ -185,6 +181,14 @@ class LayeredSolve {
   bool most_pending(const Window& w) const {
     return 2.0 * static_cast<double>(w.cells.size()) >= reachable_ - accepted_count_;
   }
+  /// Widens `w`, searched from `sources` to depth `window`, to everything pending when it is cut
+  /// and holds most of the pending cells (the first layer is never cut: it has no window).
+  void widen(Window& w, const std::vector<Index>& sources, Index& window) {
+    if (!w.cut || !most_pending(w)) return;
+    ++st_.widened;
+    window = kWhole;
+    w = search(sources, kWhole);
+  }
 
   /// The union-find root of source s of the last search (path halving).
   Local root(Local s) {
@@ -220,8 +224,7 @@ class LayeredSolve {
     std::vector<std::vector<Index>> out(uz(parts));
     auto add = [&](Index i) { out[uz(index[uz(root(part_[uz(i)]))])].push_back(i); };
     if (sweeps(w)) {
-      for (Index i = 0; i < static_cast<Index>(stamp_.size()); ++i)
-        if (stamp_[uz(i)] == w.stamp) add(i);
+      sweep(w, add);
     } else {
       for (Index i : w.cells) add(i);
       for (auto& part : out) std::sort(part.begin(), part.end());
@@ -232,6 +235,12 @@ class LayeredSolve {
   /// A window of at least 1/8 of the unknowns is put in order by a sweep of them all (in order,
   /// cache line by cache line), a smaller one by sorting its cells.
   bool sweeps(const Window& w) const { return 8 * w.cells.size() >= stamp_.size(); }
+  /// f(i) for the cells of `w`, in ascending order, by a sweep of every unknown's stamp.
+  template <class F>
+  void sweep(const Window& w, F&& f) const {
+    for (Index i = 0; i < static_cast<Index>(stamp_.size()); ++i)
+      if (stamp_[uz(i)] == w.stamp) f(i);
+  }
 
   /// The cells of `w` in ascending order.
   std::vector<Index> ascending(Window&& w) const {
@@ -241,8 +250,7 @@ class LayeredSolve {
     }
     std::vector<Index> out;
     out.reserve(w.cells.size());
-    for (Index i = 0; i < static_cast<Index>(stamp_.size()); ++i)
-      if (stamp_[uz(i)] == w.stamp) out.push_back(i);
+    sweep(w, [&](Index i) { out.push_back(i); });
     return out;
   }
 
@@ -278,9 +286,8 @@ class LayeredSolve {
   /// appended to `accepted_now`. Returns the largest depth accepted.
   Index solve_part(std::vector<Index> part, Index window, const Window& w, std::vector<Index>& accepted_now) {
     std::int64_t emax = largest_datum_exponent(part);
-    bool cut = false;
-    if (w.cut)
-      for (Index i : part) cut = cut || depth_[uz(i)] >= window;
+    bool cut =
+        w.cut && std::any_of(part.begin(), part.end(), [&](Index i) { return depth_[uz(i)] >= window; });
     for (;;) {
       const std::vector<Index>& cells = part;
       Eigen::VectorXd x = solve_cells(cells, emax);
@@ -295,11 +302,7 @@ class LayeredSolve {
             if (depth_[uz(i)] == 0) sources.push_back(i);
           window = window >= kWhole / 4 ? kWhole : 4 * window;
           Window deeper = search(sources, window);
-          if (deeper.cut && most_pending(deeper)) {
-            ++st_.widened;
-            window = kWhole;
-            deeper = search(sources, kWhole);
-          }
+          widen(deeper, sources, window);
           cut = deeper.cut;
           part = ascending(std::move(deeper));
           emax = largest_datum_exponent(part);
