@@ -1,6 +1,18 @@
 # The per-target boilerplate of hfgrid's libraries and tests in one place.
 include(CMakeParseArguments)
 
+# hfgrid_runpath(<target>): the target's RUNPATH in the build tree is its INSTALL_RPATH (relative
+#   to $ORIGIN, which holds there too: libraries and modules in lib/, the executable in bin/) with
+#   the folders of the libraries it links from outside the tree and the system's. Otherwise CMake
+#   links an installed target with its build-tree RUNPATH padded by empty entries, to make room
+#   for the install one (cmComputeLinkInformation::GetRPathString: a trailing ':' and one more per
+#   missing character), and ld.so reads an empty entry as the current folder (ld.so(8)): every
+#   program of the build tree then looked for its libraries in the folder it was started from,
+#   libhfgrid_core's dependencies seven times over.
+function(hfgrid_runpath target)
+  set_target_properties(${target} PROPERTIES BUILD_WITH_INSTALL_RPATH ON INSTALL_RPATH_USE_LINK_PATH ON)
+endfunction()
+
 # hfgrid_add_library(<name> [SYSTEMC] SOURCES ... [PUBLIC ...] [PRIVATE ...])
 #   A shared library hfgrid_<name> (libhfgrid_<name>.so.<major.minor>) with the alias hfgrid::<name>
 #   (export name <name>), its headers in <folder>/include (BUILD_INTERFACE) or the install include
@@ -15,6 +27,7 @@ function(hfgrid_add_library name)
   set_target_properties(${t} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME ${t}
     VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
     LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib INSTALL_RPATH "$ORIGIN")
+  hfgrid_runpath(${t})
   hfgrid_target_warnings(${t})
   # Calls inside one library are not interposed (GCC -fno-semantic-interposition): the compiler
   # inlines and calls them directly as in a static library; symbols stay exported for the tests.

@@ -21,13 +21,16 @@ endif()
 # libraries it calls (and the sanitizer builds instrument it like them).
 pybind11_add_module(hfgrid_python MODULE NO_EXTRAS ${_sources})
 set(_pkg_dir ${PROJECT_BINARY_DIR}/python/hfgrid)
-# RPATH of the installed module: from <prefix>/<install dir>/hfgrid to <prefix>/<libdir>, where
-# libhfgrid_*.so live (the build tree's RPATH is CMake's absolute one).
+# RUNPATH of the module: from <prefix>/<install dir>/hfgrid to <prefix>/<libdir>, where
+# libhfgrid_*.so live, and from the build tree's python/hfgrid to its lib/ (one RUNPATH for both,
+# hfgrid_runpath: the second entry names no folder of an install, the first none of the tree).
 file(RELATIVE_PATH _to_lib "/${HFGRID_PYTHON_INSTALL_DIR}/hfgrid" "/${CMAKE_INSTALL_LIBDIR}")
+file(RELATIVE_PATH _build_to_lib "${PROJECT_BINARY_DIR}/python/hfgrid" "${PROJECT_BINARY_DIR}/lib")
 file(RELATIVE_PATH _to_bin "/${HFGRID_PYTHON_INSTALL_DIR}/hfgrid" "/${CMAKE_INSTALL_BINDIR}")
 file(RELATIVE_PATH _build_to_bin "${_pkg_dir}" "${PROJECT_BINARY_DIR}/bin")
 set_target_properties(hfgrid_python PROPERTIES OUTPUT_NAME _hfgrid LIBRARY_OUTPUT_DIRECTORY ${_pkg_dir}
-  INSTALL_RPATH "$ORIGIN/${_to_lib}")
+  INSTALL_RPATH "$ORIGIN/${_to_lib};$ORIGIN/${_build_to_lib}")
+hfgrid_runpath(hfgrid_python)
 hfgrid_target_warnings(hfgrid_python)
 # The hfgrid executable beside the module (the co-simulated sweep runs start it, sweep_on_chip.h):
 # the install's bin/ and the build tree's bin/, relative to the module's folder.

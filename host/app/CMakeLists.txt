@@ -32,15 +32,23 @@ endif()
 add_library(hfgrid_cli_light MODULE cli_module.cpp ${_light_sources})
 set_target_properties(hfgrid_cli_light PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib
   INSTALL_RPATH "$ORIGIN" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+hfgrid_runpath(hfgrid_cli_light)
 hfgrid_target_warnings(hfgrid_cli_light)
 target_compile_definitions(hfgrid_cli_light PRIVATE HFGRID_VERSION="${PROJECT_VERSION}"
   HFGRID_HAVE_EMULATOR=0 HFGRID_HAVE_COSIM=0 HFGRID_HAVE_MPI=0 $<$<BOOL:${_have_all}>:HFGRID_CLI_LIGHT>)
 target_link_libraries(hfgrid_cli_light PRIVATE ${_light_libs})
 install(TARGETS hfgrid_cli_light LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
+# RUNPATH: the install's library folder, and the build tree's lib/ where that is another one (a
+# multiarch libdir); main.cpp also finds the modules by path.
+set(_cli_rpath "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+if(NOT CMAKE_INSTALL_LIBDIR STREQUAL "lib")
+  list(APPEND _cli_rpath "$ORIGIN/../lib")
+endif()
 add_executable(hfgrid_cli main.cpp large_pages.cpp)
 set_target_properties(hfgrid_cli PROPERTIES OUTPUT_NAME hfgrid RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin
-  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}" BUILD_RPATH "${PROJECT_BINARY_DIR}/lib")
+  INSTALL_RPATH "${_cli_rpath}")
+hfgrid_runpath(hfgrid_cli)
 hfgrid_target_warnings(hfgrid_cli)
 target_compile_definitions(hfgrid_cli PRIVATE HFGRID_CLI_MODULE_LIGHT="$<TARGET_FILE_NAME:hfgrid_cli_light>"
   HFGRID_CLI_MODULE_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
@@ -52,6 +60,7 @@ if(_have_all)
   add_library(hfgrid_cli_hw MODULE cli_module.cpp ${_sources})
   set_target_properties(hfgrid_cli_hw PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib
     INSTALL_RPATH "$ORIGIN" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  hfgrid_runpath(hfgrid_cli_hw)
   hfgrid_target_warnings(hfgrid_cli_hw)
   target_compile_definitions(hfgrid_cli_hw PRIVATE HFGRID_VERSION="${PROJECT_VERSION}"
     HFGRID_HAVE_EMULATOR=$<BOOL:${HFGRID_WITH_SUNDIALS}> HFGRID_HAVE_COSIM=$<BOOL:${HFGRID_WITH_COSIM}>

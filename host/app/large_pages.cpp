@@ -1,23 +1,41 @@
-// The CLI's large allocations on transparent huge pages: blocks of 1 MiB or more, whether they
-// come from operator new (std::vector) or from malloc (Eigen's vectors, CHOLMOD, libpng), are
-// aligned to 2 MiB and marked MADV_HUGEPAGE (madvise(2); the kernel's "madvise" THP mode, the
-// Debian default). A 1024^2 solve touches about 120 MB of fresh memory (the grid, its copies,
-// the system's index maps, the multigrid's levels, the field). With 4 KiB pages that is some
-// 9 000 first-touch page faults, at about 9.5 us each on this virtual machine against 0.2 us per
-// 4 KiB of a huge page (docs/performance.md, "Whole process"); the multigrid's own work arrays do
-// the same through their allocator (host/core/src/multigrid/buffer.h).
+// The CLI's memory on transparent huge pages (madvise(2) MADV_HUGEPAGE; the kernel's "madvise"
+// THP mode, the Debian default). A 1024^2 solve touches about 120 MB of fresh memory (the grid,
+// its copies, the system's index maps, the multigrid's levels, the field). With 4 KiB pages that
+// is some 30 000 first-touch page faults, at about 8.5 us each on this virtual machine against
+// 0.2 us per 4 KiB of a huge page (docs/performance.md, "Whole process").
 //
 // malloc is replaced by a function of this executable (the symbol interposes for every library
 // the process loads; glibc manual, "Replacing malloc"). It does not replace the allocator: every
 // block still comes from glibc's own malloc or memalign (__libc_malloc, __libc_memalign, exported
 // by glibc for this use), so glibc's free, realloc, calloc and malloc_usable_size, which are not
-// replaced, apply to it unchanged. This is what glibc's tunable glibc.malloc.hugetlb=1 does for
-// mmap'd chunks, which a process cannot set for itself once started. A block's size is rounded up
-// to whole huge pages; for the rare blocks of 1-2 MiB that at most doubles their memory. calloc
-// stays glibc's: it leaves a fresh block to the kernel's zero pages, so a block that is never
-// written costs no memory (zeroing every large calloc block here grew the peak memory of
-// `hfgrid solve --method rbsor` at 1024^2 from 128 to 217 MiB: the temporaries of Eigen's sparse
+// replaced, apply to it unchanged. calloc stays glibc's: it leaves a fresh block to the kernel's
+// zero pages, so a block that is never written costs no memory (the temporaries of Eigen's sparse
 // products come through calloc, as GCC turns a malloc followed by a zero fill into one).
+//
+// The heap's first kReserve bytes are reserved before main and marked before anything touches
+// them: the break is moved to 16 bytes below a 2 MiB boundary (glibc accepts a break moved by
+// someone else and starts its next region there; malloc.c, sysmalloc, "foreign sbrk"), and one
+// block of kReserve bytes is taken from glibc and given back at once. glibc grows its heap by that
+// block in one step; the block's chunk header lies below the boundary, in the heap's head, which
+// is touched anyway, and the header glibc writes after it lies just past the reserve. The
+// reserve's whole 2 MiB pages are marked, and the freed block stays in the heap as its top chunk
+// (nothing is trimmed, below), from which glibc then carves every block, small or large, packed
+// as it would anyway. Address space costs nothing until it is touched: the reserve only fixes
+// where the heap lies. A touched 2 MiB range of it is one huge page instead of 512 first-touch
+// faults.
+//
+// This replaced marking as the heap grew (the heap's first 64 MiB, after each block) with large
+// blocks aligned to 2 MiB: glibc writes a chunk header into new heap space before a malloc
+// returns, which left that space's first 2 MiB page on 4 KiB pages, and the gaps that the
+// alignment left in the heap, which small blocks then used, were 4 KiB pages beyond the first
+// 64 MiB. `hfgrid solve` at 1024^2 took 1 370 page faults, 1 000 of them on 4 KiB pages of the
+// heap; now 293, and 124 MiB of peak memory against 150 MiB (docs/performance.md, "Twelfth
+// pass").
+//
+// A process that outgrows the reserve (about 1 GiB: a 2048^2 multigrid solve peaks at 466 MiB) gets the old
+// treatment beyond it: a block of 1 MiB or more that does not fit in the reserve is aligned to 2 MiB and
+// marked on its own, and smaller blocks there stay on 4 KiB pages. Where the break cannot be moved
+// (a limit on the data segment), glibc takes the reserve from mmap instead, which works the same.
 //
 // Large blocks also stay in the process once freed: glibc's mmap threshold is raised to 1 GiB and
 // its trim threshold to 2 GiB (mallopt(3) takes an int), so a freed block goes back to malloc's
@@ -27,28 +45,13 @@
 // (docs/performance.md, "Whole process"). A CLI process is short, and its memory is returned when
 // it exits.
 //
-// The smaller blocks get huge pages too, in the heap's first 64 MiB: glibc grows the main arena's
-// heap by 64 MiB beyond a request (M_TOP_PAD), and after each block this file's malloc marks the
-// whole 2 MiB pages that the heap has grown by since the last block MADV_HUGEPAGE, before anything
-// but glibc's chunk headers has touched them (glibc keeps the break in a variable, so sbrk(0) is
-// no system call). Address space costs nothing until it is touched, and a touched 2 MiB range is
-// then one huge page instead of 512 first-touch faults. Blocks below 1 MiB are most of what the
-// field of a 256^2 map allocates (its unknowns' maps, the layers' windows, the multigrid's levels):
-// a cold `hfgrid plan --bc mixed` on Berlin_1_256 took some 6 800 page faults, about 55 ms, before,
-// and `hfgrid solve` at 256^2 took 28-30 ms against 16 ms now (docs/performance.md, "Eleventh
-// pass"). Beyond the first 64 MiB the heap stays on 4 KiB pages: there a process allocates mostly
-// blocks of 1 MiB and more (huge pages above), and the pieces that their 2 MiB alignment leaves in
-// the heap, which smaller blocks then use, would each commit a whole huge page (the peak memory of
-// `hfgrid solve` at 1024^2: 132 MiB with 4 KiB pages, 184 MiB with the whole heap marked, 150 MiB
-// with its first 64 MiB).
-//
 // Every thread allocates from glibc's main arena (M_ARENA_MAX 1). A thread's own arena grows in
-// heaps of at most 64 MiB, and 2 MiB-aligned blocks carved from them leave pieces that the next
-// aligned block cannot use; since nothing is trimmed, the two workers of a scenario set, which
-// allocate the fields' 1-2 MiB blocks and free them on the other thread, grew Berlin_1_256's full
-// set (`hfgrid plan --scen`, mixed, three weights) to a peak of 650 MiB against 280 MiB in the
-// main arena alone (docs/performance.md, "Eighth pass"). The program allocates a few blocks per
-// field, not per cell, so the one arena's lock is not contended.
+// heaps of at most 64 MiB and would lie outside the reserve; since nothing is trimmed, the two
+// workers of a scenario set, which allocate the fields' 1-2 MiB blocks and free them on the other
+// thread, grew Berlin_1_256's full set (`hfgrid plan --scen`, mixed, three weights) to a peak of
+// 650 MiB against 280 MiB in the main arena alone (docs/performance.md, "Eighth pass"). The
+// program allocates a few blocks per field, not per cell, so the one arena's lock is not
+// contended.
 //
 // Sanitizer builds keep the runtime's own allocation functions (their checks live there).
 #include <malloc.h>
@@ -56,8 +59,6 @@
 
 #include <unistd.h>
 
-#include <algorithm>
-#include <atomic>
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
@@ -72,40 +73,34 @@ void* __libc_memalign(std::size_t alignment, std::size_t bytes);  // NOLINT: gli
 
 namespace {
 
-constexpr std::size_t kHugePage = std::size_t{2} << 20;         // x86-64 PMD page, bytes
-constexpr std::size_t kLarge = std::size_t{1} << 20;            // smaller blocks: glibc's malloc as is
-constexpr int kTopPad = 64 << 20;                               // bytes the heap grows by beyond a request
-constexpr std::uintptr_t kHugeHeap = std::uintptr_t{64} << 20;  // heap growth marked, bytes
+constexpr std::size_t kHugePage = std::size_t{2} << 20;  // x86-64 PMD page, bytes
+constexpr std::size_t kLarge = std::size_t{1} << 20;  // beyond the reserve: blocks aligned from here, bytes
+constexpr int kTopPad = 64 << 20;                     // bytes the heap grows by beyond a request
+constexpr std::size_t kReserve = std::size_t{1022}
+                                 << 20;  // the marked heap, bytes (below the mmap threshold)
 
-/// The end of the part of the main arena's heap that has been marked for huge pages.
-std::atomic<std::uintptr_t> marked_end{0};
-std::uintptr_t heap_start = 0;  ///< the break before main
+/// The marked reserve [reserve_begin, reserve_end) (both 0 when it could not be taken).
+std::uintptr_t reserve_begin = 0, reserve_end = 0;
 
-/// Marks the whole 2 MiB pages of the heap that glibc has grown since the last call (sbrk(0) is
-/// glibc's record of the break, not a system call). Two threads racing here mark parts of the
-/// same range, which does no harm (madvise(2) of a marked range changes nothing).
-void mark_heap_growth() noexcept {
-  const auto end = reinterpret_cast<std::uintptr_t>(sbrk(0));
-  std::uintptr_t seen = marked_end.load(std::memory_order_relaxed);
-  if (seen == 0 || end <= seen || !marked_end.compare_exchange_strong(seen, end)) return;
-  const std::uintptr_t lo = (seen + kHugePage - 1) & ~(kHugePage - 1);
-  const std::uintptr_t hi = std::min(end, heap_start + kHugeHeap) & ~(kHugePage - 1);
-  if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);  // a hint
+/// Marks the whole 2 MiB pages inside [p, p + bytes) (a hint: without it the memory still works).
+void advise(std::uintptr_t p, std::size_t bytes) noexcept {
+  const std::uintptr_t lo = (p + kHugePage - 1) & ~(kHugePage - 1);
+  const std::uintptr_t hi = (p + bytes) & ~(kHugePage - 1);
+  if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
 }
 
-/// A block of `bytes` from glibc's allocator, on huge pages when it is large; nullptr when the
-/// memory is not there (errno ENOMEM, as glibc sets it).
+/// A block of `bytes` from glibc's allocator, on huge pages when it lies in the reserve or is
+/// large; nullptr when the memory is not there (errno ENOMEM, as glibc sets it).
 void* allocate_block(std::size_t bytes) noexcept {
-  if (bytes < kLarge) {
-    void* p = __libc_malloc(bytes);
-    mark_heap_growth();
-    return p;
-  }
+  void* p = __libc_malloc(bytes);
+  const auto a = reinterpret_cast<std::uintptr_t>(p);
+  if (p == nullptr || bytes < kLarge || (a >= reserve_begin && a + bytes <= reserve_end)) return p;
+  // a large block beyond the reserve (or a mapped one, of 1 GiB or more): on huge pages of its own
+  std::free(p);
   if (bytes > ~std::size_t{0} - kHugePage) return nullptr;  // rounding would overflow
   const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
-  void* p = __libc_memalign(kHugePage, rounded);
-  mark_heap_growth();
-  if (p != nullptr) madvise(p, rounded, MADV_HUGEPAGE);  // a hint: without it the block still works
+  p = __libc_memalign(kHugePage, rounded);
+  if (p != nullptr) advise(reinterpret_cast<std::uintptr_t>(p), rounded);
   return p;
 }
 
@@ -115,17 +110,26 @@ void* allocate(std::size_t bytes) {
   return p;
 }
 
-/// Sets glibc's thresholds once, before main, and starts marking the heap's growth.
-const struct KeepFreedBlocks {
-  KeepFreedBlocks() {
+/// Sets glibc's thresholds and takes the marked reserve, once, before main.
+const struct HeapReserve {
+  HeapReserve() {
     mallopt(M_MMAP_THRESHOLD, 1 << 30);  // bytes; larger blocks are still mapped on their own
     mallopt(M_TRIM_THRESHOLD, std::numeric_limits<int>::max());
     mallopt(M_TOP_PAD, kTopPad);
     mallopt(M_ARENA_MAX, 1);
-    heap_start = reinterpret_cast<std::uintptr_t>(sbrk(0));
-    marked_end.store(heap_start);  // the heap so far: touched
+    const auto brk = reinterpret_cast<std::uintptr_t>(sbrk(0));
+    // the first chunk's header (16 bytes on x86-64) just below a 2 MiB boundary
+    const std::uintptr_t header = ((brk + 16 + kHugePage - 1) & ~(kHugePage - 1)) - 16;
+    if (brk != static_cast<std::uintptr_t>(-1) && header > brk)
+      (void)sbrk(static_cast<std::intptr_t>(header - brk));
+    void* p = __libc_malloc(kReserve);
+    if (p == nullptr) return;  // no reserve: every block is treated as beyond it
+    reserve_begin = reinterpret_cast<std::uintptr_t>(p);
+    reserve_end = reserve_begin + kReserve;
+    advise(reserve_begin, kReserve);
+    std::free(p);
   }
-} keep_freed_blocks;
+} heap_reserve;
 
 }  // namespace
 

@@ -23,6 +23,7 @@ set(_core_sources
     # multigrid (the outer solve; the hierarchy and the cycle in src/multigrid/, the parts shared
     # with the emulator's W-cycle in multigrid_parts.h)
     src/grid_lines.cpp
+    src/parallel_for.cpp
     src/multigrid_parts.cpp
     src/multigrid/fine_level.cpp
     src/multigrid/hierarchy.cpp

@@ -20,6 +20,20 @@ add_test(NAME package.install_and_consume
           -P ${CMAKE_CURRENT_SOURCE_DIR}/check_package.cmake)
 set_tests_properties(package.install_and_consume PROPERTIES LABELS package TIMEOUT 300)
 
+# The build tree's RUNPATHs name folders only (cmake/HfgridTargets.cmake, hfgrid_runpath).
+set(_runpath_files $<TARGET_FILE:hfgrid_cli> $<TARGET_FILE:hfgrid_cli_light> $<TARGET_FILE:hfgrid_core>
+  $<TARGET_FILE:hfgrid_planner>)
+if(TARGET hfgrid_cli_hw)
+  list(APPEND _runpath_files $<TARGET_FILE:hfgrid_cli_hw>)
+endif()
+if(TARGET hfgrid_python)
+  list(APPEND _runpath_files $<TARGET_FILE:hfgrid_python>)
+endif()
+add_test(NAME package.runpath_names_no_current_folder
+  COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${CMAKE_OBJDUMP} "-DFILES=${_runpath_files}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/check_runpath.cmake)
+set_tests_properties(package.runpath_names_no_current_folder PROPERTIES LABELS package TIMEOUT 60)
+
 # The planner-only configuration (every optional component off, their packages unfindable) in
 # its own tree under this folder: it builds and its tests pass. Not run inside that tree itself.
 option(HFGRID_CHECK_PLANNER_ONLY "Test the planner-only configuration (a second, smaller build tree)" ON)

@@ -13,7 +13,7 @@ hfgrid_add_test(hfgrid_io_tests
   SOURCES test_map_io.cpp test_npy.cpp test_png.cpp test_map_generator.cpp test_input_limits.cpp
   LIBS hfgrid::core PNG::PNG)
 # core: the multigrid solver (against CHOLMOD, iteration bounds, reporting)
-hfgrid_add_test(hfgrid_multigrid_tests SOURCES test_multigrid.cpp LIBS hfgrid::core SuiteSparse::CHOLMOD)
+hfgrid_add_test(hfgrid_multigrid_tests SOURCES test_multigrid.cpp LIBS hfgrid::core SuiteSparse::CHOLMOD hfgrid::openmp)
 
 # planner: wide-exponent fields, streamlines, path queries, the acceptance sample
 hfgrid_add_test(hfgrid_planner_tests

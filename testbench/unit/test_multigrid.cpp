@@ -10,6 +10,13 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <thread>
+#include <vector>
+
+#if defined(_OPENMP) && defined(__linux__)
+#include <omp.h>
+#include <sched.h>
+#endif
 
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/map_io.h"
@@ -802,6 +809,42 @@ TEST(MultigridParts, SweepsMatchTheCellByCellRedBlackSweep) {
           << "cell " << k << " of " << lv.cells << " from a zero guess";
   }
 }
+
+#if defined(_OPENMP) && defined(__linux__)
+// spread_team moves each worker of a new team once and leaves it unbound: every thread of the
+// team has the whole affinity mask afterwards (a worker left on the one CPU it was moved to would
+// have a mask of one CPU), and a second call for the same team size does nothing.
+TEST(ParallelFor, PlacingATeamMovesItsWorkersWithoutBindingThem) {
+  cpu_set_t whole;
+  CPU_ZERO(&whole);
+  ASSERT_EQ(sched_getaffinity(0, sizeof whole, &whole), 0);
+  if (CPU_COUNT(&whole) < 2 || omp_get_proc_bind() != omp_proc_bind_false)
+    GTEST_SKIP() << "needs two CPUs and unbound OpenMP threads";
+  std::vector<int> cpus_of(2, -1);
+  std::vector<bool> whole_mask(2, false);
+  int spread_after = 0;
+  // a new thread: its own OpenMP team, not yet placed by the tests before this one
+  std::thread master([&] {
+    spread_team(2);
+    spread_after = detail::spread_threads;
+#pragma omp parallel num_threads(2)
+    {
+      const int t = omp_get_thread_num();
+      cpu_set_t mine;
+      CPU_ZERO(&mine);
+      if (t < 2 && sched_getaffinity(0, sizeof mine, &mine) == 0) {
+        whole_mask[static_cast<std::size_t>(t)] = CPU_EQUAL(&mine, &whole);
+        cpus_of[static_cast<std::size_t>(t)] = sched_getcpu();
+      }
+    }
+  });
+  master.join();
+  EXPECT_EQ(spread_after, 2);
+  EXPECT_TRUE(whole_mask[0]);
+  EXPECT_TRUE(whole_mask[1]) << "the worker was left bound to the CPU it was moved to";
+  EXPECT_GE(cpus_of[1], 0);
+}
+#endif
 
 }  // namespace
 }  // namespace hfgrid

@@ -217,6 +217,7 @@ template <int K, class F>
 std::array<double, K> sum_range(Index count, int threads, bool parallel, F&& f) {
   double acc[K] = {};
   if (parallel && threads > 1) {
+    spread_team(threads);
 #pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : acc[:K])
     for (Index k = 0; k < count; ++k) f(k, acc);
   } else {

@@ -371,6 +371,7 @@ void lagged_pair(Index lines, Index lag, int threads, bool parallel, First&& fir
   };
 #ifdef _OPENMP
   if (parallel && threads > 1) {
+    spread_team(threads);
 #pragma omp parallel num_threads(threads)
     {
       const Index k = omp_get_thread_num(), nt = omp_get_num_threads();

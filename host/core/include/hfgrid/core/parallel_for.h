@@ -60,11 +60,33 @@ class ThreadLimit {
   [[maybe_unused]] int before_ = 1;
 };
 
+namespace detail {
+/// The largest team spread_team has placed for the calling thread (libgomp keeps a thread's team
+/// between its parallel regions; a larger one adds threads).
+inline thread_local int spread_threads = 1;
+void place_team(int threads);
+}  // namespace detail
+
+/// Places the OpenMP team of `threads` threads of the calling thread, once, each worker on a CPU
+/// other than the caller's, before its first parallel region runs. Linux queues a new thread on
+/// the CPU of the thread that creates it, and on a machine whose CPUs share no cache that the
+/// kernel knows of (the 2-CPU build VM: no cache topology in sysfs) it looks for an idle CPU
+/// neither when the thread starts nor when it is woken, so the new worker shares its master's CPU
+/// until the periodic load balancing moves it, some milliseconds later: the first three parallel
+/// regions of `hfgrid solve` at 1024^2, the assembly, ran one thread at a time, 6.9 ms against
+/// 3.9 ms placed (docs/performance.md, "Twelfth pass"). Each worker moves itself (affinity set to
+/// one CPU, then back to its whole mask: a move, not a binding) while the master yields to it.
+/// Nothing is done where the user binds the threads (OMP_PROC_BIND) or allows one CPU only.
+inline void spread_team(int threads) {
+  if (threads > detail::spread_threads) detail::place_team(threads);
+}
+
 /// f(k) for k in [0, count): an OpenMP loop when `parallel` and threads > 1, a plain loop
 /// otherwise (a parallel region with an if(false) clause still costs a libgomp call).
 template <class F>
 void for_range(Index count, int threads, bool parallel, F&& f) {
   if (parallel && threads > 1) {
+    spread_team(threads);
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (Index k = 0; k < count; ++k) f(k);
   } else {
@@ -92,6 +114,7 @@ template <class F>
 unsigned or_range(Index count, int threads, bool parallel, F&& f) {
   unsigned acc = 0;
   if (parallel && threads > 1) {
+    spread_team(threads);
 #pragma omp parallel for schedule(static) num_threads(threads) reduction(| : acc)
     for (Index k = 0; k < count; ++k) acc |= f(k);
   } else {
