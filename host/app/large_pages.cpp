@@ -32,10 +32,11 @@
 // heap; now 293, and 124 MiB of peak memory against 150 MiB (docs/performance.md, "Twelfth
 // pass").
 //
-// A process that outgrows the reserve (about 1 GiB: a 2048^2 multigrid solve peaks at 466 MiB) gets the old
-// treatment beyond it: a block of 1 MiB or more that does not fit in the reserve is aligned to 2 MiB and
-// marked on its own, and smaller blocks there stay on 4 KiB pages. Where the break cannot be moved
-// (a limit on the data segment), glibc takes the reserve from mmap instead, which works the same.
+// A process that outgrows the reserve (about 1 GiB; a 2048^2 multigrid solve peaks at 466 MiB)
+// gets the old treatment beyond it: a block of 1 MiB or more that does not fit in the reserve is
+// aligned to 2 MiB and marked on its own, and smaller blocks there stay on 4 KiB pages. Where the
+// break cannot be moved (a limit on the data segment), glibc takes the reserve from mmap instead,
+// which works the same.
 //
 // Large blocks also stay in the process once freed: glibc's mmap threshold is raised to 1 GiB and
 // its trim threshold to 2 GiB (mallopt(3) takes an int), so a freed block goes back to malloc's
@@ -74,10 +75,12 @@ void* __libc_memalign(std::size_t alignment, std::size_t bytes);  // NOLINT: gli
 namespace {
 
 constexpr std::size_t kHugePage = std::size_t{2} << 20;  // x86-64 PMD page, bytes
-constexpr std::size_t kLarge = std::size_t{1} << 20;  // beyond the reserve: blocks aligned from here, bytes
-constexpr int kTopPad = 64 << 20;                     // bytes the heap grows by beyond a request
-constexpr std::size_t kReserve = std::size_t{1022}
-                                 << 20;  // the marked heap, bytes (below the mmap threshold)
+constexpr int kTopPad = 64 << 20;                        // bytes the heap grows by beyond a request
+// The marked heap, bytes: below the mmap threshold (1 GiB, set below), so glibc takes it from the
+// heap.
+constexpr std::size_t kReserve = std::size_t{1022} << 20;
+// Beyond the reserve, blocks of this many bytes and more are aligned and marked on their own.
+constexpr std::size_t kLarge = std::size_t{1} << 20;
 
 /// The marked reserve [reserve_begin, reserve_end) (both 0 when it could not be taken).
 std::uintptr_t reserve_begin = 0, reserve_end = 0;
