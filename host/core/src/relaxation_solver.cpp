@@ -133,7 +133,7 @@ SolveReport RelaxationSolver::solve(const LaplaceSystem& system, Eigen::VectorXd
 
   double* uu = u.data();
   const double* b = system.b.data();
-  [[maybe_unused]] const int threads = params_.threads > 0 ? params_.threads : max_threads();  // omp clauses
+  const int threads = params_.threads > 0 ? params_.threads : max_threads();  // the omp clauses' team
   if (m > kParallelMin && threads > 1) spread_team(threads);
   for (long it = 1; it <= params_.max_iter; ++it) {
     if (kind_ == Relaxation::Jacobi) {
