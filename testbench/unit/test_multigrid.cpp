@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <random>
@@ -123,7 +124,34 @@ Solved solve_mg(const Grid& g, MultigridParams p = {}) {
   return s;
 }
 
-/// Solves with multigrid (tolerance 1e-12) and compares with CHOLMOD to 1e-8 relative.
+/// The solve straight from the grid's cells: the field over every cell against scatter_field of
+/// CHOLMOD's solution (u on the unknowns to 1e-8 relative, exactly 1 on goals and 0 elsewhere),
+/// in the iterations of the assembled system's solve `assembled`, its residual the true one.
+void expect_grid_solve_matches(const Grid& g, const MultigridParams& p, const SolveReport& assembled,
+                               const Eigen::VectorXd& ref, const LaplaceSystem& sys) {
+  MultigridSolver mg(p);
+  std::vector<double> field;
+  const SolveReport rep = mg.solve(g, field);
+  EXPECT_EQ(rep.status, SolveStatus::Converged) << rep.reason;
+  EXPECT_EQ(rep.iterations, assembled.iterations) << g.shape().to_string();
+  EXPECT_GT(mg.levels(), 0);
+  ASSERT_EQ(static_cast<Index>(field.size()), g.size());
+  const std::vector<double> want = scatter_field(g, sys, ref);
+  Eigen::VectorXd on_unknowns(sys.unknowns());
+  for (Index j = 0; j < sys.unknowns(); ++j)
+    on_unknowns[j] = field[static_cast<std::size_t>(sys.cell_of_unknown[j])];
+  EXPECT_LT(max_rel_diff(on_unknowns, ref), 1e-8) << g.shape().to_string();
+  EXPECT_NEAR(rep.residual, relative_residual(sys, on_unknowns),
+              1e-3 * rep.residual + 1e-15);  // 1e-15: round-off
+  Index others_differ = 0;
+  for (Index c = 0; c < g.size(); ++c)
+    if (sys.unknown_of_cell[static_cast<std::size_t>(c)] < 0)
+      others_differ += field[static_cast<std::size_t>(c)] != want[static_cast<std::size_t>(c)] ? 1 : 0;
+  EXPECT_EQ(others_differ, 0) << g.shape().to_string();
+}
+
+/// Solves with multigrid (tolerance 1e-12) and compares with CHOLMOD to 1e-8 relative, from the
+/// assembled matrix, from the stencil alone and straight from the grid's cells.
 void expect_matches_cholmod(const Grid& g, long max_iterations = 60) {
   MultigridParams p;
   p.tol = 1e-12;
@@ -144,6 +172,7 @@ void expect_matches_cholmod(const Grid& g, long max_iterations = 60) {
   EXPECT_EQ(rep.iterations, s.report.iterations) << g.shape().to_string();
   EXPECT_LE(relative_residual(s.system, u), 1e-12);
   EXPECT_LT(max_rel_diff(u, ref), 1e-8) << g.shape().to_string();
+  expect_grid_solve_matches(g, p, s.report, ref, s.system);
 }
 
 TEST(Multigrid, Random2DDirichletMatchesCholmod) {
@@ -362,6 +391,71 @@ TEST(Multigrid, WarmStartFromTheSolutionTakesAtMostOneIteration) {
   EXPECT_LT(max_rel_diff(other, cholmod_reference(sys)), 1e-8);
 }
 
+TEST(Multigrid, GridSolveWarmStartsAndTrivialGrids) {
+  const Grid g = random_grid({90, 60}, {true, false}, 0.2, 22, CellKind::NeumannObstacle, 3);
+  const LaplaceSystem sys = assemble_laplace(g);
+  const Eigen::VectorXd ref = cholmod_reference(sys);
+  const std::vector<double> exact = scatter_field(g, sys, ref);
+  MultigridSolver mg;
+  std::vector<double> cold;
+  const SolveReport from_zero = mg.solve(g, cold);
+  ASSERT_TRUE(from_zero) << from_zero.reason;
+  // The exact field as the warm start (1 on its goals): at most one iteration, the same field.
+  std::vector<double> warm = exact;
+  const SolveReport r = mg.solve(g, warm);
+  EXPECT_TRUE(r) << r.reason;
+  EXPECT_LE(r.iterations, 1);
+  double diff = 0.0;
+  for (std::size_t c = 0; c < warm.size(); ++c) diff = std::max(diff, std::abs(warm[c] - exact[c]));
+  EXPECT_LT(diff, 1e-9);
+  // Nonsense off the unknowns (obstacles, goals, floating cells) does not reach the answer.
+  std::vector<double> dirty = exact;
+  for (Index c = 0; c < g.size(); ++c)
+    if (sys.unknown_of_cell[static_cast<std::size_t>(c)] < 0) dirty[static_cast<std::size_t>(c)] = 1e30;
+  const SolveReport d = mg.solve(g, dirty);
+  EXPECT_TRUE(d) << d.reason;
+  EXPECT_LE(d.iterations, 1);
+  EXPECT_EQ(dirty, warm);
+  // A field of another size is a cold start.
+  std::vector<double> other(7, std::nan(""));
+  const SolveReport o = mg.solve(g, other);
+  EXPECT_EQ(o.iterations, from_zero.iterations);
+  EXPECT_EQ(other, cold);
+  // A non-finite warm start is reported, not iterated on.
+  std::vector<double> bad = exact;
+  bad[static_cast<std::size_t>(sys.cell_of_unknown[5])] = std::nan("");
+  EXPECT_EQ(mg.solve(g, bad).status, SolveStatus::NumericalFailure);
+
+  // No goal: b = 0 and u = 0 everywhere (a warm start's values are dropped).
+  Grid no_goal{GridShape({20, 20})};
+  std::vector<double> u(400, 0.3);
+  const SolveReport z = mg.solve(no_goal, u);
+  EXPECT_TRUE(z);
+  EXPECT_EQ(z.reason, "zero right-hand side");
+  EXPECT_EQ(u, std::vector<double>(400, 0.0));
+  // No unknowns: 1 on the goals, 0 on the obstacles.
+  Grid blocked{GridShape({5, 5}), CellKind::DirichletObstacle};
+  blocked[7] = CellKind::Goal;
+  std::vector<double> v;
+  const SolveReport e = mg.solve(blocked, v);
+  EXPECT_TRUE(e);
+  EXPECT_EQ(e.reason, "no unknowns");
+  ASSERT_EQ(v.size(), 25u);
+  for (std::size_t c = 0; c < 25; ++c) EXPECT_EQ(v[c], c == 7 ? 1.0 : 0.0) << c;
+  // One unknown beside a goal on a 1 x 1 x 2 grid: u = 1/6, or 1/2 with the extent-1 axes
+  // periodic (eq. (3); TrivialSystems).
+  for (const bool periodic : {false, true}) {
+    Grid pair{GridShape({1, 1, 2}, {periodic, periodic, false})};
+    pair[0] = CellKind::Goal;
+    std::vector<double> x;
+    const SolveReport one = mg.solve(pair, x);
+    EXPECT_TRUE(one) << one.reason;
+    ASSERT_EQ(x.size(), 2u);
+    EXPECT_EQ(x[0], 1.0);
+    EXPECT_NEAR(x[1], periodic ? 0.5 : 1.0 / 6.0, 1e-12);
+  }
+}
+
 TEST(Multigrid, OneSolverObjectServesDifferentGrids) {
   // The solver keeps its buffers between solves: grids of other sizes, dimensions and kinds must
   // not see stale data.
@@ -379,6 +473,13 @@ TEST(Multigrid, OneSolverObjectServesDifferentGrids) {
     const SolveReport r = mg.solve(sys, u);
     ASSERT_TRUE(r) << g.shape().to_string() << ": " << r.reason;
     EXPECT_LT(max_rel_diff(u, cholmod_reference(sys)), 1e-8) << g.shape().to_string();
+    // and the same object straight from the grid, between the assembled solves
+    std::vector<double> field;
+    ASSERT_TRUE(mg.solve(g, field)) << g.shape().to_string();
+    const std::vector<double> want = scatter_field(g, sys, u);
+    double diff = 0.0;
+    for (std::size_t c = 0; c < field.size(); ++c) diff = std::max(diff, std::abs(field[c] - want[c]));
+    EXPECT_LT(diff, 1e-8 * u.cwiseAbs().maxCoeff()) << g.shape().to_string();
   }
 }
 

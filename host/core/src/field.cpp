@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "hfgrid/core/error.h"
+#include "hfgrid/core/multigrid_solver.h"
 
 namespace hfgrid {
 
@@ -59,20 +60,26 @@ Field solve_one(const Grid& grid, CellKind obstacle, Method method, const Solver
                 SolveReport& total) {
   Grid g = grid;
   if (obstacle != CellKind::Free) g.set_obstacle_kind(obstacle);
-  // multigrid reads the stencil itself; the direct and the relaxation solvers need the matrix
-  const LaplaceSystem sys =
-      assemble_laplace(g, method == Method::Multigrid ? LaplaceForm::Stencil : LaplaceForm::Matrix);
+  auto add = [&total](const SolveReport& rep) {
+    total.method = rep.method;
+    total.iterations += rep.iterations;
+    total.seconds += rep.seconds;
+    total.residual = std::max(total.residual, rep.residual);
+    if (total.status == SolveStatus::Converged || !rep) {
+      total.status = rep.status;
+      total.reason = rep.reason;
+    }
+  };
+  if (method == Method::Multigrid) {  // straight from the cells: no index maps, no scatter
+    MultigridSolver mg(multigrid_params(params));
+    Field f{g.shape(), {}};
+    add(mg.solve(g, f.u));
+    return f;
+  }
+  const LaplaceSystem sys = assemble_laplace(g);  // the direct and the relaxation solvers need the matrix
   auto solver = make_solver(method, params);
   Eigen::VectorXd u;
-  const SolveReport rep = solver->solve(sys, u);
-  total.method = rep.method;
-  total.iterations += rep.iterations;
-  total.seconds += rep.seconds;
-  total.residual = std::max(total.residual, rep.residual);
-  if (total.status == SolveStatus::Converged || !rep) {
-    total.status = rep.status;
-    total.reason = rep.reason;
-  }
+  add(solver->solve(sys, u));
   return Field{g.shape(), scatter_field(g, sys, u)};
 }
 

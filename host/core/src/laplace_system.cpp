@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <exception>
 #include <limits>
-#include <type_traits>
 
+#include "grid_faces.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/parallel_for.h"
 #include "huge_pages.h"
@@ -24,34 +24,16 @@ u32 root_of(std::vector<u32>& parent, u32 k) {
   return k;
 }
 
-// Which free cells carry flow: their component (through non-Neumann links) touches a clamped
-// cell or the ghost ring. Other free cells carry no flow (paper §3.2).
-//
+}  // namespace
+
+namespace detail {
+
 // Without Neumann obstacles every face of a free component leads to a free cell of the same
 // component, a clamped cell or the ring, so a component touches neither only if it has no such
 // face at all: then it is the whole grid, every axis periodic and no cell clamped. So there every
 // free cell flows or none does, and no mark is stored. Otherwise one pass over the cells in index
 // order joins each free cell to its free -1 neighbours (union-find, the root the lowest cell) and
 // marks the components of the cells next to a clamp or the ring.
-struct Flow {
-  enum class Mode { EveryFree, None, Marked } mode = Mode::EveryFree;
-  std::vector<char> marks;  ///< Marked: 1 on the free cells that flow
-};
-
-/// visit(flows) with flows(c) true for the cells of `kinds` that flow (Mode::None: no cell).
-template <class Visit>
-void with_flow(const Flow& flow, const CellKind* kinds, Visit&& visit) {
-  switch (flow.mode) {
-    case Flow::Mode::EveryFree: visit([kinds](Index c) { return kinds[c] == CellKind::Free; }); return;
-    case Flow::Mode::None: visit([](Index) { return false; }); return;
-    case Flow::Mode::Marked: {
-      const char* marks = flow.marks.data();
-      visit([marks](Index c) { return marks[c] != 0; });
-      return;
-    }
-  }
-}
-
 Flow flowing_free_cells(const Grid& grid) {
   const auto& shape = grid.shape();
   const Index n = grid.size();
@@ -100,16 +82,6 @@ Flow flowing_free_cells(const Grid& grid) {
   return flow;
 }
 
-/// The faces of the cells of one line of axis 0 that lead off the line (along the axes a >= 1):
-/// the steps to the neighbouring lines' cells, and the number of faces that are the ghost ring.
-/// A periodic axis of extent 1 has no such face (its link leads to the cell itself and carries
-/// nothing); one of extent 2 has two faces to the same cell.
-struct LineFaces {
-  std::array<Index, 2 * kMaxDims> step{};
-  int steps = 0;
-  int ghosts = 0;
-};
-
 LineFaces line_faces(const GridShape& shape, Index line) {
   LineFaces f;
   Index rest = line;
@@ -130,6 +102,16 @@ LineFaces line_faces(const GridShape& shape, Index line) {
   return f;
 }
 
+}  // namespace detail
+
+namespace {
+
+using detail::Flow;
+using detail::flowing_free_cells;
+using detail::line_faces;
+using detail::LineFaces;
+using detail::with_flow;
+
 /// Where assemble_laplace writes: the two maps, a_ii and b.
 struct LineOut {
   Index* unknown_of_cell;
@@ -139,11 +121,8 @@ struct LineOut {
 };
 
 /// The unknowns of one line of axis 0 (cells base .. base + e0 - 1), numbered from `m`, with their
-/// stencil. No branch depends on the cells' kinds (a map's obstacles are not predictable): each
-/// face adds 1 to a_ii unless it is Neumann and 1 to b_i when it is a goal, the ring adds 1, and
-/// the values of every cell go into a chunk on the stack, kept (the chunk's end advanced) when the
-/// cell flows. The inner cells of a line with one or two faces off it (2-D grids) run with that
-/// count fixed at compile time.
+/// stencil (detail::for_line_faces). The values of every cell go into a chunk on the stack, kept
+/// (the chunk's end advanced) when the cell flows.
 template <class Flows>
 void assemble_line(const CellKind* kinds, Index base, Index e0, bool periodic0, bool wrap0,
                    const LineFaces& off, Index m, const LineOut& out, Flows flows) {
@@ -158,55 +137,16 @@ void assemble_line(const CellKind* kinds, Index base, Index e0, bool periodic0, 
     m += j;
     j = 0;
   };
-  auto face = [](CellKind k, int& diag, int& rhs) {
-    diag += k != CellKind::NeumannObstacle;
-    rhs += k == CellKind::Goal;
-  };
-  // cell x, given its faces along axis 0; `fixed` >= 0: the number of faces off the line
-  auto cell = [&](Index x, int diag, int rhs, auto fixed) {
-    constexpr int kFixed = decltype(fixed)::value;
+  detail::for_line_faces(kinds, base, e0, periodic0, wrap0, off, [&](Index x, int diag, int rhs) {
     const Index c = base + x;
-    const int steps = kFixed >= 0 ? kFixed : off.steps;
-    for (int k = 0; k < steps; ++k) face(kinds[c + off.step[static_cast<std::size_t>(k)]], diag, rhs);
     const bool f = flows(c);
     out.unknown_of_cell[c] = f ? m + j : -1;
     chunk_cell[static_cast<std::size_t>(j)] = c;
-    chunk_diag[static_cast<std::size_t>(j)] = static_cast<std::uint8_t>(diag + off.ghosts);
+    chunk_diag[static_cast<std::size_t>(j)] = static_cast<std::uint8_t>(diag);
     chunk_rhs[static_cast<std::size_t>(j)] = static_cast<std::uint8_t>(rhs);
     j += f ? 1 : 0;
     if (j == kChunk) flush();
-  };
-  using Any = std::integral_constant<int, -1>;
-  // the ends of the line: neighbours on the line, the far end of a periodic line, or the ring
-  auto end_cell = [&](Index x) {
-    int diag = 0, rhs = 0;
-    for (int d = -1; d <= 1; d += 2) {
-      const Index nx = x + d;
-      if (nx >= 0 && nx < e0)
-        face(kinds[base + nx], diag, rhs);
-      else if (wrap0)
-        face(kinds[base + (d > 0 ? 0 : e0 - 1)], diag, rhs);
-      else if (!periodic0)
-        ++diag;
-    }
-    cell(x, diag, rhs, Any{});
-  };
-  auto inner = [&](auto fixed) {
-    for (Index x = 1; x + 1 < e0; ++x) {
-      int diag = 0, rhs = 0;
-      face(kinds[base + x - 1], diag, rhs);
-      face(kinds[base + x + 1], diag, rhs);
-      cell(x, diag, rhs, fixed);
-    }
-  };
-  end_cell(0);
-  if (off.steps == 1)
-    inner(std::integral_constant<int, 1>{});
-  else if (off.steps == 2)
-    inner(std::integral_constant<int, 2>{});
-  else
-    inner(Any{});
-  if (e0 > 1) end_cell(e0 - 1);
+  });
   flush();
 }
 

@@ -3,6 +3,7 @@
 // the hierarchy and the cycle are in multigrid/ (hierarchy.h), this file is the outer solve.
 #include "hfgrid/core/multigrid_solver.h"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -60,18 +61,19 @@ void check_sizes(const LaplaceSystem& system) {
 /// precision, the Krylov vectors in single precision (half the memory traffic).
 class OuterFcg {
  public:
-  OuterFcg(MultigridWorkspace& work, int threads)
+  /// x: the solution over the grid's cells, or nullptr for the workspace's (filled by load()).
+  OuterFcg(MultigridWorkspace& work, int threads, double* x = nullptr)
       : h_(work.hierarchy), f_(h_.fine()), threads_(threads), pf_(f_.cells >= kParallelCells) {
     if (!h_.fine_weights_exact()) {
       exact_op_.d = h_.fine_double().d.data();
       for (int a = 0; a < f_.n; ++a) exact_op_.w[uz(a)] = h_.fine_double().w[uz(a)].data();
     }
     const Index cells = f_.cells;
-    work.xs.resize(uz(cells));  // written by load()
+    if (x == nullptr) work.xs.resize(uz(cells));  // written by load()
     work.bs.resize(uz(cells));
     work.p.resize(uz(cells));
     work.q.resize(uz(cells));
-    xp_ = work.xs.data();
+    xp_ = x != nullptr ? x : work.xs.data();
     bp_ = work.bs.data();
     pp_ = work.p.data();
     qp_ = work.q.data();
@@ -98,6 +100,25 @@ class OuterFcg {
     double* uu = u.data();
     for_blocks(system.unknowns(), threads_, pf_,
                [&](Index k0, Index k1) { multigrid::gather_line(uu + k0, xp, coc + k0, k1 - k0); });
+  }
+
+  /// x = 0 on the inactive cells (a warm start given over every cell: its goals hold 1). b is on
+  /// the cells already (Hierarchy::build_fine from a grid writes it).
+  void mask_inactive() {
+    double* xp = xp_;
+    const float* d = f_.d.data();
+    for_blocks(f_.cells, threads_, pf_, [&](Index k0, Index k1) {
+      for (Index c = k0; c < k1; ++c) xp[c] = d[c] > 0.0f ? xp[c] : 0.0;
+    });
+  }
+  /// x as the field over every cell, as scatter_field gives it (laplace_system.h): x on the
+  /// unknowns (the active cells of the unit fine level), 1 on goals, 0 everywhere else.
+  void store_field(const CellKind* kinds) {
+    double* xp = xp_;
+    const float* d = f_.d.data();
+    for_blocks(f_.cells, threads_, pf_, [&](Index k0, Index k1) {
+      for (Index c = k0; c < k1; ++c) xp[c] = d[c] > 0.0f ? xp[c] : (kinds[c] == CellKind::Goal ? 1.0 : 0.0);
+    });
   }
 
   /// r = b - A x with the exact operator in double; returns ||b - A x||^2.
@@ -236,6 +257,73 @@ struct Report {
   }
 };
 
+/// The outer FCG from the loaded iterate: b - A x with ||b|| = bnorm. The recursive residual is
+/// replaced by the true one whenever it has fallen by kReplace since the last replacement, and
+/// before convergence is declared (the "reliable update" of van der Vorst & Ye, SIAM J. Sci.
+/// Comput. 22 (2000) 1635). store() hands the iterate to the caller's u before every return.
+template <class Store>
+SolveReport iterate(OuterFcg& fcg, const MultigridParams& params, double bnorm, Report& out, Store&& store) {
+  constexpr double kReplace = 1e-3;
+  SolveReport& rep = out.rep;
+  double rel = std::sqrt(fcg.true_residual()) / bnorm;
+  rep.residual = rel;
+  if (!std::isfinite(rel)) {
+    store();
+    return out.finish(SolveStatus::NumericalFailure, "the warm start is not finite");
+  }
+  if (rel <= params.tol) {
+    store();
+    return out.finish(SolveStatus::Converged, "the warm start already meets the tolerance");
+  }
+  // stop: u = the iterate, reported with its relative residual `rel`.
+  auto stop = [&](SolveStatus status, std::string reason) {
+    store();
+    rep.residual = rel;
+    return out.finish(status, std::move(reason));
+  };
+  auto true_rel = [&] { return std::sqrt(fcg.true_residual()) / bnorm; };
+
+  double best = rel, rel_replaced = rel;
+  long best_it = 0;
+  for (long it = 1; it <= params.max_iter; ++it) {
+    rep.iterations = it;
+    fcg.precondition();
+    const auto [pr, pq] = fcg.direction(it == 1);
+    if (!std::isfinite(pq) || !std::isfinite(pr)) {
+      store();
+      return out.finish(SolveStatus::NumericalFailure, "a non-finite value appeared" + in_iteration(it));
+    }
+    if (!(pq > 0.0)) {
+      rel = true_rel();
+      return stop(SolveStatus::NumericalFailure, "CG breakdown (p.Ap <= 0)" + in_iteration(it));
+    }
+    rel = std::sqrt(fcg.step(pr / pq)) / bnorm;
+    if (rel <= params.tol || rel <= kReplace * rel_replaced) {
+      rel = true_rel();
+      rel_replaced = rel;
+      if (rel <= params.tol)
+        return stop(SolveStatus::Converged, "converged in " + std::to_string(it) + " iterations");
+    }
+    if (!std::isfinite(rel)) {
+      store();
+      return out.finish(SolveStatus::NumericalFailure, "a non-finite value appeared" + in_iteration(it));
+    }
+    if (rel < 0.99 * best) {
+      best = rel;
+      best_it = it;
+    } else if (it - best_it >= params.stagnation_window) {
+      rel = true_rel();
+      return stop(SolveStatus::Stagnated, "the residual stalled at " + std::to_string(rel) + " after " +
+                                              std::to_string(it) + " iterations (no 1% gain in " +
+                                              std::to_string(params.stagnation_window) + ")");
+    }
+  }
+  rel = true_rel();
+  if (rel <= params.tol) return stop(SolveStatus::Converged, "converged at the iteration limit");
+  return stop(SolveStatus::MaxIterations, "not converged after " + std::to_string(params.max_iter) +
+                                              " iterations (relative residual " + std::to_string(rel) + ")");
+}
+
 }  // namespace
 
 MultigridSolver::~MultigridSolver() = default;
@@ -286,75 +374,61 @@ SolveReport MultigridSolver::solve(const LaplaceSystem& system, Eigen::VectorXd&
   last_levels_ = h.levels();
   last_setup_s_ = seconds_since(out.t0);
 
-  // The outer FCG from the warm start u. The recursive residual is replaced by the true one
-  // whenever it has fallen by kReplace since the last replacement, and before convergence is
-  // declared (the "reliable update" of van der Vorst & Ye, SIAM J. Sci. Comput. 22 (2000) 1635).
-  constexpr double kReplace = 1e-3;
   OuterFcg fcg(*work_, threads);
   fcg.load(system, cold ? nullptr : &u);
-  double rel = std::sqrt(fcg.true_residual()) / bnorm;
-  rep.residual = rel;
-  if (!std::isfinite(rel)) return out.finish(SolveStatus::NumericalFailure, "the warm start is not finite");
-  if (rel <= params_.tol) {
-    fcg.store(system, u);
-    return out.finish(SolveStatus::Converged, "the warm start already meets the tolerance");
-  }
-  // stop: u = the iterate, reported with its relative residual `rel`.
-  auto stop = [&](SolveStatus status, std::string reason) {
-    fcg.store(system, u);
-    rep.residual = rel;
-    return out.finish(status, std::move(reason));
-  };
-  auto true_rel = [&] { return std::sqrt(fcg.true_residual()) / bnorm; };
-
-  double best = rel, rel_replaced = rel;
-  long best_it = 0;
-  for (long it = 1; it <= params_.max_iter; ++it) {
-    rep.iterations = it;
-    fcg.precondition();
-    const auto [pr, pq] = fcg.direction(it == 1);
-    if (!std::isfinite(pq) || !std::isfinite(pr)) {
-      fcg.store(system, u);
-      return out.finish(SolveStatus::NumericalFailure, "a non-finite value appeared" + in_iteration(it));
-    }
-    if (!(pq > 0.0)) {
-      rel = true_rel();
-      return stop(SolveStatus::NumericalFailure, "CG breakdown (p.Ap <= 0)" + in_iteration(it));
-    }
-    rel = std::sqrt(fcg.step(pr / pq)) / bnorm;
-    if (rel <= params_.tol || rel <= kReplace * rel_replaced) {
-      rel = true_rel();
-      rel_replaced = rel;
-      if (rel <= params_.tol)
-        return stop(SolveStatus::Converged, "converged in " + std::to_string(it) + " iterations");
-    }
-    if (!std::isfinite(rel)) {
-      fcg.store(system, u);
-      return out.finish(SolveStatus::NumericalFailure, "a non-finite value appeared" + in_iteration(it));
-    }
-    if (rel < 0.99 * best) {
-      best = rel;
-      best_it = it;
-    } else if (it - best_it >= params_.stagnation_window) {
-      rel = true_rel();
-      return stop(SolveStatus::Stagnated, "the residual stalled at " + std::to_string(rel) + " after " +
-                                              std::to_string(it) + " iterations (no 1% gain in " +
-                                              std::to_string(params_.stagnation_window) + ")");
-    }
-  }
-  rel = true_rel();
-  if (rel <= params_.tol) return stop(SolveStatus::Converged, "converged at the iteration limit");
-  return stop(SolveStatus::MaxIterations, "not converged after " + std::to_string(params_.max_iter) +
-                                              " iterations (relative residual " + std::to_string(rel) + ")");
+  return iterate(fcg, params_, bnorm, out, [&] { fcg.store(system, u); });
 }
 
-std::unique_ptr<Solver> make_multigrid_solver(const SolverParams& params) {
+SolveReport MultigridSolver::solve(const Grid& grid, std::vector<double>& u) {
+  Report out{{}, SteadyClock::now()};
+  out.rep.method = "mg";
+  const Index cells = grid.size();
+  // A u of another size is a cold start from 0, sized here on huge pages (huge_pages.h); its
+  // zero-fill is the iterate's start.
+  const bool cold = u.size() != static_cast<std::size_t>(cells);
+  if (cold) {
+    u = std::vector<double>();
+    u.reserve(static_cast<std::size_t>(cells));
+    detail::advise_huge_pages(u.data(), static_cast<std::size_t>(cells) * sizeof(double));
+    u.resize(static_cast<std::size_t>(cells));
+  }
+  last_levels_ = 0;
+  last_setup_s_ = 0.0;
+  const detail::Flow flow = detail::flowing_free_cells(grid);
+
+  // Setup: the fine level and b straight from the cells, then the coarse levels.
+  const int threads = params_.threads > 0 ? params_.threads : default_threads(cells);
+  if (!work_) work_ = std::make_unique<MultigridWorkspace>(params_);
+  Hierarchy& h = work_->hierarchy;
+  h.set_threads(threads);
+  work_->bs.resize(uz(cells));
+  const Hierarchy::GridRhs rhs = h.build_fine(grid, flow, work_->bs.data());
+  OuterFcg fcg(*work_, threads, u.data());
+  const CellKind* kinds = grid.cells().data();
+  const double bnorm = std::sqrt(rhs.bb);
+  if (rhs.unknowns == 0 || bnorm == 0.0) {  // A is nonsingular: the solution is 0
+    if (!cold) std::fill(u.begin(), u.end(), 0.0);
+    fcg.store_field(kinds);
+    return out.finish(SolveStatus::Converged, rhs.unknowns == 0 ? "no unknowns" : "zero right-hand side");
+  }
+  h.build_coarse();
+  last_levels_ = h.levels();
+  last_setup_s_ = seconds_since(out.t0);
+  if (!cold) fcg.mask_inactive();
+  return iterate(fcg, params_, bnorm, out, [&] { fcg.store_field(kinds); });
+}
+
+MultigridParams multigrid_params(const SolverParams& params) {
   MultigridParams mg;
   mg.tol = params.tol;
   if (params.max_iter < 0) throw InputError("--max-iter: must be >= 0");
   if (params.max_iter > 0) mg.max_iter = params.max_iter;
   mg.threads = params.threads;
-  return std::make_unique<MultigridSolver>(mg);
+  return mg;
+}
+
+std::unique_ptr<Solver> make_multigrid_solver(const SolverParams& params) {
+  return std::make_unique<MultigridSolver>(multigrid_params(params));
 }
 
 }  // namespace hfgrid

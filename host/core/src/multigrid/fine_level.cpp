@@ -1,6 +1,6 @@
 // The fine level of the core's multigrid: the stencil read off the assembled matrix (single
 // precision, and double where single precision would round it), the clamp term, and the unit form
-// of a grid Laplacian (UnitStencil, level.h).
+// of a grid Laplacian (UnitStencil, level.h), made from a system's stencil or a grid's cells.
 #include "hierarchy.h"
 
 #include <algorithm>
@@ -11,13 +11,10 @@
 
 namespace hfgrid::multigrid {
 
-void Hierarchy::build_fine(const LaplaceSystem& sys) {
-  noflux_ = false;  // set by build_fine_stencil or make_unit for a unit level
-  const GridShape& shape = sys.shape;
-  const Index cells = shape.size();
-
-  // Axes of extent 1 carry no links (their ring is in the clamp term); dropping them keeps the
-  // linear cell index and gives long lines along axis 0.
+// The fine level's lines. Axes of extent 1 carry no links (their ring is in the clamp term);
+// dropping them keeps the linear cell index and gives long lines along axis 0.
+void Hierarchy::init_fine(const GridShape& shape) {
+  noflux_ = false;  // set by fine_unit or make_unit for a unit level
   int n = 0;
   std::array<Index, kMaxDims> e{};
   std::array<bool, kMaxDims> per{};
@@ -31,14 +28,27 @@ void Hierarchy::build_fine(const LaplaceSystem& sys) {
     n = 1;
     e[0] = 1;
   }
+  levels_.reserve(kMaxLevels);  // references to levels stay valid while levels are added
   if (levels_.empty()) levels_.emplace_back();
   nlevels_ = 1;
   Level& lv0 = levels_[0];
   lv0.unit = false;
   lv0.krylov = false;
   lv0.init(n, e, per, SeamOrder::SeamLines);
+}
+
+void Hierarchy::build_fine(const LaplaceSystem& sys) {
+  init_fine(sys.shape);
+  Level& lv0 = levels_[0];
+  const Index cells = sys.shape.size();
+  const int n = lv0.n;
   if (!sys.has_matrix()) {
-    build_fine_stencil(sys);
+    if (static_cast<Index>(sys.diagonal.size()) != sys.unknowns())
+      throw InputError("multigrid: the Laplace system has neither a matrix nor a stencil");
+    const Index* uoc = sys.unknown_of_cell.data();
+    const std::uint8_t* diag = sys.diagonal.data();
+    fine_unit([uoc](Index c) { return uoc[c] >= 0; }, [uoc, diag](Index c) { return int(diag[uoc[c]]); },
+              2 * sys.shape.dims());
     finish_level(lv0);
     return;
   }
@@ -66,14 +76,14 @@ void Hierarchy::build_fine(const LaplaceSystem& sys) {
   finish_level(lv0);
 }
 
-// The fine level of a system without a matrix, in the unit form straight from its stencil: bit a
-// of mask[c] is set when c and its +1 neighbour along level axis a (the wrap on a periodic axis)
-// are both unknowns, deg[c] = a_cc, and the clamp term is a_cc minus the links of c.
-void Hierarchy::build_fine_stencil(const LaplaceSystem& sys) {
+// The fine level in the unit form straight from a stencil: active(c) is true on the unknowns,
+// degree(c) their a_cc (the faces that are not Neumann), `faces` the grid's 2n. Bit a of mask[c]
+// is set when c and its +1 neighbour along level axis a (the wrap on a periodic axis) are both
+// unknowns, deg[c] = a_cc, and the clamp term is a_cc minus the links of c.
+template <class Active, class Degree>
+void Hierarchy::fine_unit(Active active, Degree degree, int faces) {
   Level& lv = levels_[0];
-  const Index cells = sys.shape.size();
-  if (static_cast<Index>(sys.diagonal.size()) != sys.unknowns())
-    throw InputError("multigrid: the Laplace system has neither a matrix nor a stencil");
+  const Index cells = lv.cells;
   // The level's cell index is the grid's (extent-1 axes are dropped), so the neighbours are those
   // of the level's lines: i +- 1 along axis 0 (the wrap on a periodic axis), line_plus and
   // line_minus along the others (the wrap included, kNone across a face).
@@ -81,12 +91,9 @@ void Hierarchy::build_fine_stencil(const LaplaceSystem& sys) {
   lv.deg.resize(uz(cells));
   lv.d.resize(uz(cells));
   clamp_.resize(uz(cells));
-  const Index* uoc = sys.unknown_of_cell.data();
-  const std::uint8_t* diag = sys.diagonal.data();
   const Index e0 = lv.e0;
   const int n = lv.n;
   const bool per0 = lv.per[0];
-  const int faces = 2 * sys.shape.dims();
   constexpr unsigned kBad = 1, kNoflux = 2;
   const unsigned flags = or_range(lv.lines, threads_, par(lv), [&](Index L) {
     const Index base = L * e0;
@@ -98,8 +105,7 @@ void Hierarchy::build_fine_stencil(const LaplaceSystem& sys) {
     bool line_bad = false, line_noflux = false;
     for (Index i = 0; i < e0; ++i) {
       const Index c = base + i;
-      const Index j = uoc[c];
-      if (j < 0) {
+      if (!active(c)) {
         lv.mask[uz(c)] = 0;
         lv.deg[uz(c)] = 0;
         lv.d[uz(c)] = 0.0f;
@@ -111,20 +117,20 @@ void Hierarchy::build_fine_stencil(const LaplaceSystem& sys) {
       if (e0 > 1) {
         const Index plus = i + 1 < e0 ? c + 1 : (per0 ? base : kNone);
         const Index minus = i > 0 ? c - 1 : (per0 ? base + e0 - 1 : kNone);
-        if (plus != kNone && uoc[plus] >= 0) {
+        if (plus != kNone && active(plus)) {
           ++links;
           m |= 1u;
         }
-        if (minus != kNone && uoc[minus] >= 0) ++links;
+        if (minus != kNone && active(minus)) ++links;
       }
       for (int a = 1; a < n; ++a) {
-        if (pb[uz(a)] != kNone && uoc[pb[uz(a)] + i] >= 0) {
+        if (pb[uz(a)] != kNone && active(pb[uz(a)] + i)) {
           ++links;
           m |= 1u << a;
         }
-        if (mb[uz(a)] != kNone && uoc[mb[uz(a)] + i] >= 0) ++links;
+        if (mb[uz(a)] != kNone && active(mb[uz(a)] + i)) ++links;
       }
-      const int deg = diag[j];
+      const int deg = degree(c);
       line_bad = line_bad || deg < links || deg == 0;
       line_noflux = line_noflux || deg < faces;
       lv.mask[uz(c)] = static_cast<std::uint8_t>(m);
@@ -139,6 +145,46 @@ void Hierarchy::build_fine_stencil(const LaplaceSystem& sys) {
   lv.unit = true;
   fine_exact_ = true;
   fine_double_ = {};
+}
+
+// The fine level off a grid's cells in two passes: along the grid's lines of axis 0 each cell's
+// faces (detail::for_line_faces, as assemble_laplace counts them) give deg = a_cc of a flowing
+// free cell (0 elsewhere) and b; then fine_unit reads the links off the flow. The grid's lines
+// are not the level's where axis 0 has extent 1 (the level drops it), hence two passes.
+Hierarchy::GridRhs Hierarchy::build_fine(const Grid& grid, const detail::Flow& flow, double* b) {
+  const GridShape& shape = grid.shape();
+  init_fine(shape);
+  Level& lv = levels_[0];
+  lv.deg.resize(uz(lv.cells));
+  const CellKind* kinds = grid.cells().data();
+  const Index ge0 = shape.extent(0);
+  const bool periodic0 = shape.periodic(0), wrap0 = periodic0 && ge0 > 1;
+  std::uint8_t* deg = lv.deg.data();
+  GridRhs rhs;
+  detail::with_flow(flow, kinds, [&](auto flows) {
+    const auto sums = sum_range<2>(shape.size() / ge0, threads_, par(lv), [&](Index L, double* acc) {
+      const Index base = L * ge0;
+      double bb = 0.0, count = 0.0;
+      detail::for_line_faces(kinds, base, ge0, periodic0, wrap0, detail::line_faces(shape, L),
+                             [&](Index x, int diag, int goals) {
+                               const Index c = base + x;
+                               const bool f = flows(c);
+                               deg[c] = static_cast<std::uint8_t>(f ? diag : 0);
+                               const double bc = f ? double(goals) : 0.0;
+                               b[c] = bc;
+                               bb += bc * bc;
+                               count += f ? 1.0 : 0.0;
+                             });
+      acc[0] += bb;
+      acc[1] += count;
+    });
+    rhs.bb = sums[0];
+    rhs.unknowns = static_cast<Index>(sums[1]);
+    fine_unit(
+        flows, [deg](Index c) { return int(deg[c]); }, 2 * shape.dims());
+  });
+  finish_level(lv);
+  return rhs;
 }
 
 // Reads the stencil of the fine level off the matrix: column j of the symmetric matrix is row j,

@@ -11,10 +11,11 @@
 namespace hfgrid::multigrid {
 
 void Hierarchy::build(const LaplaceSystem& sys) {
-  constexpr std::size_t kMaxLevels = 64;  // 2^n boxes: at most log2(2^34 cells) + 1 levels
-  levels_.reserve(kMaxLevels);            // references to levels stay valid while levels are added
   build_fine(sys);
+  build_coarse();
+}
 
+void Hierarchy::build_coarse() {
   // Coarsen by 2^n boxes until the dense coarsest solve is cheap.
   const int n = levels_[0].n;
   double ratio = 1.0;

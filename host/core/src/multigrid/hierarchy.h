@@ -1,6 +1,7 @@
 // The core multigrid's hierarchy and its preconditioner (private to hfgrid::core). See
 // hfgrid/core/multigrid_solver.h for the method and its sources.
-//   fine_level.cpp  the fine level from the stencil or read off the matrix, its clamp term, the unit form
+//   fine_level.cpp  the fine level from the stencil, off the matrix or off a grid's cells, its clamp
+//                   term, the unit form
 //   hierarchy.cpp   the coarsening by 2^n boxes (Galerkin stencils) and the coarsest factorisation
 //   cycle.cpp       the cycle and the K-cycle (smoother, residual and restriction, prolongation)
 //
@@ -19,14 +20,15 @@
 //    coarsest level once; the W-cycle visits it 2^(levels-1) times and coarsens to 64 cells;
 //  - the residual is fused into the restriction (the emulator also needs it alone, on the coarse
 //    levels of its second W iteration);
-//  - no mask of floating components: assemble_laplace makes unknowns only of the free cells
-//    connected to a clamped cell or the ring, while the emulator's network keeps every node a
-//    state, floating ones included (grid_preconditioner.h).
+//  - no mask of floating components: assemble_laplace (and build_fine from a grid, with the same
+//    detail::Flow) makes unknowns only of the free cells connected to a clamped cell or the ring, while the
+//    emulator's network keeps every node a state, floating ones included (grid_preconditioner.h).
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
+#include "../grid_faces.h"
 #include "hfgrid/core/laplace_system.h"
 #include "hfgrid/core/multigrid_parts.h"
 #include "hfgrid/core/multigrid_solver.h"
@@ -41,9 +43,22 @@ class Hierarchy {
 
   /// Builds every level from the assembled system. Throws InputError if it is not a grid stencil.
   void build(const LaplaceSystem& system);
+  /// The fine level straight from a grid's cells: the system assemble_laplace(grid) would give
+  /// (the unknowns: the free cells that `flow` marks), in the unit form, with its right-hand side
+  /// on the grid's cells written to `b` (grid.size() values, 0 off the unknowns). build_coarse()
+  /// completes the hierarchy.
+  struct GridRhs {
+    double bb = 0.0;     ///< b.b
+    Index unknowns = 0;  ///< the free cells that flow
+  };
+  GridRhs build_fine(const Grid& grid, const detail::Flow& flow, double* b);
+  /// The coarse levels below the fine level and the coarsest factorisation.
+  void build_coarse();
 
   int levels() const { return static_cast<int>(nlevels_); }
   void set_threads(int threads) { threads_ = threads; }
+  /// The fine level; the reference holds while build_coarse() adds levels (init_fine reserves
+  /// kMaxLevels of them).
   Level& fine() { return levels_[0]; }
   /// The outer operator in double precision weights when single precision is not exact.
   bool fine_weights_exact() const { return fine_exact_; }
@@ -54,8 +69,10 @@ class Hierarchy {
 
  private:
   // fine_level.cpp
+  void init_fine(const GridShape& shape);
   void build_fine(const LaplaceSystem& sys);
-  void build_fine_stencil(const LaplaceSystem& sys);
+  template <class Active, class Degree>
+  void fine_unit(Active active, Degree degree, int faces);
   template <class T>
   unsigned fill_fine(const LaplaceSystem& sys, Level& lv, T* d, const std::array<T*, kMaxDims>& w);
   void fine_clamp(const LaplaceSystem& sys);
@@ -68,6 +85,8 @@ class Hierarchy {
   // cycle.cpp
   void kcycle(int l);
   bool par(const Level& lv) const { return lv.cells >= kParallelCells; }
+
+  static constexpr std::size_t kMaxLevels = 64;  // 2^n boxes: at most log2(2^34 cells) + 1 levels
 
   MultigridParams p_;
   int threads_;

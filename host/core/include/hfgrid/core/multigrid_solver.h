@@ -37,7 +37,9 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 
+#include "hfgrid/core/grid.h"
 #include "hfgrid/core/solver.h"
 
 namespace hfgrid {
@@ -79,6 +81,13 @@ class MultigridSolver final : public Solver {
   /// Throws InputError if the system is not a 2n-point stencil on its grid (it always is when
   /// made by assemble_laplace).
   SolveReport solve(const LaplaceSystem& system, Eigen::VectorXd& u) override;
+  /// The same solve straight from a grid's cells, without an assembled system: the unknowns and
+  /// the stencil are those of assemble_laplace(grid) (its obstacles keep their kinds), and `u`
+  /// comes back over every cell as scatter_field gives it (u on the unknowns, 1 on goals, 0
+  /// elsewhere). A `u` of grid.size() values is the warm start (its values on the unknowns are
+  /// used), any other size a cold start from 0. The same iterations, residual and report as the
+  /// assembled system's solve; no index maps, so about 30 bytes a cell less memory.
+  SolveReport solve(const Grid& grid, std::vector<double>& u);
 
   const MultigridParams& params() const { return params_; }
   /// Number of grid levels of the last solve's hierarchy (1 = the dense solve alone).
@@ -93,8 +102,12 @@ class MultigridSolver final : public Solver {
   double last_setup_s_ = 0.0;
 };
 
-/// The factory's entry (make_solver(Method::Multigrid, params)): tol, max_iter and threads come
-/// from `params` (max_iter 0 picks MultigridParams' default).
+/// The multigrid parameters of the solver parameters: tol, max_iter and threads come from
+/// `params` (max_iter 0 picks MultigridParams' default), the rest are the defaults.
+MultigridParams multigrid_params(const SolverParams& params);
+
+/// The factory's entry (make_solver(Method::Multigrid, params)): a MultigridSolver with
+/// multigrid_params(params).
 std::unique_ptr<Solver> make_multigrid_solver(const SolverParams& params);
 
 }  // namespace hfgrid
