@@ -12,10 +12,13 @@
 #include <random>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #if defined(_OPENMP) && defined(__linux__)
 #include <omp.h>
+#endif
+#if defined(__linux__)
 #include <sched.h>
 #endif
 
@@ -23,6 +26,7 @@
 #include "hfgrid/core/map_io.h"
 #include "hfgrid/core/multigrid_parts.h"
 #include "hfgrid/core/parallel_for.h"
+#include "hfgrid/core/spread_async.h"
 #include "test_util.h"
 
 namespace hfgrid {
@@ -944,6 +948,43 @@ TEST(ParallelFor, PlacingATeamMovesItsWorkersWithoutBindingThem) {
   EXPECT_TRUE(whole_mask[0]);
   EXPECT_TRUE(whole_mask[1]) << "the worker was left bound to the CPU it was moved to";
   EXPECT_GE(cpus_of[1], 0);
+}
+#endif
+
+#if defined(__linux__)
+// spread_async: the future carries the result and the failure; the new thread starts on a CPU
+// other than its creator's and keeps its whole affinity mask.
+TEST(SpreadAsync, MovesOffItsCreatorsCpuUnboundAndPassesResultsAndErrors) {
+  cpu_set_t whole;
+  CPU_ZERO(&whole);
+  ASSERT_EQ(sched_getaffinity(0, sizeof whole, &whole), 0);
+  // the result and a failure come back through the future
+  EXPECT_EQ(spread_async([] { return 42; }).get(), 42);
+  auto failing = spread_async([]() -> int { throw InputError("from the thread"); });
+  EXPECT_THROW(failing.get(), InputError);
+  if (CPU_COUNT(&whole) < 2) GTEST_SKIP() << "needs two CPUs";
+  // leave_cpu moves the calling thread at once (a running thread is not otherwise migrated
+  // within microseconds; 9 of 10 allow for the load balancer moving it back in between), and
+  // leaves it unbound; the thread spread_async starts runs elsewhere and keeps the whole mask.
+  int moved = 0, bound = 0, elsewhere = 0;
+  auto unbound = [&whole] {
+    cpu_set_t mine;
+    CPU_ZERO(&mine);
+    return sched_getaffinity(0, sizeof mine, &mine) == 0 && CPU_EQUAL(&mine, &whole);
+  };
+  for (int k = 0; k < 10; ++k) {
+    const int before = sched_getcpu();
+    detail::leave_cpu(before);
+    moved += sched_getcpu() != before ? 1 : 0;
+    bound += unbound() ? 0 : 1;
+    const int creator = sched_getcpu();
+    const auto [cpu, whole_mask] = spread_async([&] { return std::pair{sched_getcpu(), unbound()}; }).get();
+    elsewhere += cpu != creator ? 1 : 0;
+    bound += whole_mask ? 0 : 1;
+  }
+  EXPECT_GE(moved, 9);
+  EXPECT_GE(elsewhere, 9);
+  EXPECT_EQ(bound, 0) << "the thread was left bound to the CPU it was moved to";
 }
 #endif
 

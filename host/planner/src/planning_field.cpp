@@ -10,6 +10,7 @@
 
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/parallel_for.h"
+#include "hfgrid/core/spread_async.h"
 #include "hfgrid/core/stopwatch.h"
 #include "hfgrid/planner/wide_multigrid.h"
 
@@ -267,9 +268,9 @@ PlanningField PlanningField::compute(const Grid& grid, BoundaryMix mix, double k
       merge(factor_stats(pair.dirichlet_stats));
       merge(factor_stats(pair.neumann_stats));
     } else {
-      // the two components on two threads, each solving on one
+      // the two components on two threads (on two CPUs from the start), each solving on one
       PlanningFieldStats sd, sn;
-      auto neumann = std::async(std::launch::async, [&] { return solve(CellKind::NeumannObstacle, 1, sn); });
+      auto neumann = spread_async([&] { return solve(CellKind::NeumannObstacle, 1, sn); });
       std::exception_ptr failure;
       try {
         fd = solve(CellKind::DirichletObstacle, 1, sd);

@@ -14,6 +14,7 @@
 #include "hfgrid/core/csv.h"
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/parallel_for.h"
+#include "hfgrid/core/spread_async.h"
 #include "hfgrid/core/stopwatch.h"
 #include "hfgrid/planner/map_factor.h"
 #include "hfgrid/planner/path_check.h"
@@ -117,7 +118,7 @@ std::vector<ScenarioRun> run_scenarios(const Grid& map, const std::vector<Scenar
     };
     if (per == 2 && workers >= 2) {
       // the future's destructor waits for the Neumann factor should the Dirichlet one throw
-      auto neumann = std::async(std::launch::async, [&] { make(1); });
+      auto neumann = spread_async([&] { make(1); });
       make(0);
       neumann.get();  // rethrows the Neumann factor's failure
     } else {

@@ -5,11 +5,11 @@
 #include <exception>
 #include <future>
 #include <limits>
-#include <thread>
 
 #include "hfgrid/core/error.h"
 #include "hfgrid/core/grid_algorithms.h"
 #include "hfgrid/core/laplace_system.h"
+#include "hfgrid/core/spread_async.h"
 
 namespace hfgrid {
 
@@ -77,7 +77,7 @@ WideFieldPair solve_wide_pair(const Grid& grid, Index band_cells) {
   gn.set_obstacle_kind(CellKind::NeumannObstacle);
   // the Neumann system is assembled on a second thread while this one assembles, orders and
   // analyses the Dirichlet system
-  auto neumann_system = std::async(std::launch::async, [&gn] { return assemble_laplace(gn); });
+  auto neumann_system = spread_async([&gn] { return assemble_laplace(gn); });
   const LaplaceSystem sd = assemble_laplace(gd);
   const std::vector<int> band = elimination_bands(gd, sd, band_cells);  // the same for both fields
   WideCholesky chol_d;
@@ -120,25 +120,15 @@ WideFieldPair solve_wide_pair(const Grid& grid, Index band_cells) {
   }
   WideCholesky chol_n = chol_d.copy_symbolic();
   std::vector<Wide> xn;
-  std::exception_ptr failure;
-  std::thread worker([&] {
-    try {
-      chol_n.factorize(an);
-      xn = chol_n.solve(bn);
-    } catch (...) {
-      failure = std::current_exception();
-    }
+  // the Neumann factor on a second thread (the future's destructor waits for it should the
+  // Dirichlet one throw)
+  auto worker = spread_async([&] {
+    chol_n.factorize(an);
+    xn = chol_n.solve(bn);
   });
-  std::vector<Wide> xd;
-  try {
-    chol_d.factorize(sd.a);
-    xd = chol_d.solve(sd.b);
-  } catch (...) {
-    worker.join();
-    throw;
-  }
-  worker.join();
-  if (failure) std::rethrow_exception(failure);
+  chol_d.factorize(sd.a);
+  std::vector<Wide> xd = chol_d.solve(sd.b);
+  worker.get();  // rethrows the Neumann factor's failure
   out.dirichlet = scatter_wide(gd, sd, xd);
   out.neumann = scatter_wide(gd, sd, xn);
   // cells of the no-flow components: u = 0 as solve_wide() leaves them (they are not unknowns)
