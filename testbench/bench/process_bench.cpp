@@ -153,8 +153,15 @@ BENCHMARK_CAPTURE(BM_WholeProcessSolve, cholmod, std::string("cholmod"))->Apply(
   ladder(b, {256, 512, 1024});
 });
 BENCHMARK_CAPTURE(BM_WholeProcessSolve, rbsor, std::string("rbsor"))->Apply([](Bench* b) {
-  ladder(b, {256});
+  ladder(b, {256, 1024});
 });
+// The other relaxations at the target's size (about 1.5 s a process: a random map's short
+// correlation length lets them converge in 90-190 sweeps).
+BENCHMARK_CAPTURE(BM_WholeProcessSolve, jacobi, std::string("jacobi"))->Apply([](Bench* b) {
+  ladder(b, {1024});
+});
+BENCHMARK_CAPTURE(BM_WholeProcessSolve, gs, std::string("gs"))->Apply([](Bench* b) { ladder(b, {1024}); });
+BENCHMARK_CAPTURE(BM_WholeProcessSolve, sor, std::string("sor"))->Apply([](Bench* b) { ladder(b, {1024}); });
 BENCHMARK(BM_ColdPlanMixed)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 
 }  // namespace

@@ -228,53 +228,91 @@ LaplaceSystem assemble_laplace(const Grid& grid, LaplaceForm form) {
   return sys;
 }
 
+// Column i (= row i) in ascending row order: the diagonal and the neighbouring unknowns, the two
+// faces of an extent-2 periodic axis (the same neighbour twice) merged into -2. Two passes over
+// the lines of axis 0 in parallel, as the assembly's: one counts each column's entries (a prefix
+// sum makes the column starts), the other writes them straight into the compressed arrays.
 SparseMatrix stencil_matrix(const LaplaceSystem& sys) {
   const GridShape& shape = sys.shape;
   const Index m = sys.unknowns();
-  const int dims = shape.dims();
   if (static_cast<Index>(sys.unknown_of_cell.size()) != shape.size() ||
       static_cast<Index>(sys.diagonal.size()) != m)
     throw Error("stencil_matrix: the system holds no stencil of its grid " + shape.to_string());
+  if (m > std::numeric_limits<int>::max() / (2 * kMaxDims + 1))
+    throw InputError("grid " + shape.to_string() + ": " + std::to_string(m) +
+                     " unknowns exceed the single-process sparse matrix limit");
   SparseMatrix a(static_cast<int>(m), static_cast<int>(m));
   if (m == 0) return a;
-  // Column i (= row i) in ascending row order: the neighbouring unknowns and the diagonal, with
-  // the two faces of an extent-2 periodic axis (the same neighbour twice) merged into -2.
-  std::vector<int> outer(static_cast<std::size_t>(m) + 1, 0);
-  std::vector<int> rows;
-  std::vector<double> vals;
-  rows.reserve(static_cast<std::size_t>(m) * (2 * static_cast<std::size_t>(dims) + 1));
-  vals.reserve(rows.capacity());
-  std::array<std::pair<int, double>, 2 * kMaxDims + 1> col{};
-  for (CellCursor cur(shape); cur.valid(); cur.next()) {
-    const Index c = cur.cell();
-    const Index i = sys.unknown_of_cell[static_cast<std::size_t>(c)];
-    if (i < 0) continue;
+  const Index n = shape.size();
+  const Index e0 = shape.extent(0);
+  const Index lines = n / e0;
+  const bool wrap0 = shape.periodic(0) && e0 > 1;  // extent 1: the link to itself carries nothing
+  const bool par = n >= kParallelCells;
+  const int threads = max_threads();
+  const Index* uoc = sys.unknown_of_cell.data();
+  const std::uint8_t* diag = sys.diagonal.data();
+  using Column = std::array<std::pair<int, double>, 2 * kMaxDims + 1>;
+  // the column of the unknown at cell base + x of a line whose faces off it are `off`; returns
+  // its entry count
+  auto column = [&](Index base, Index x, const LineFaces& off, Column& col) {
+    const Index c = base + x;
     int k = 0;
-    col[static_cast<std::size_t>(k++)] = {static_cast<int>(i),
-                                          double(sys.diagonal[static_cast<std::size_t>(i)])};
-    for (int ax = 0; ax < dims; ++ax)
-      for (int d = -1; d <= 1; d += 2) {
-        const Index nb = cur.neighbor(ax, d);
-        if (nb < 0 || nb == c) continue;
-        const Index j = sys.unknown_of_cell[static_cast<std::size_t>(nb)];
-        if (j >= 0) col[static_cast<std::size_t>(k++)] = {static_cast<int>(j), -1.0};
-      }
-    std::sort(col.begin(), col.begin() + k);
-    for (int q = 0; q < k; ++q) {
-      if (!rows.empty() && static_cast<Index>(rows.size()) > outer[static_cast<std::size_t>(i)] &&
-          rows.back() == col[static_cast<std::size_t>(q)].first) {
-        vals.back() += col[static_cast<std::size_t>(q)].second;
-        continue;
-      }
-      rows.push_back(col[static_cast<std::size_t>(q)].first);
-      vals.push_back(col[static_cast<std::size_t>(q)].second);
+    col[0] = {static_cast<int>(uoc[c]), double(diag[uoc[c]])};
+    ++k;
+    auto add = [&](Index nb) {
+      const Index j = uoc[nb];
+      if (j >= 0) col[static_cast<std::size_t>(k++)] = {static_cast<int>(j), -1.0};
+    };
+    if (e0 > 1) {
+      if (x + 1 < e0)
+        add(c + 1);
+      else if (wrap0)
+        add(base);
+      if (x > 0)
+        add(c - 1);
+      else if (wrap0)
+        add(base + e0 - 1);
     }
-    outer[static_cast<std::size_t>(i) + 1] = static_cast<int>(rows.size());
-  }
-  a.resizeNonZeros(static_cast<Index>(rows.size()));
-  std::copy(outer.begin(), outer.end(), a.outerIndexPtr());
-  std::copy(rows.begin(), rows.end(), a.innerIndexPtr());
-  std::copy(vals.begin(), vals.end(), a.valuePtr());
+    for (int q = 0; q < off.steps; ++q) add(c + off.step[static_cast<std::size_t>(q)]);
+    std::sort(col.begin(), col.begin() + k, [](const auto& l, const auto& r) { return l.first < r.first; });
+    int out = 0;
+    for (int q = 0; q < k; ++q) {
+      if (out > 0 && col[static_cast<std::size_t>(out - 1)].first == col[static_cast<std::size_t>(q)].first)
+        col[static_cast<std::size_t>(out - 1)].second += col[static_cast<std::size_t>(q)].second;
+      else
+        col[static_cast<std::size_t>(out++)] = col[static_cast<std::size_t>(q)];
+    }
+    return out;
+  };
+  int* outer = a.outerIndexPtr();
+  for_range(lines, threads, par, [&](Index L) {
+    const LineFaces off = line_faces(shape, L);
+    Column col;
+    for (Index x = 0; x < e0; ++x) {
+      const Index i = uoc[L * e0 + x];
+      if (i >= 0) outer[i + 1] = column(L * e0, x, off, col);
+    }
+  });
+  outer[0] = 0;
+  for (Index i = 0; i < m; ++i) outer[i + 1] += outer[i];
+  a.resizeNonZeros(outer[m]);
+  int* inner = a.innerIndexPtr();
+  double* values = a.valuePtr();
+  detail::advise_huge_pages(inner, static_cast<std::size_t>(outer[m]) * sizeof(int));
+  detail::advise_huge_pages(values, static_cast<std::size_t>(outer[m]) * sizeof(double));
+  for_range(lines, threads, par, [&](Index L) {
+    const LineFaces off = line_faces(shape, L);
+    Column col;
+    for (Index x = 0; x < e0; ++x) {
+      const Index i = uoc[L * e0 + x];
+      if (i < 0) continue;
+      const int k = column(L * e0, x, off, col);
+      for (int q = 0; q < k; ++q) {
+        inner[outer[i] + q] = col[static_cast<std::size_t>(q)].first;
+        values[outer[i] + q] = col[static_cast<std::size_t>(q)].second;
+      }
+    }
+  });
   return a;
 }
 
