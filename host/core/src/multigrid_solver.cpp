@@ -102,22 +102,15 @@ class OuterFcg {
                [&](Index k0, Index k1) { multigrid::gather_line(uu + k0, xp, coc + k0, k1 - k0); });
   }
 
-  /// x = 0 on the inactive cells (a warm start given over every cell: its goals hold 1). b is on
-  /// the cells already (Hierarchy::build_fine from a grid writes it).
-  void mask_inactive() {
+  /// x on the cells that are not unknowns (the inactive cells of the unit fine level): 1 on the
+  /// goals of `kinds` and 0 on the others, as scatter_field gives the field (laplace_system.h), or
+  /// 0 on all of them without `kinds` (a warm start given over every cell, before the iterations).
+  void set_inactive(const CellKind* kinds) {
     double* xp = xp_;
     const float* d = f_.d.data();
     for_blocks(f_.cells, threads_, pf_, [&](Index k0, Index k1) {
-      for (Index c = k0; c < k1; ++c) xp[c] = d[c] > 0.0f ? xp[c] : 0.0;
-    });
-  }
-  /// x as the field over every cell, as scatter_field gives it (laplace_system.h): x on the
-  /// unknowns (the active cells of the unit fine level), 1 on goals, 0 everywhere else.
-  void store_field(const CellKind* kinds) {
-    double* xp = xp_;
-    const float* d = f_.d.data();
-    for_blocks(f_.cells, threads_, pf_, [&](Index k0, Index k1) {
-      for (Index c = k0; c < k1; ++c) xp[c] = d[c] > 0.0f ? xp[c] : (kinds[c] == CellKind::Goal ? 1.0 : 0.0);
+      for (Index c = k0; c < k1; ++c)
+        xp[c] = d[c] > 0.0f ? xp[c] : (kinds != nullptr && kinds[c] == CellKind::Goal ? 1.0 : 0.0);
     });
   }
 
@@ -408,14 +401,14 @@ SolveReport MultigridSolver::solve(const Grid& grid, std::vector<double>& u) {
   const double bnorm = std::sqrt(rhs.bb);
   if (rhs.unknowns == 0 || bnorm == 0.0) {  // A is nonsingular: the solution is 0
     if (!cold) std::fill(u.begin(), u.end(), 0.0);
-    fcg.store_field(kinds);
+    fcg.set_inactive(kinds);
     return out.finish(SolveStatus::Converged, rhs.unknowns == 0 ? "no unknowns" : "zero right-hand side");
   }
   h.build_coarse();
   last_levels_ = h.levels();
   last_setup_s_ = seconds_since(out.t0);
-  if (!cold) fcg.mask_inactive();
-  return iterate(fcg, params_, bnorm, out, [&] { fcg.store_field(kinds); });
+  if (!cold) fcg.set_inactive(nullptr);
+  return iterate(fcg, params_, bnorm, out, [&] { fcg.set_inactive(kinds); });
 }
 
 MultigridParams multigrid_params(const SolverParams& params) {

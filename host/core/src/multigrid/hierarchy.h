@@ -21,8 +21,9 @@
 //  - the residual is fused into the restriction (the emulator also needs it alone, on the coarse
 //    levels of its second W iteration);
 //  - no mask of floating components: assemble_laplace (and build_fine from a grid, with the same
-//    detail::Flow) makes unknowns only of the free cells connected to a clamped cell or the ring, while the
-//    emulator's network keeps every node a state, floating ones included (grid_preconditioner.h).
+//    detail::Flow) makes unknowns only of the free cells connected to a clamped cell or the ring,
+//    while the emulator's network keeps every node a state, floating ones included
+//    (grid_preconditioner.h).
 #pragma once
 
 #include <cstdint>
